@@ -1,0 +1,54 @@
+# cspm: stabilized Corrective Smoothed Particle Method for shock waves and wall reflection.
+# Top-level build: core library, run-time plugins, the cspm program, tests.
+cmake_minimum_required(VERSION 3.25)
+project(cspm VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CSPM_WERROR "Treat warnings as errors" OFF)
+if(DEFINED ENV{CI})
+  set(CSPM_WERROR ON CACHE BOOL "Treat warnings as errors" FORCE)
+endif()
+set(CSPM_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address;undefined' or 'thread'")
+option(CSPM_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+include(GNUInstallDirs)
+# The build tree mirrors the install tree, so the core finds its plugins the same way in both:
+# <libdir>/libcspm_core.so and <libdir>/cspm/plugins/*.so
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
+set(CSPM_PLUGIN_SUBDIR cspm/plugins)
+set(CSPM_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/${CSPM_PLUGIN_SUBDIR})
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED COMPONENTS filesystem program_options)
+find_package(spdlog REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+
+add_library(cspm_warnings INTERFACE)
+target_compile_options(cspm_warnings INTERFACE -Wall -Wextra $<$<BOOL:${CSPM_WERROR}>:-Werror>)
+if(CSPM_SANITIZE)
+  string(REPLACE ";" "," _san "${CSPM_SANITIZE}")
+  add_compile_options(-fsanitize=${_san} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${_san})
+  set(CSPM_BUILD_FLAVOUR "sanitize:${_san}")
+else()
+  set(CSPM_BUILD_FLAVOUR "plain")
+endif()
+
+add_subdirectory(core)
+add_subdirectory(plugins)
+add_subdirectory(apps)
+if(CSPM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+install(DIRECTORY share/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cspm)

@@ -1,0 +1,6 @@
+# The cspm command line program.
+file(GLOB CSPM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(cspm ${CSPM_APP_SOURCES})
+target_link_libraries(cspm PRIVATE cspm_core cspm_warnings Boost::program_options)
+set_target_properties(cspm PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS cspm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,13 @@
+# cspm_add_plugin(NAME SOURCES...): a run-time plugin library NAME.so (MODULE, no "lib" prefix)
+# linked against the core with --no-undefined, so a missing symbol fails at link time, not load.
+function(cspm_add_plugin name)
+  add_library(${name} MODULE ${ARGN})
+  set_target_properties(${name} PROPERTIES PREFIX "")
+  if(TARGET cspm_core)
+    target_link_libraries(${name} PRIVATE cspm_core)
+  else()
+    target_link_libraries(${name} PRIVATE cspm::core)
+  endif()
+  target_compile_definitions(${name} PRIVATE CSPM_PLUGIN_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+  target_link_options(${name} PRIVATE -Wl,--no-undefined)
+endfunction()

@@ -1,0 +1,38 @@
+# libcspm_core: interfaces, registry, plugin loader, particle store, deck, time loop, output,
+# diagnostics and exact solutions. Plugins and the cspm program link it.
+configure_file(include/cspm/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/cspm/version.hpp @ONLY)
+
+file(GLOB_RECURSE CSPM_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(cspm_core SHARED ${CSPM_CORE_SOURCES})
+add_library(cspm::core ALIAS cspm_core)
+set_target_properties(cspm_core PROPERTIES EXPORT_NAME core VERSION ${PROJECT_VERSION}
+                                           SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(cspm_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_definitions(cspm_core PUBLIC BOOST_DLL_USE_STD_FS
+  PRIVATE CSPM_PLUGIN_SUBDIR="${CSPM_PLUGIN_SUBDIR}")
+target_link_libraries(cspm_core
+  PUBLIC Eigen3::Eigen Boost::headers spdlog::spdlog OpenMP::OpenMP_CXX
+  PRIVATE cspm_warnings Boost::filesystem ${CMAKE_DL_LIBS}
+          VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+target_link_options(cspm_core PRIVATE -Wl,--no-undefined)
+
+install(TARGETS cspm_core EXPORT cspmTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/cspm DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN "*.in" EXCLUDE)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/cspm/version.hpp
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cspm)
+
+# CMake package: find_package(cspm) gives cspm::core and cspm_add_plugin().
+include(CMakePackageConfigHelpers)
+set(CSPM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/cspm)
+install(EXPORT cspmTargets NAMESPACE cspm:: DESTINATION ${CSPM_CMAKE_DIR})
+configure_package_config_file(cspmConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/cspmConfig.cmake
+  INSTALL_DESTINATION ${CSPM_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cspmConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cspmConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/cspmConfigVersion.cmake
+  ${PROJECT_SOURCE_DIR}/cmake/cspm_add_plugin.cmake DESTINATION ${CSPM_CMAKE_DIR})

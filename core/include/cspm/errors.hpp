@@ -1,0 +1,29 @@
+// Error types of cspm and the process exit codes they map to.
+// InputError: bad deck, option or plugin; InstabilityError: the run went unstable.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace cspm {
+
+enum ExitCode : int {
+  kExitCompleted = 0,
+  kExitInternal = 1,  // bug or environment failure (I/O, out of memory)
+  kExitBadInput = 2,  // deck, command line, plugin library
+  kExitUnstable = 3,  // run stopped by the stability monitor
+};
+
+/// Bad input: the message names the file, the key (and line) and what was expected.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Raised when a plugin library cannot be used (missing, wrong ABI, ...). Also bad input.
+class PluginError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+}  // namespace cspm

@@ -1,0 +1,58 @@
+// Particle store: structure of arrays, one column/entry per particle (METHOD.md section 1).
+// Owned particles are [0, n_owned); ghost/halo particles follow in [n_owned, size()).
+#pragma once
+
+#include <cspm/types.hpp>
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+namespace cspm {
+
+/// Per-particle flag bits, written to output ("flags").
+enum ParticleFlag : std::int32_t {
+  kFlagNone = 0,
+  kFlagBoundary = 1,      // acted on by a boundary treatment this step
+  kFlagFallback = 2,      // CSPM matrix singular, plain SPH gradient used
+  kFlagGhost = 4,         // ghost/halo copy, not integrated
+};
+
+template <int Dim>
+struct Particles {
+  Points<Dim> x;    // position [m]
+  Points<Dim> v;    // velocity [m/s]
+  Scalars m;        // mass [kg]
+  Scalars rho;      // density [kg/m^Dim]
+  Scalars u;        // specific internal energy [J/kg]
+  Scalars p;        // pressure (from the EOS)
+  Scalars c;        // sound speed (from the EOS)
+  Scalars h;        // smoothing length [m]
+  Eigen::VectorXi flags;
+  /// Extra named per-particle fields a plugin declared it needs (see require_field).
+  std::map<std::string, Scalars> fields;
+  Index n_owned = 0;
+
+  Index size() const { return m.size(); }
+
+  void resize(Index n) {
+    x.setZero(Dim, n);
+    v.setZero(Dim, n);
+    for (Scalars* s : {&m, &rho, &u, &p, &c, &h}) s->setZero(n);
+    flags.setZero(n);
+    for (auto& f : fields) f.second.setZero(n);
+    n_owned = n;
+  }
+
+  /// Returns the named extra field, creating it (zero) if absent.
+  Scalars& require_field(const std::string& name) {
+    auto [it, inserted] = fields.try_emplace(name);
+    if (inserted) it->second.setZero(size());
+    return it->second;
+  }
+
+  /// Volume V_i = m_i / rho_i.
+  double volume(Index i) const { return m[i] / rho[i]; }
+};
+
+}  // namespace cspm

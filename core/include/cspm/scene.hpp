@@ -1,0 +1,43 @@
+// Scene interface: builds the initial particles, the walls and, when the scene is a Riemann
+// problem, the exact-solution data the summary compares against (METHOD.md section 7).
+#pragma once
+
+#include <cspm/eos.hpp>
+#include <cspm/exact/riemann.hpp>
+#include <cspm/particles.hpp>
+#include <cspm/wall.hpp>
+
+#include <optional>
+#include <vector>
+
+namespace cspm {
+
+/// A 1D Riemann problem posed by a scene (for the exact comparison).
+struct RiemannSetup {
+  exact::GasState left, right;
+  double x0 = 0;                // position of the initial discontinuity
+  double x_min = 0, x_max = 0;  // extent of the gas (ends)
+};
+
+template <int Dim>
+struct SceneSetup {
+  Particles<Dim> particles;  // x, v, m, rho, u, h set; p, c are filled by the EOS
+  std::vector<Wall<Dim>> walls;
+  std::optional<RiemannSetup> riemann;
+};
+
+/// What a scene needs of the rest of the deck.
+template <int Dim>
+struct SceneContext {
+  const EquationOfState<Dim>* eos = nullptr;
+  double h_factor = 1.0;  // h = h_factor * local particle spacing
+};
+
+template <int Dim>
+class Scene {
+ public:
+  virtual ~Scene() = default;
+  virtual SceneSetup<Dim> build(const SceneContext<Dim>& ctx) const = 0;
+};
+
+}  // namespace cspm

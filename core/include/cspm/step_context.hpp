@@ -1,0 +1,22 @@
+// What stabilizers and boundary treatments see of the run besides the particles: time, step,
+// the walls, the kernel and neighbour search (e.g. for a second neighbour set of their own).
+#pragma once
+
+#include <cspm/kernel.hpp>
+#include <cspm/neighbours.hpp>
+#include <cspm/wall.hpp>
+
+#include <vector>
+
+namespace cspm {
+
+template <int Dim>
+struct StepContext {
+  double t = 0;   // time at the start of the step
+  double dt = 0;  // step size
+  const std::vector<Wall<Dim>>* walls = nullptr;
+  const Kernel<Dim>* kernel = nullptr;
+  NeighbourSearch<Dim>* search = nullptr;
+};
+
+}  // namespace cspm

@@ -1,0 +1,16 @@
+# The built-in plugins: one MODULE library per family folder, loaded at run time like any other.
+include(${PROJECT_SOURCE_DIR}/cmake/cspm_add_plugin.cmake)
+set(CSPM_PLUGIN_FAMILIES kernels neighbours eos approximations integrators stabilizers scenes PARENT_SCOPE)
+set(CSPM_PLUGIN_FAMILIES kernels neighbours eos approximations integrators stabilizers scenes)
+foreach(family IN LISTS CSPM_PLUGIN_FAMILIES)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/*.cpp)
+  if(NOT sources)
+    continue()
+  endif()
+  cspm_add_plugin(cspm_${family} ${sources})
+  target_link_libraries(cspm_${family} PRIVATE cspm_warnings)
+  set_target_properties(cspm_${family} PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY ${CSPM_PLUGIN_OUTPUT_DIR}
+    INSTALL_RPATH "$ORIGIN/../..")
+  install(TARGETS cspm_${family} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/${CSPM_PLUGIN_SUBDIR})
+endforeach()

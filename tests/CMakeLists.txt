@@ -1,0 +1,33 @@
+# The GoogleTest suite (unit tests per plugin and core unit, end-to-end tests on the decks).
+# One executable; ctest sees every test case separately through gtest_discover_tests.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB_RECURSE CSPM_TEST_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/plugins/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.cpp)
+add_executable(cspm_tests ${CSPM_TEST_SOURCES} support.cpp)
+target_include_directories(cspm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cspm_tests PRIVATE cspm_core cspm_warnings GTest::gtest_main
+  VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+target_compile_definitions(cspm_tests PRIVATE
+  CSPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CSPM_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  CSPM_PROGRAM="$<TARGET_FILE:cspm>" CSPM_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
+add_dependencies(cspm_tests cspm)
+
+# Plugin libraries the loader tests need: a wrong ABI version, a valid library outside the
+# default folders. They are not in the plugin folder, so only tests that name them load them.
+foreach(fixture bad_abi extra_kernel)
+  cspm_add_plugin(cspm_fixture_${fixture} fixtures/${fixture}.cpp)
+  set_target_properties(cspm_fixture_${fixture} PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fixtures)
+  add_dependencies(cspm_tests cspm_fixture_${fixture})
+endforeach()
+foreach(family IN LISTS CSPM_PLUGIN_FAMILIES)
+  if(TARGET cspm_${family})
+    add_dependencies(cspm_tests cspm_${family})
+  endif()
+endforeach()
+
+gtest_discover_tests(cspm_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")

@@ -1,0 +1,50 @@
+// Test support: plugin loading, running the cspm program, scratch folders.
+// The scratch space is <build>/tests/scratch, recreated per test that asks for it.
+#include "support.hpp"
+
+#include <cspm/loader.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+namespace cspm::test {
+
+void load_plugins() {
+  static const bool loaded = [] {
+    PluginLoader::instance().load_all();
+    return true;
+  }();
+  (void)loaded;
+}
+
+int run_command(const std::string& cmd, std::string* output) {
+  FILE* pipe = ::popen((cmd + " 2>&1").c_str(), "r");
+  if (!pipe) return -1;
+  std::array<char, 4096> buf{};
+  std::string out;
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  if (output) *output = out;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string scratch_dir(const std::string& name) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(CSPM_BINARY_DIR) / "tests" / "scratch" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace cspm::test
