@@ -33,7 +33,9 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 
 add_library(cspm_warnings INTERFACE)
-target_compile_options(cspm_warnings INTERFACE -Wall -Wextra $<$<BOOL:${CSPM_WERROR}>:-Werror>)
+target_compile_options(cspm_warnings INTERFACE -Wall -Wextra $<$<BOOL:${CSPM_WERROR}>:-Werror>
+  # GCC 12 reports false -Wrestrict positives on "literal" + std::string (GCC bug 105329).
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 if(CSPM_SANITIZE)
   string(REPLACE ";" "," _san "${CSPM_SANITIZE}")
   add_compile_options(-fsanitize=${_san} -fno-omit-frame-pointer -g)

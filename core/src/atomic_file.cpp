@@ -13,10 +13,8 @@ void write_atomically(const std::string& path,
                       const std::function<void(const std::string&)>& write) {
   namespace fs = std::filesystem;
   const fs::path target(path);
-  std::string tmp_name(".");  // (built stepwise: GCC 12 warns falsely on "." + string)
-  tmp_name += target.filename().string();
-  tmp_name += ".tmp" + std::to_string(::getpid());
-  const fs::path tmp = target.parent_path() / tmp_name;
+  const fs::path tmp = target.parent_path() /
+                       ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
   try {
     write(tmp.string());
     fs::rename(tmp, target);

@@ -279,6 +279,7 @@ Params Deck::params(const std::string& section, const ParamList& specs,
     if (!text && spec.required())
       throw InputError(path_ + ": [" + section + "]: missing required key '" + spec.name +
                        "' (" + spec.doc + "; expected " + spec.expected() + ")");
+    if (!text && spec.optional()) continue;
     try {
       out.set(spec.name, parse_value(spec, text ? *text : *spec.default_value), text.has_value());
     } catch (const std::invalid_argument& e) {

@@ -145,6 +145,12 @@ ParamList::Ref ParamList::real(const std::string& name, std::optional<double> de
   return add({name, ParamType::Real, d, -INFINITY, INFINITY, false, {}, doc});
 }
 
+ParamList::Ref ParamList::optional_real(const std::string& name, const std::string& doc) {
+  ParamSpec spec{name, ParamType::Real, std::nullopt, -INFINITY, INFINITY, false, {}, doc};
+  spec.is_optional = true;
+  return add(spec);
+}
+
 ParamList::Ref ParamList::integer(const std::string& name, std::optional<long> def,
                                   const std::string& doc) {
   std::optional<std::string> d;

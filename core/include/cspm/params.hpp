@@ -25,7 +25,10 @@ struct ParamSpec {
   std::vector<std::string> choices;  // for String: the valid values (empty: any)
   std::string doc;
 
-  bool required() const { return !default_value.has_value(); }
+  bool required() const { return !default_value.has_value() && !is_optional; }
+  bool is_optional = false;  // may be left out: no default, no value
+
+  bool optional() const { return is_optional; }
   /// Human description of the accepted values, e.g. "a real number > 0".
   std::string expected() const;
 };
@@ -47,6 +50,8 @@ class ParamList {
   };
 
   Ref real(const std::string& name, std::optional<double> def, const std::string& doc);
+  /// A real that may be left out: no default, Params::given() tells whether it was set.
+  Ref optional_real(const std::string& name, const std::string& doc);
   Ref integer(const std::string& name, std::optional<long> def, const std::string& doc);
   Ref boolean(const std::string& name, bool def, const std::string& doc);
   Ref string(const std::string& name, std::optional<std::string> def, const std::string& doc);

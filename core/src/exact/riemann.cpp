@@ -68,9 +68,9 @@ double initial_guess(const GasState& l, const GasState& r, double cl, double cr,
     guess = ppv;
   } else if (ppv < pmin) {
     const double z = 0.5 * (g - 1.0) / g;
-    guess = std::pow((cl + cr - 0.5 * (g - 1.0) * (r.v - l.v)) /
-                         (cl / std::pow(l.p, z) + cr / std::pow(r.p, z)),
-                     1.0 / z);
+    guess = std::pow(
+        (cl + cr - 0.5 * (g - 1.0) * (r.v - l.v)) / (cl / std::pow(l.p, z) + cr / std::pow(r.p, z)),
+        1.0 / z);
   } else {
     const double a_l = 2.0 / ((g + 1.0) * l.rho), b_l = (g - 1.0) / (g + 1.0) * l.p;
     const double a_r = 2.0 / ((g + 1.0) * r.rho), b_r = (g - 1.0) / (g + 1.0) * r.p;

@@ -1,5 +1,5 @@
 // Exact Riemann solver for the 1D Euler equations of an ideal gas (Toro, Riemann Solvers and
-// Numerical Methods for Fluid Dynamics, ch. 4); gives METHOD.md sec. 2's checks for the sec. 7 tube.
+// Numerical Methods for Fluid Dynamics, ch. 4); METHOD.md sec. 2's exact checks for the tube.
 #pragma once
 
 namespace cspm::exact {
@@ -25,8 +25,8 @@ enum class WaveKind { Shock, Rarefaction };
 ///   f_K(p) = 2 c_K/(gamma-1) [(p/p_K)^((gamma-1)/(2 gamma)) - 1]    for p <= p_K (rarefaction),
 ///   A_K = 2/((gamma+1) rho_K),  B_K = (gamma-1)/(gamma+1) p_K,
 /// found by Newton-Raphson from Toro's adaptive initial guess (PVRS, or the two-rarefaction or
-/// two-shock approximation, Toro sec. 4.3.2 and ch. 9), safeguarded by bisection on a bracket, until the
-/// relative change 2|p_new - p_old|/(p_new + p_old) < 1e-12. Then u* = (v_L + v_R)/2 +
+/// two-shock approximation, Toro sec. 4.3.2 and ch. 9), safeguarded by bisection on a bracket,
+/// until the relative change 2|p_new - p_old|/(p_new + p_old) < 1e-12. Then u* = (v_L + v_R)/2 +
 /// (f_R(p*) - f_L(p*))/2. All inputs are validated; the object is immutable once built.
 class RiemannSolver {
  public:

@@ -1,2 +1,0 @@
-// placeholder main, replaced by the real command line
-int main() { return 0; }

@@ -1,0 +1,38 @@
+// Running a deck: builds the plugins the deck names, the scene, and runs the time loop of
+// METHOD.md section 6 with the stability monitor, output and exact-solution comparison.
+#pragma once
+
+#include <cspm/deck.hpp>
+
+#include <map>
+#include <optional>
+#include <string>
+
+namespace cspm {
+
+struct RunOptions {
+  std::string output_dir;  // overrides [output] dir when not empty
+  bool write_output = true;  // false: no files at all (benchmarks)
+  bool progress = true;      // progress lines (on a terminal: one updated line)
+};
+
+struct RunResult {
+  std::string status;  // completed | unstable | failed
+  int exit_code = 0;   // see errors.hpp
+  std::string output_dir;
+  std::string message;  // why it stopped, for unstable / failed
+  double t_final = 0;
+  long steps = 0;
+  double wall_seconds = 0;
+  std::map<std::string, double> errors;  // "rho", "v", "p", "u": mean |f - f_exact| in window
+};
+
+/// Loads the plugin libraries of the default folders and of the deck's [plugins] section.
+void load_plugins(const Deck& deck);
+/// Validates the whole deck (plugins, parameters, scene) without running; returns a summary
+/// line. Throws InputError.
+std::string check_deck(const Deck& deck);
+/// Runs the deck. Throws InputError for bad input; an unstable run returns status "unstable".
+RunResult run_deck(const Deck& deck, const RunOptions& options);
+
+}  // namespace cspm

@@ -1,0 +1,71 @@
+// VTK output of a run for ParaView: particle frames (DIR/particles_NNNNN.vtu), their collection
+// (DIR/particles.pvd) and the walls with their motion (DIR/walls.vtu), all written atomically.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cspm/particles.hpp>
+#include <cspm/wall.hpp>
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace cspm {
+
+namespace detail {
+struct VtkFrameBuffers;  // VTK arrays reused from frame to frame (vtk_output.cpp)
+}
+
+/// How the arrays of a .vtu are stored: appended raw binary (default, fastest), inline base64,
+/// or ASCII text.
+enum class VtkEncoding { Appended, Binary, Ascii };
+
+/// "appended" | "binary" | "ascii"; anything else throws std::invalid_argument listing them.
+VtkEncoding parse_vtk_encoding(const std::string& name);
+
+/// Writes the frames of one run into a folder (created if missing). Not thread-safe. Keeps the
+/// cell arrays and (1D/2D) padded point/velocity arrays of the last frame, 65 bytes per particle
+/// (17 in 3D), so later frames of the same size allocate nothing large.
+template <int Dim>
+class VtkOutput {
+ public:
+  explicit VtkOutput(std::string dir, VtkEncoding enc = VtkEncoding::Appended);
+  ~VtkOutput();
+  VtkOutput(VtkOutput&&) noexcept;
+  VtkOutput& operator=(VtkOutput&&) noexcept;
+
+  /// Writes DIR/particles_NNNNN.vtu (NNNNN = frame number from 00000) for the owned particles
+  /// [0, ps.n_owned): points padded to 3D, one VTK_VERTEX per particle, point data velocity
+  /// (3 components), rho, p, u, h, m, c (Float64), flags (Int32) and every entry of ps.fields;
+  /// field data TIME. Then rewrites DIR/particles.pvd listing every frame so far with its time.
+  /// Throws std::runtime_error naming the file on failure.
+  void write_frame(const Particles<Dim>& ps, double t);
+
+  /// Writes DIR/walls.vtu: every wall at the time of every frame written so far (t = 0 if none).
+  /// 1D: a vertex; 2D: a segment point +- half_extent along (-n_y, n_x); 3D: a square quad of
+  /// side 2 * half_extent. Infinite walls are clipped to `box` (in 3D the plane-box polygon);
+  /// a wall that misses the box gets no cell at that time. Point data normal, velocity (3
+  /// components); cell data wall_id (Int32), time; field data times. Writes nothing if walls is
+  /// empty.
+  void write_walls(const std::vector<Wall<Dim>>& walls, const Eigen::AlignedBox<double, Dim>& box);
+
+  /// Number of particle frames written so far.
+  std::size_t frames() const { return times_.size(); }
+
+  const std::string& dir() const { return dir_; }
+
+ private:
+  void ensure_dir() const;
+  void write_pvd() const;
+
+  std::string dir_;
+  VtkEncoding enc_;
+  std::vector<double> times_;  // time of frame k
+  std::unique_ptr<detail::VtkFrameBuffers> buffers_;
+};
+
+extern template class VtkOutput<1>;
+extern template class VtkOutput<2>;
+extern template class VtkOutput<3>;
+
+}  // namespace cspm

@@ -1,0 +1,181 @@
+// Builds the model from a deck: core settings, then one plugin per family section ([kernel]
+// type = ...) and the listed stabilizers/boundaries ([stabilizer.NAME]); rejects unknown sections.
+#include "model.hpp"
+
+#include <cspm/errors.hpp>
+#include <cspm/registry.hpp>
+
+#include <algorithm>
+#include <filesystem>
+
+namespace cspm {
+
+namespace {
+
+ParamList simulation_params() {
+  ParamList p;
+  p.integer("dimension", std::nullopt, "Spatial dimension of the scene").min(1).max(3);
+  p.real("t_end", std::nullopt, "End time [s]").positive();
+  p.optional_real("dt", "Fixed time step [s] (give dt or cfl)").positive();
+  p.optional_real("cfl", "CFL number: dt = cfl * min h / (c + |v|) (give dt or cfl)")
+      .positive()
+      .max(2);
+  p.real("h_factor", 1.5, "Smoothing length h = h_factor * local particle spacing").positive();
+  p.string("smoothing_length", "variable",
+           "variable: h = h0 (rho0/rho)^(1/D) (METHOD.md section 6); constant: h = h0")
+      .choices({"variable", "constant"});
+  p.integer("max_steps", 100000000, "Stop (as failed) after this many steps").min(1);
+  return p;
+}
+
+ParamList output_params() {
+  ParamList p;
+  p.string("dir", "", "Output folder (default: <deck name>_output; the -o option overrides)");
+  p.reals("times", "", "Output times [s] (t_end is always written)").min(0);
+  p.optional_real("interval", "Write a frame every interval seconds").positive();
+  p.boolean("frames", true, "Write particles.pvd and .vtu frames");
+  p.string("encoding", "appended", "VTK encoding: appended (raw binary), binary (base64), ascii")
+      .choices({"appended", "binary", "ascii"});
+  return p;
+}
+
+ParamList verify_params() {
+  ParamList p;
+  p.reals("window", "",
+          "x_min x_max of the exact comparison (default: the region the ends have not reached)");
+  return p;
+}
+
+ParamList monitor_params() {
+  ParamList p;
+  p.real("max_speed_factor", 20,
+         "Unstable when a particle is faster than this times the largest initial signal speed")
+      .min(1);
+  return p;
+}
+
+ParamList list_params(const std::string& what) {
+  ParamList p;
+  p.strings("list", "", "The " + what + " to apply, in order (empty: none)");
+  return p;
+}
+
+struct Family {
+  const char* family;
+  const char* section;
+  const char* default_name;  // nullptr: required
+};
+constexpr Family kFamilies[] = {{"scene", "scene", nullptr},
+                                {"kernel", "kernel", "cubic_spline"},
+                                {"neighbours", "neighbours", "cell_list"},
+                                {"approximation", "approximation", "cspm"},
+                                {"eos", "eos", "ideal_gas"},
+                                {"integrator", "integrator", "euler"}};
+
+template <template <int> class Iface, int Dim>
+std::unique_ptr<Iface<Dim>> make(const Deck& deck, const std::string& section,
+                                 const std::string& name, const std::string& where,
+                                 std::vector<UsedPlugin>& used,
+                                 const std::set<std::string>& extra = {}) {
+  const auto& reg = Registry::instance();
+  const auto& entry = reg.lookup(FamilyOf<Iface>::name, name, Dim, where);
+  const Params params = deck.params(section, entry.params, extra);
+  used.push_back({entry.family, entry.name, section, params.as_text()});
+  try {
+    return reg.create<Iface, Dim>(entry, params);
+  } catch (const InputError& e) {
+    throw InputError(deck.path() + ": " + e.what());
+  }
+}
+
+std::string type_of(const Deck& deck, const Family& f) {
+  if (const auto t = deck.raw(f.section, "type")) return *t;
+  if (!f.default_name)
+    throw InputError(deck.path() + ": [" + std::string(f.section) +
+                     "]: missing required key 'type' (which " + f.family + " to use)");
+  return f.default_name;
+}
+
+}  // namespace
+
+Settings read_settings(const Deck& deck) {
+  Settings s;
+  const Params sim = deck.params("simulation", simulation_params());
+  s.dimension = int(sim.integer("dimension"));
+  s.t_end = sim.real("t_end");
+  if (sim.given("dt") == sim.given("cfl"))
+    throw InputError(deck.where("simulation") + ": give exactly one of 'dt' (fixed step) or "
+                     "'cfl' (adaptive step)");
+  if (sim.given("dt")) s.dt = sim.real("dt");
+  if (sim.given("cfl")) s.cfl = sim.real("cfl");
+  s.h_factor = sim.real("h_factor");
+  s.variable_h = sim.string("smoothing_length") == "variable";
+  s.max_steps = sim.integer("max_steps");
+
+  const Params out = deck.params("output", output_params());
+  s.output_dir = out.string("dir");
+  if (s.output_dir.empty())
+    s.output_dir = std::filesystem::path(deck.path()).stem().string() + "_output";
+  s.output_times = out.reals("times");
+  if (out.given("interval"))
+    for (double t = out.real("interval"); t < s.t_end * (1 - 1e-12); t += out.real("interval"))
+      s.output_times.push_back(t);
+  s.output_times.push_back(s.t_end);
+  for (double t : s.output_times)
+    if (t > s.t_end * (1 + 1e-12))
+      throw InputError(deck.where("output", "times") + ": " + std::to_string(t) +
+                       " is after t_end = " + std::to_string(s.t_end));
+  std::sort(s.output_times.begin(), s.output_times.end());
+  s.output_times.erase(std::unique(s.output_times.begin(), s.output_times.end(),
+                                   [](double a, double b) { return std::abs(a - b) < 1e-12; }),
+                       s.output_times.end());
+  s.frames = out.boolean("frames");
+  s.encoding = out.string("encoding");
+
+  s.window = deck.params("verify", verify_params()).reals("window");
+  if (!s.window.empty() && (s.window.size() != 2 || !(s.window[0] < s.window[1])))
+    throw InputError(deck.where("verify", "window") + ": expected two numbers x_min < x_max");
+  s.max_speed_factor = deck.params("monitor", monitor_params()).real("max_speed_factor");
+  return s;
+}
+
+template <int Dim>
+Model<Dim> Model<Dim>::build(const Deck& deck) {
+  Model m;
+  m.settings = read_settings(deck);
+  std::set<std::string> known{"simulation", "output", "verify",     "monitor",
+                              "plugins",    "stabilizers", "boundaries"};
+  for (const auto& f : kFamilies) known.insert(f.section);
+  auto build = [&]<template <int> class Iface>(const Family& f) {
+    const std::string where =
+        deck.has(f.section, "type") ? deck.where(f.section, "type") : deck.where(f.section);
+    return make<Iface, Dim>(deck, f.section, type_of(deck, f), where, m.used, {"type"});
+  };
+  m.scene = build.template operator()<Scene>(kFamilies[0]);
+  m.kernel = build.template operator()<Kernel>(kFamilies[1]);
+  m.search = build.template operator()<NeighbourSearch>(kFamilies[2]);
+  m.approximation = build.template operator()<Approximation>(kFamilies[3]);
+  m.eos = build.template operator()<EquationOfState>(kFamilies[4]);
+  m.integrator = build.template operator()<Integrator>(kFamilies[5]);
+  const Params stabilizers = deck.params("stabilizers", list_params("stabilizers"));
+  for (const auto& name : stabilizers.strings("list")) {
+    if (name == "none") continue;
+    known.insert("stabilizer." + name);
+    m.stabilizers.push_back(make<Stabilizer, Dim>(deck, "stabilizer." + name, name,
+                                                  deck.where("stabilizers", "list"), m.used));
+  }
+  const Params boundaries = deck.params("boundaries", list_params("boundary treatments"));
+  for (const auto& name : boundaries.strings("list")) {
+    known.insert("boundary." + name);
+    m.boundaries.push_back(make<BoundaryTreatment, Dim>(deck, "boundary." + name, name,
+                                                        deck.where("boundaries", "list"), m.used));
+  }
+  deck.check_sections(known);
+  return m;
+}
+
+template struct Model<1>;
+template struct Model<2>;
+template struct Model<3>;
+
+}  // namespace cspm

@@ -1,0 +1,70 @@
+// The model a deck describes: the plugin objects of every family with their parameters, and the
+// core's own settings ([simulation], [output], [verify], [monitor]). Built once per run.
+#pragma once
+
+#include <cspm/approximation.hpp>
+#include <cspm/boundary.hpp>
+#include <cspm/deck.hpp>
+#include <cspm/eos.hpp>
+#include <cspm/integrator.hpp>
+#include <cspm/kernel.hpp>
+#include <cspm/neighbours.hpp>
+#include <cspm/scene.hpp>
+#include <cspm/stabilizer.hpp>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cspm {
+
+/// A plugin as used by a run (for summary.json).
+struct UsedPlugin {
+  std::string family, name, section;
+  std::map<std::string, std::string> params;
+};
+
+struct Settings {
+  int dimension = 1;
+  double t_end = 0;
+  std::optional<double> dt, cfl;
+  double h_factor = 1;
+  bool variable_h = true;
+  long max_steps = 0;
+  // [output]
+  std::string output_dir;
+  std::vector<double> output_times;  // sorted, in (0, t_end]; t_end always included
+  bool frames = true;
+  std::string encoding;
+  // [verify]
+  std::vector<double> window;  // empty: automatic
+  // [monitor]
+  double max_speed_factor = 20;
+};
+
+/// Reads the core sections; the dimension is needed before the plugins can be built.
+Settings read_settings(const Deck& deck);
+
+template <int Dim>
+struct Model {
+  Settings settings;
+  std::unique_ptr<Scene<Dim>> scene;
+  std::unique_ptr<Kernel<Dim>> kernel;
+  std::unique_ptr<NeighbourSearch<Dim>> search;
+  std::unique_ptr<Approximation<Dim>> approximation;
+  std::unique_ptr<EquationOfState<Dim>> eos;
+  std::unique_ptr<Integrator<Dim>> integrator;
+  std::vector<std::unique_ptr<Stabilizer<Dim>>> stabilizers;
+  std::vector<std::unique_ptr<BoundaryTreatment<Dim>>> boundaries;
+  std::vector<UsedPlugin> used;
+
+  /// Builds every object the deck names; checks every section and key. Throws InputError.
+  static Model build(const Deck& deck);
+};
+
+extern template struct Model<1>;
+extern template struct Model<2>;
+extern template struct Model<3>;
+
+}  // namespace cspm

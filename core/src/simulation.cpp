@@ -1,0 +1,417 @@
+// The time loop (METHOD.md section 6): rates from neighbours, approximation, boundary treatments
+// and stabilizers; integrator step; stability monitor; frames, final.csv and summary.json.
+#include <cspm/atomic_file.hpp>
+#include <cspm/errors.hpp>
+#include <cspm/loader.hpp>
+#include <cspm/simulation.hpp>
+#include <cspm/version.hpp>
+#include <cspm/vtk_output.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <omp.h>
+#include <spdlog/spdlog.h>
+
+#include "json_writer.hpp"
+#include "model.hpp"
+#include "monitor.hpp"
+#include "progress.hpp"
+#include "verify.hpp"
+
+namespace cspm {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// Accumulates wall time per phase.
+class PhaseTimer {
+ public:
+  void add(const std::string& phase, Clock::time_point since) { t_[phase] += seconds_since(since); }
+  const std::map<std::string, double>& totals() const { return t_; }
+
+ private:
+  std::map<std::string, double> t_;
+};
+
+template <int Dim>
+struct Totals {
+  double mass = 0, energy = 0;
+  Vec<Dim> momentum = Vec<Dim>::Zero();
+};
+
+template <int Dim>
+Totals<Dim> totals(const Particles<Dim>& ps) {
+  Totals<Dim> t;
+  for (Index i = 0; i < ps.n_owned; ++i) {
+    t.mass += ps.m[i];
+    t.momentum += ps.m[i] * ps.v.col(i);
+    t.energy += ps.m[i] * (ps.u[i] + 0.5 * ps.v.col(i).squaredNorm());
+  }
+  return t;
+}
+
+std::string csv_text(int dim, Index n, const auto& ps) {
+  static const char* axes = "xyz";
+  std::string out;
+  for (int d = 0; d < dim; ++d) out += std::string(d ? "," : "") + axes[d];
+  for (int d = 0; d < dim; ++d) out += std::string(",v") + axes[d];
+  out += ",rho,p,u,h,m\n";
+  char buf[32];
+  auto put = [&](double v, bool last = false) {
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    out += buf;
+    out += last ? '\n' : ',';
+  };
+  for (Index i = 0; i < n; ++i) {
+    for (int d = 0; d < dim; ++d) put(ps.x(d, i));
+    for (int d = 0; d < dim; ++d) put(ps.v(d, i));
+    put(ps.rho[i]);
+    put(ps.p[i]);
+    put(ps.u[i]);
+    put(ps.h[i]);
+    put(ps.m[i], true);
+  }
+  return out;
+}
+
+template <int Dim>
+class Simulation : public System<Dim> {
+ public:
+  Simulation(const Deck& deck, const RunOptions& opts)
+      : deck_(deck), opts_(opts), model_(Model<Dim>::build(deck)), s_(model_.settings) {
+    SceneContext<Dim> ctx{model_.eos.get(), s_.h_factor};
+    setup_ = model_.scene->build(ctx);
+    ps_ = std::move(setup_.particles);
+    h0_ = ps_.h;
+    rho0_ = ps_.rho;
+    ctx_.walls = &setup_.walls;
+    ctx_.kernel = model_.kernel.get();
+    ctx_.search = model_.search.get();
+    close(ps_);
+    if (setup_.riemann && !model_.eos->ideal_gamma())
+      spdlog::warn("the exact Riemann comparison needs an ideal gas; skipped");
+  }
+
+  Index particles() const { return ps_.n_owned; }
+
+  // System: rates at state ps.
+  void rates(const Particles<Dim>& ps, Rates<Dim>& out) override {
+    auto t0 = Clock::now();
+    model_.search->build(ps.x, ps.h, model_.kernel->support(), nb_);
+    nb_.compute_geometry(ps.x, ps.h);
+    timer_.add("neighbours", t0);
+    t0 = Clock::now();
+    nb_.compute_kernel(*model_.kernel);
+    timer_.add("kernel", t0);
+    t0 = Clock::now();
+    out.resize(ps.size());
+    model_.approximation->gradients(ps, nb_, out);
+    timer_.add("approximation", t0);
+    t0 = Clock::now();
+    for (auto& b : model_.boundaries) b->modify_gradients(ps, nb_, out, ctx_);
+    const Index n = ps.n_owned;
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+      const double div = out.grad_v[std::size_t(i)].trace();
+      out.div_v[i] = div;
+      out.drho[i] = -ps.rho[i] * div;
+      out.du[i] = -ps.p[i] / ps.rho[i] * div;
+      out.dv.col(i) = -out.grad_p.col(i) / ps.rho[i];
+    }
+    for (auto& st : model_.stabilizers) st->add_rates(ps, nb_, out, ctx_);
+    timer_.add("rates", t0);
+    ++rate_evaluations_;
+  }
+
+  void close(Particles<Dim>& ps) override {
+    const Index n = ps.n_owned;
+    model_.eos->update(ps, 0, n);
+    if (s_.variable_h)
+      for (Index i = 0; i < n; ++i) ps.h[i] = h0_[i] * std::pow(rho0_[i] / ps.rho[i], 1.0 / Dim);
+  }
+
+  double time_step() const {
+    if (s_.dt) return *s_.dt;
+    double dt = INFINITY;
+    for (Index i = 0; i < ps_.n_owned; ++i)
+      dt = std::min(dt, ps_.h[i] / (ps_.c[i] + ps_.v.col(i).norm()));
+    return *s_.cfl * dt;
+  }
+
+  RunResult run() {
+    const auto start = Clock::now();
+    RunResult res;
+    res.output_dir = opts_.output_dir.empty() ? s_.output_dir : opts_.output_dir;
+    std::unique_ptr<VtkOutput<Dim>> vtk;
+    if (opts_.write_output) prepare_output_dir(res.output_dir);
+    if (opts_.write_output && s_.frames)
+      vtk = std::make_unique<VtkOutput<Dim>>(res.output_dir, parse_vtk_encoding(s_.encoding));
+    for (auto& st : model_.stabilizers) st->initialize(ps_, ctx_);
+    close(ps_);
+    const Totals<Dim> initial = totals(ps_);
+    const StabilityMonitor<Dim> monitor(ps_, s_.max_speed_factor);
+    if (auto bad = monitor.check(ps_, setup_.walls, 0.0))
+      throw InputError(deck_.path() + ": the initial state is invalid: " + bad->reason +
+                       " at particle " + std::to_string(bad->particle));
+    auto write_frame = [&](double t) {
+      const auto t0 = Clock::now();
+      if (vtk) vtk->write_frame(ps_, t);
+      last_frame_time_ = t;
+      timer_.add("output", t0);
+    };
+    write_frame(0.0);
+    auto t0 = Clock::now();
+
+    double t = 0;
+    long step = 0;
+    std::size_t next_out = 0;
+    Progress progress(s_.t_end, opts_.progress);
+    Particles<Dim> last_good;
+    std::optional<Instability<Dim>> instability;
+    double dt = 0;
+    spdlog::info("running {} particles in {}D to t = {} ({} threads)", ps_.n_owned, Dim,
+                 s_.t_end, omp_get_max_threads());
+    try {
+      while (next_out < s_.output_times.size()) {
+        if (step >= s_.max_steps)
+          throw std::runtime_error("max_steps = " + std::to_string(s_.max_steps) +
+                                   " reached at t = " + std::to_string(t));
+        const double target = s_.output_times[next_out];
+        dt = time_step();
+        if (!(dt > 0) || !std::isfinite(dt)) {
+          instability = Instability<Dim>{"time step " + std::to_string(dt) + " is not positive"};
+          break;
+        }
+        const bool hits = target - t <= dt * (1 + 1e-9);
+        if (hits) dt = target - t;
+        ctx_.t = t;
+        ctx_.dt = dt;
+        last_good = ps_;
+        t0 = Clock::now();
+        model_.integrator->step(ps_, dt, *this);
+        for (auto& b : model_.boundaries) b->after_step(ps_, ctx_);
+        for (auto& st : model_.stabilizers) st->after_step(ps_, ctx_);
+        timer_.add("integrate", t0);
+        t = hits ? target : t + dt;
+        ++step;
+        t0 = Clock::now();
+        instability = monitor.check(ps_, setup_.walls, t);
+        timer_.add("monitor", t0);
+        if (instability) {
+          ps_ = std::move(last_good);
+          t -= dt;
+          --step;
+          instability->reason += " in step " + std::to_string(step + 1) + " (t = " +
+                                 std::to_string(t) + " -> " + std::to_string(t + dt) + ")";
+          break;
+        }
+        if (hits) {
+          write_frame(t);
+          ++next_out;
+        }
+        progress.update(step, t, dt);
+      }
+    } catch (const std::exception& e) {
+      progress.finish();
+      res.status = "failed";
+      res.exit_code = kExitInternal;
+      res.message = e.what();
+      finish(res, initial, t, step, start, nullptr, vtk.get());
+      throw;
+    }
+    progress.finish();
+    if (instability) {
+      res.status = "unstable";
+      res.exit_code = kExitUnstable;
+      res.message = instability->reason;
+      if (t > last_frame_time_) write_frame(t);  // the last good state
+    } else {
+      res.status = "completed";
+      res.exit_code = kExitCompleted;
+    }
+    finish(res, initial, t, step, start, instability ? &*instability : nullptr, vtk.get());
+    return res;
+  }
+
+ private:
+  void prepare_output_dir(const std::string& dir) {
+    fs::create_directories(dir);
+    // Frames of an earlier run in the same folder would mix with this one's in ParaView.
+    int removed = 0;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string name = e.path().filename().string();
+      if (name.rfind("particles_", 0) == 0 && e.path().extension() == ".vtu") {
+        fs::remove(e.path());
+        ++removed;
+      }
+    }
+    if (removed) spdlog::info("removed {} frames of an earlier run from {}", removed, dir);
+  }
+
+  void finish(RunResult& res, const Totals<Dim>& initial, double t, long step,
+              Clock::time_point start, const Instability<Dim>* bad, VtkOutput<Dim>* vtk) {
+    res.t_final = t;
+    res.steps = step;
+    ExactComparison cmp;
+    if (setup_.riemann && model_.eos->ideal_gamma())
+      cmp = compare_with_riemann(ps_, *setup_.riemann, *model_.eos->ideal_gamma(), t, s_.window);
+    if (cmp.valid) res.errors = cmp.errors;
+    res.wall_seconds = seconds_since(start);
+    if (!opts_.write_output) return;
+    const auto t0 = Clock::now();
+    write_text_atomically((fs::path(res.output_dir) / "final.csv").string(),
+                          csv_text(Dim, ps_.n_owned, ps_));
+    if (vtk) vtk->write_walls(setup_.walls, bounding_box());
+    timer_.add("output", t0);
+    res.wall_seconds = seconds_since(start);
+    write_summary(res, initial, bad, cmp, vtk);
+  }
+
+  Eigen::AlignedBox<double, Dim> bounding_box() const {
+    Eigen::AlignedBox<double, Dim> box;
+    for (Index i = 0; i < ps_.n_owned; ++i) box.extend(Vec<Dim>(ps_.x.col(i)));
+    return box;
+  }
+
+  void write_summary(const RunResult& res, const Totals<Dim>& initial, const Instability<Dim>* bad,
+                     const ExactComparison& cmp, VtkOutput<Dim>* vtk) {
+    const Totals<Dim> final_t = totals(ps_);
+    JsonWriter j;
+    j.begin_object();
+    j.value("status", res.status);
+    if (!res.message.empty()) j.value("message", res.message);
+    j.value("cspm_version", CSPM_VERSION);
+    j.value("deck", deck_.path());
+    j.value("dimension", Dim);
+    j.value("particles", long(ps_.n_owned));
+    j.value("t_end", s_.t_end);
+    j.value("t_final", res.t_final);
+    j.value("steps", res.steps);
+    j.value("rate_evaluations", rate_evaluations_);
+    j.value("wall_seconds", res.wall_seconds);
+    j.value("threads", omp_get_max_threads());
+    j.value("frames", long(vtk ? vtk->frames() : 0));
+    j.begin_object("plugins");
+    for (const auto& u : model_.used) {
+      j.begin_object(u.section);
+      j.value("family", u.family);
+      j.value("name", u.name);
+      j.object("params", u.params);
+      j.end_object();
+    }
+    j.end_object();
+    j.begin_object("conservation");
+    j.begin_object("mass");
+    j.value("initial", initial.mass).value("final", final_t.mass);
+    j.value("relative_drift", (final_t.mass - initial.mass) / initial.mass);
+    j.end_object();
+    j.begin_object("momentum");
+    j.value("initial", std::vector<double>(initial.momentum.data(), initial.momentum.data() + Dim));
+    j.value("final", std::vector<double>(final_t.momentum.data(), final_t.momentum.data() + Dim));
+    j.end_object();
+    j.begin_object("energy");
+    j.value("initial", initial.energy).value("final", final_t.energy);
+    j.value("relative_drift", (final_t.energy - initial.energy) / initial.energy);
+    j.end_object();
+    j.end_object();
+    if (bad) {
+      j.begin_object("instability");
+      j.value("time", res.t_final);
+      j.value("step", res.steps + 1);
+      j.value("reason", bad->reason);
+      j.value("particle", long(bad->particle));
+      j.value("position", std::vector<double>(bad->position.data(), bad->position.data() + Dim));
+      j.end_object();
+    }
+    if (setup_.riemann) {
+      j.begin_object("exact_riemann");
+      j.value("valid", cmp.valid);
+      j.value("note", cmp.note);
+      j.value("window", std::vector<double>{cmp.x_min, cmp.x_max});
+      j.value("particles_in_window", cmp.particles);
+      j.object("mean_abs_error", cmp.errors);
+      j.end_object();
+    }
+    std::map<std::string, double> stats = model_.approximation->statistics();
+    for (const auto& st : model_.stabilizers) stats.merge(st->statistics());
+    for (const auto& b : model_.boundaries) stats.merge(b->statistics());
+    j.object("statistics", stats);
+    j.object("phase_seconds", timer_.totals());
+    j.object("deck_values", deck_.flat());
+    j.end_object();
+    write_text_atomically((fs::path(res.output_dir) / "summary.json").string(), j.str());
+  }
+
+  const Deck& deck_;
+  RunOptions opts_;
+  Model<Dim> model_;
+  const Settings& s_;
+  SceneSetup<Dim> setup_;
+  Particles<Dim> ps_;
+  Scalars h0_, rho0_;
+  Neighbours<Dim> nb_;
+  StepContext<Dim> ctx_;
+  PhaseTimer timer_;
+  long rate_evaluations_ = 0;
+  double last_frame_time_ = 0;
+};
+
+template <class F>
+auto dispatch(int dim, F&& f) {
+  switch (dim) {
+    case 1: return f(std::integral_constant<int, 1>{});
+    case 2: return f(std::integral_constant<int, 2>{});
+    case 3: return f(std::integral_constant<int, 3>{});
+  }
+  throw InputError("dimension must be 1, 2 or 3");
+}
+
+}  // namespace
+
+void load_plugins(const Deck& deck) {
+  ParamList p;
+  p.strings("paths", "", "Extra folders to load plugin libraries (cspm_*.so) from");
+  p.strings("libraries", "", "Extra plugin library files to load");
+  const Params params = deck.params("plugins", p);
+  const fs::path base = fs::path(deck.path()).parent_path();
+  auto resolve = [&](const std::vector<std::string>& items) {
+    std::vector<std::string> out;
+    for (const auto& s : items) out.push_back(fs::path(s).is_absolute() ? s : (base / s).string());
+    return out;
+  };
+  try {
+    PluginLoader::instance().load_all(resolve(params.strings("paths")),
+                                      resolve(params.strings("libraries")));
+  } catch (const PluginError& e) {
+    throw PluginError(deck.where("plugins") + ": " + e.what());
+  }
+}
+
+std::string check_deck(const Deck& deck) {
+  load_plugins(deck);
+  const Settings s = read_settings(deck);
+  return dispatch(s.dimension, [&](auto dim) {
+    Simulation<decltype(dim)::value> sim(deck, RunOptions{});
+    return std::to_string(sim.particles()) + " particles in " + std::to_string(dim()) +
+           "D, t_end = " + std::to_string(s.t_end);
+  });
+}
+
+RunResult run_deck(const Deck& deck, const RunOptions& options) {
+  load_plugins(deck);
+  const Settings s = read_settings(deck);
+  return dispatch(s.dimension, [&](auto dim) {
+    Simulation<decltype(dim)::value> sim(deck, options);
+    return sim.run();
+  });
+}
+
+}  // namespace cspm

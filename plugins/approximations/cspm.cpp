@@ -1,0 +1,81 @@
+// CSPM gradients (METHOD.md section 4, Eq. 24-27): (grad f)_i = M_i^-1 b_i with the correction
+// matrix M_i solved in any dimension; an ill-conditioned M_i falls back to M_i = I (counted).
+#include <cspm/approximation.hpp>
+#include <cspm/plugin.hpp>
+
+#include <Eigen/LU>
+#include <cmath>
+
+namespace cspm {
+namespace {
+
+template <int Dim>
+class Cspm : public Approximation<Dim> {
+ public:
+  explicit Cspm(const Params& p) : min_rcond_(p.real("min_rcond")) {}
+
+  void gradients(const Particles<Dim>& ps, const Neighbours<Dim>& nb, Rates<Dim>& out) override {
+    const Index n = ps.n_owned;
+    long fallbacks = 0;
+#pragma omp parallel for schedule(static) reduction(+ : fallbacks)
+    for (Index i = 0; i < n; ++i) {
+      // M(k, l) = sum_j (x_j - x_i)_l g_k V_j ; b = sum_j (f_j - f_i) g V_j  (dx = x_i - x_j)
+      Mat<Dim> m = Mat<Dim>::Zero(), bv = Mat<Dim>::Zero();
+      Vec<Dim> bp = Vec<Dim>::Zero();
+      for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
+        const Index j = nb.j[std::size_t(e)];
+        const Vec<Dim> gv = nb.gradw.col(e) * ps.volume(j);
+        m -= gv * nb.dx.col(e).transpose();
+        bp += (ps.p[j] - ps.p[i]) * gv;
+        bv += gv * (ps.v.col(j) - ps.v.col(i)).transpose();
+      }
+      Mat<Dim> inv;
+      if (invert(m, inv)) {
+        out.grad_p.col(i) = inv * bp;
+        out.grad_v[std::size_t(i)] = inv * bv;
+      } else {
+        ++fallbacks;
+        out.grad_p.col(i) = bp;
+        out.grad_v[std::size_t(i)] = bv;
+      }
+    }
+    fallbacks_ += fallbacks;
+    max_fallbacks_ = std::max(max_fallbacks_, fallbacks);
+    calls_ += 1;
+  }
+
+  std::map<std::string, double> statistics() const override {
+    return {{"cspm_fallbacks_total", double(fallbacks_)},
+            {"cspm_fallbacks_max_per_evaluation", double(max_fallbacks_)},
+            {"cspm_evaluations", double(calls_)}};
+  }
+
+ private:
+  /// Inverse of M if its reciprocal condition number (infinity norm) is at least min_rcond.
+  bool invert(const Mat<Dim>& m, Mat<Dim>& inv) const {
+    const double det = m.determinant();
+    if (!std::isfinite(det) || det == 0.0) return false;
+    inv = m.inverse();
+    const double norm = m.cwiseAbs().rowwise().sum().maxCoeff();
+    const double inv_norm = inv.cwiseAbs().rowwise().sum().maxCoeff();
+    return 1.0 / (norm * inv_norm) >= min_rcond_;
+  }
+
+  double min_rcond_;
+  long fallbacks_ = 0, max_fallbacks_ = 0, calls_ = 0;
+};
+
+}  // namespace
+
+void register_cspm(Registry& r) {
+  ParamList p;
+  p.real("min_rcond", 1e-3,
+         "Reciprocal condition number of M_i below which the plain SPH gradient is used")
+      .min(0)
+      .max(1);
+  register_plugin<Approximation, Cspm, 1, 2, 3>(
+      r, "cspm", "Corrective SPM: first derivatives corrected by the moment matrix M_i^-1",
+      std::move(p));
+}
+
+}  // namespace cspm

@@ -1,0 +1,41 @@
+// Neighbour search "all_pairs": the O(N^2) reference that tests every pair (any dimension).
+// Rows as in neighbours.hpp: every j != i with |x_i - x_j| < support * (h_i + h_j) / 2.
+#include <cspm/neighbours.hpp>
+#include <cspm/registry.hpp>
+
+#include "pair_criterion.hpp"
+
+namespace {
+
+template <int Dim>
+class AllPairs : public cspm::NeighbourSearch<Dim> {
+ public:
+  explicit AllPairs(const cspm::Params&) {}
+
+  void build(const cspm::Points<Dim>& x, const cspm::Scalars& h, double support,
+             cspm::Neighbours<Dim>& out) override {
+    using cspm::Index;
+    const Index n = x.cols();
+    const double* xs = x.data();
+    const double* hs = h.data();
+    out.offset.resize(std::size_t(n) + 1);
+    out.j.clear();  // keeps its capacity
+    out.offset[0] = 0;
+    for (Index i = 0; i < n; ++i) {
+      const double* xi = xs + Dim * i;
+      for (Index k = 0; k < n; ++k) {
+        if (k != i &&
+            cspm::neighbours::within_support<Dim>(xi, xs + Dim * k, hs[i], hs[k], support))
+          out.j.push_back(k);
+      }
+      out.offset[std::size_t(i) + 1] = Index(out.j.size());
+    }
+  }
+};
+
+}  // namespace
+
+void register_all_pairs(cspm::Registry& r) {
+  cspm::register_plugin<cspm::NeighbourSearch, AllPairs, 1, 2, 3>(
+      r, "all_pairs", "Reference O(N^2) search over all pairs (for tests and tiny runs)", {});
+}

@@ -1,0 +1,143 @@
+// 1D shock tube (METHOD.md section 7): regions with uniform states separated by edges, particles
+// evenly spaced per region (count or spacing), optionally of equal mass; a Riemann problem when
+// there are two regions.
+#include <cspm/errors.hpp>
+#include <cspm/plugin.hpp>
+#include <cspm/scene.hpp>
+
+#include <cmath>
+
+namespace cspm {
+namespace {
+
+template <int Dim>
+class ShockTube : public Scene<Dim> {
+ public:
+  explicit ShockTube(const Params& p)
+      : edges_(p.reals("edges")),
+        rho_(p.reals("rho")),
+        pres_(p.reals("p")),
+        vel_(p.reals("v")),
+        given_particles_(p.given("particles")),
+        given_spacing_(p.given("spacing")),
+        equal_mass_(p.boolean("equal_mass")) {
+    const std::size_t k = edges_.size() - 1;
+    if (edges_.size() < 2) throw InputError("[scene] edges: give at least two edges");
+    for (std::size_t i = 0; i < k; ++i)
+      if (!(edges_[i] < edges_[i + 1]))
+        throw InputError("[scene] edges: must be strictly increasing");
+    auto check = [&](const std::vector<double>& v, const char* key) {
+      if (v.size() != k)
+        throw InputError(std::string("[scene] ") + key + ": expected " + std::to_string(k) +
+                         " values (one per region between the edges), got " +
+                         std::to_string(v.size()));
+    };
+    check(rho_, "rho");
+    check(pres_, "p");
+    if (vel_.empty()) vel_.assign(k, 0.0);
+    check(vel_, "v");
+    for (std::size_t i = 0; i < k; ++i)
+      if (!(rho_[i] > 0) || !(pres_[i] > 0))
+        throw InputError("[scene] rho and p must be > 0 in every region");
+    if (given_particles_ == given_spacing_)
+      throw InputError("[scene]: give exactly one of 'particles' (count per region) or 'spacing'");
+    if (given_particles_) {
+      counts_ = p.reals("particles");
+      if (counts_.size() != k && !(equal_mass_ && counts_.size() == 1))
+        throw InputError("[scene] particles: expected " + std::to_string(k) +
+                         " counts (or one count with equal_mass = true)");
+    } else {
+      spacing_ = p.real("spacing");
+    }
+  }
+
+  SceneSetup<Dim> build(const SceneContext<Dim>& ctx) const override {
+    const std::size_t k = edges_.size() - 1;
+    // Particle count per region.
+    std::vector<long> n(k);
+    double mass = 0;
+    for (std::size_t r = 0; r < k; ++r) {
+      const double len = edges_[r + 1] - edges_[r];
+      double count;
+      if (given_particles_ && (r < counts_.size())) {
+        count = counts_[r];
+      } else if (given_particles_) {  // equal mass from the first region
+        count = rho_[r] * len / mass;
+      } else if (equal_mass_ && r > 0) {
+        count = rho_[r] * len / mass;
+      } else {
+        count = len / spacing_;
+      }
+      n[r] = std::lround(count);
+      if (n[r] < 1 || std::abs(count - double(n[r])) > 1e-6 * std::max(1.0, count))
+        throw InputError("[scene]: region " + std::to_string(r) + " would hold " +
+                         std::to_string(count) + " particles; choose counts or a spacing that "
+                         "divide each region into a whole number of particles");
+      if (r == 0) mass = rho_[0] * len / double(n[0]);
+    }
+    if (equal_mass_)
+      for (std::size_t r = 0; r < k; ++r) {
+        const double m = rho_[r] * (edges_[r + 1] - edges_[r]) / double(n[r]);
+        if (std::abs(m - mass) > 1e-9 * mass)
+          throw InputError("[scene] equal_mass = true but region " + std::to_string(r) +
+                           " has particle mass " + std::to_string(m) + " != " +
+                           std::to_string(mass));
+      }
+    long total = 0;
+    for (long c : n) total += c;
+    SceneSetup<Dim> s;
+    auto& ps = s.particles;
+    ps.resize(total);
+    Index i = 0;
+    // Liu & Liu's layout: the first region's particles start on its left edge, every later
+    // region's one spacing after its left edge, so the last particle sits on the right edge.
+    for (std::size_t r = 0; r < k; ++r) {
+      const double a = edges_[r], dx = (edges_[r + 1] - a) / double(n[r]);
+      const double offset = r == 0 ? 0.0 : 1.0;  // left region starts at its edge, others after it
+      for (long q = 0; q < n[r]; ++q, ++i) {
+        ps.x(0, i) = a + (double(q) + offset) * dx;
+        ps.v(0, i) = vel_[r];
+        ps.rho[i] = rho_[r];
+        ps.m[i] = rho_[r] * dx;
+        ps.u[i] = ctx.eos->internal_energy(rho_[r], pres_[r]);
+        ps.h[i] = ctx.h_factor * dx;
+      }
+    }
+    if (k == 2) {
+      RiemannSetup rs;
+      rs.left = {rho_[0], vel_[0], pres_[0]};
+      rs.right = {rho_[1], vel_[1], pres_[1]};
+      rs.x0 = edges_[1];
+      rs.x_min = ps.x(0, 0);
+      rs.x_max = ps.x(0, total - 1);
+      s.riemann = rs;
+    }
+    return s;
+  }
+
+ private:
+  std::vector<double> edges_, rho_, pres_, vel_, counts_;
+  bool given_particles_, given_spacing_, equal_mass_;
+  double spacing_ = 0;
+};
+
+}  // namespace
+
+void register_shock_tube(Registry& r) {
+  ParamList p;
+  p.reals("edges", std::nullopt, "Region edges x_0 < x_1 < ... [m] (two regions: a Riemann problem)");
+  p.reals("rho", std::nullopt, "Density of each region").positive();
+  p.reals("p", std::nullopt, "Pressure of each region").positive();
+  p.reals("v", "", "Velocity of each region (default 0)");
+  p.reals("particles", "", "Particle count of each region (or of the first, with equal_mass)")
+      .min(1);
+  p.optional_real("spacing", "Particle spacing of the first region [m] (instead of particles)")
+      .positive();
+  p.boolean("equal_mass", false,
+            "All particles of equal mass: the counts of later regions follow from the first");
+  register_plugin<Scene, ShockTube, 1>(
+      r, "shock_tube", "1D tube of uniform regions, free ends (the paper's section 7.1)",
+      std::move(p));
+}
+
+}  // namespace cspm

@@ -1,0 +1,56 @@
+// Monaghan-Gingold artificial viscosity (METHOD.md section 5, Eq. 28-29): Pi_ij for approaching
+// pairs, added to Dv/Dt as -sum m_j Pi_ij grad W and to Du/Dt as 1/2 sum m_j Pi_ij v_ij.grad W.
+#include <cspm/plugin.hpp>
+#include <cspm/stabilizer.hpp>
+
+namespace cspm {
+namespace {
+
+template <int Dim>
+class ArtificialViscosity : public Stabilizer<Dim> {
+ public:
+  explicit ArtificialViscosity(const Params& p)
+      : alpha_(p.real("alpha")), beta_(p.real("beta")), eta2_(p.real("eta2")) {}
+
+  void add_rates(const Particles<Dim>& ps, const Neighbours<Dim>& nb, Rates<Dim>& out,
+                 const StepContext<Dim>&) override {
+    const Index n = ps.n_owned;
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < n; ++i) {
+      Vec<Dim> dv = Vec<Dim>::Zero();
+      double du = 0;
+      for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
+        const Index j = nb.j[std::size_t(e)];
+        const Vec<Dim> vij = ps.v.col(i) - ps.v.col(j);
+        const double vx = vij.dot(nb.dx.col(e));
+        if (vx >= 0) continue;
+        const double h = nb.hij[std::size_t(e)], r = nb.r[std::size_t(e)];
+        const double phi = h * vx / (r * r + eta2_ * h * h);
+        const double cbar = 0.5 * (ps.c[i] + ps.c[j]), rhobar = 0.5 * (ps.rho[i] + ps.rho[j]);
+        const double pi_ij = (-alpha_ * cbar * phi + beta_ * phi * phi) / rhobar;
+        const auto g = nb.gradw.col(e);
+        dv -= ps.m[j] * pi_ij * g;
+        du += 0.5 * ps.m[j] * pi_ij * vij.dot(g);
+      }
+      out.dv.col(i) += dv;
+      out.du[i] += du;
+    }
+  }
+
+ private:
+  double alpha_, beta_, eta2_;
+};
+
+}  // namespace
+
+void register_artificial_viscosity(Registry& r) {
+  ParamList p;
+  p.real("alpha", 1.0, "Linear (bulk) viscosity coefficient alpha of Eq. 28").min(0);
+  p.real("beta", 1.0, "Quadratic (von Neumann-Richtmyer) coefficient beta of Eq. 28").min(0);
+  p.real("eta2", 0.01, "eta^2 of Eq. 29, keeps phi finite for close particles").positive();
+  register_plugin<Stabilizer, ArtificialViscosity, 1, 2, 3>(
+      r, "artificial_viscosity", "Monaghan-Gingold artificial viscosity (Eq. 28-29)",
+      std::move(p));
+}
+
+}  // namespace cspm

@@ -1,0 +1,271 @@
+// Tests of the neighbour searches (plugins/neighbours): all_pairs against the criterion of
+// neighbours.hpp, cell_list row for row against all_pairs in 1D/2D/3D on awkward layouts.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cspm/neighbours.hpp>
+#include <cstdio>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "support.hpp"
+
+namespace {
+
+using cspm::Index;
+using cspm::Neighbours;
+using cspm::NeighbourSearch;
+
+constexpr double kSupport = 2.0;
+
+template <int Dim>
+struct Layout {
+  cspm::Points<Dim> x;
+  cspm::Scalars h;
+};
+
+/// n particles uniformly in [0, 1]^Dim with h varying by a factor 3 around the mean spacing,
+/// `outliers` particles up to 1e4 away, and every 10th position duplicated exactly.
+template <int Dim>
+Layout<Dim> random_layout(Index n, unsigned seed, int outliers) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0), factor(0.5, 1.5);
+  const double spacing = std::pow(double(n), -1.0 / Dim);
+  Layout<Dim> l;
+  l.x.resize(Dim, n);
+  l.h.resize(n);
+  for (Index i = 0; i < n; ++i) {
+    for (int d = 0; d < Dim; ++d) l.x(d, i) = unit(rng);
+    l.h[i] = 1.2 * spacing * factor(rng);
+  }
+  for (Index i = 10; i < n; i += 10) l.x.col(i) = l.x.col(i - 7);  // duplicate positions
+  for (int o = 0; o < outliers && o < n; ++o) {
+    const Index i = Index(rng() % std::uint64_t(n));
+    for (int d = 0; d < Dim; ++d) l.x(d, i) = (unit(rng) - 0.5) * 2e4;
+  }
+  if (outliers > 1 && n > 3) {  // two outliers that are each other's neighbours
+    l.x.col(1) = cspm::Vec<Dim>::Constant(-5e3);
+    l.x.col(2) = l.x.col(1);
+    l.x(0, 2) += 0.5 * l.h[1];
+  }
+  return l;
+}
+
+/// The rows by the definition, written independently of the plugins.
+template <int Dim>
+void definition_rows(const Layout<Dim>& l, std::vector<Index>& offset, std::vector<Index>& j) {
+  const Index n = l.x.cols();
+  offset.assign(1, 0);
+  j.clear();
+  for (Index a = 0; a < n; ++a) {
+    for (Index b = 0; b < n; ++b)
+      if (b != a && (l.x.col(a) - l.x.col(b)).norm() < kSupport * 0.5 * (l.h[a] + l.h[b]))
+        j.push_back(b);
+    offset.push_back(Index(j.size()));
+  }
+}
+
+template <int Dim>
+std::unique_ptr<NeighbourSearch<Dim>> search(const std::string& name) {
+  return cspm::test::make<NeighbourSearch, Dim>(name);
+}
+
+template <int Dim>
+void expect_same_rows(const Neighbours<Dim>& a, const Neighbours<Dim>& b) {
+  ASSERT_EQ(a.offset.size(), b.offset.size());
+  ASSERT_EQ(a.j.size(), b.j.size());
+  for (std::size_t i = 0; i + 1 < a.offset.size(); ++i) {
+    ASSERT_EQ(a.offset[i + 1], b.offset[i + 1]) << "row " << i;
+    for (Index e = a.offset[i]; e < a.offset[i + 1]; ++e)
+      ASSERT_EQ(a.j[std::size_t(e)], b.j[std::size_t(e)]) << "row " << i << " entry " << e;
+  }
+}
+
+template <int Dim>
+void check_all_pairs_definition() {
+  SCOPED_TRACE(std::to_string(Dim) + "D");
+  auto ap = search<Dim>("all_pairs");
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const auto l = random_layout<Dim>(400, seed, 3);
+    Neighbours<Dim> nb;
+    ap->build(l.x, l.h, kSupport, nb);
+    std::vector<Index> offset, j;
+    definition_rows(l, offset, j);
+    // Squared distances against r: equal except within an ulp of the cut (none in practice).
+    EXPECT_EQ(nb.offset, offset) << "seed " << seed;
+    EXPECT_EQ(nb.j, j) << "seed " << seed;
+    EXPECT_EQ(nb.rows(), 400);
+    // Rows ascending, no self, and symmetric (the criterion is).
+    std::size_t entries = 0;
+    for (Index i = 0; i < nb.rows(); ++i) {
+      for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
+        const Index k = nb.j[std::size_t(e)];
+        EXPECT_NE(k, i);
+        if (e > nb.offset[std::size_t(i)]) {
+          EXPECT_LT(nb.j[std::size_t(e) - 1], k);
+        }
+        const auto b = nb.j.begin() + nb.offset[std::size_t(k)],
+                   en = nb.j.begin() + nb.offset[std::size_t(k) + 1];
+        EXPECT_TRUE(std::binary_search(b, en, i)) << i << " -> " << k << " not symmetric";
+        ++entries;
+      }
+    }
+    EXPECT_GT(entries, 400u * 2);  // a non-trivial layout
+  }
+}
+
+TEST(NeighbourAllPairs, MatchesDefinition) {
+  check_all_pairs_definition<1>();
+  check_all_pairs_definition<2>();
+  check_all_pairs_definition<3>();
+}
+
+template <int Dim>
+void check_cell_list(Index n) {
+  auto ap = search<Dim>("all_pairs");
+  auto cl = search<Dim>("cell_list");
+  for (unsigned seed : {11u, 12u, 13u, 14u}) {
+    for (int outliers : {0, 4}) {
+      SCOPED_TRACE(std::to_string(Dim) + "D, n = " + std::to_string(n) + ", seed " +
+                   std::to_string(seed) + ", outliers " + std::to_string(outliers));
+      const auto l = random_layout<Dim>(n, seed, outliers);
+      Neighbours<Dim> ref, got;
+      ap->build(l.x, l.h, kSupport, ref);
+      cl->build(l.x, l.h, kSupport, got);
+      expect_same_rows(ref, got);
+      // A second call with the same search object and output gives the same rows.
+      cl->build(l.x, l.h, kSupport, got);
+      expect_same_rows(ref, got);
+    }
+  }
+}
+
+TEST(NeighbourCellList, SameRowsAsAllPairs1D) {
+  check_cell_list<1>(300);
+  check_cell_list<1>(3000);
+}
+TEST(NeighbourCellList, SameRowsAsAllPairs2D) {
+  check_cell_list<2>(300);
+  check_cell_list<2>(3000);
+}
+TEST(NeighbourCellList, SameRowsAsAllPairs3D) {
+  check_cell_list<3>(300);
+  check_cell_list<3>(3000);
+}
+
+template <int Dim>
+void check_edge_cases() {
+  SCOPED_TRACE(std::to_string(Dim) + "D");
+  auto ap = search<Dim>("all_pairs");
+  auto cl = search<Dim>("cell_list");
+  auto same = [&](const Layout<Dim>& l, double support) {
+    Neighbours<Dim> ref, got;
+    ap->build(l.x, l.h, support, ref);
+    cl->build(l.x, l.h, support, got);
+    expect_same_rows(ref, got);
+    return got;
+  };
+  Layout<Dim> l;
+  // No particle.
+  l.x.resize(Dim, 0);
+  l.h.resize(0);
+  EXPECT_EQ(same(l, kSupport).rows(), 0);
+  // One particle: one empty row.
+  l.x.setZero(Dim, 1);
+  l.h.setConstant(1, 0.1);
+  const auto one = same(l, kSupport);
+  EXPECT_EQ(one.rows(), 1);
+  EXPECT_EQ(one.entries(), 0);
+  // All particles at the same point: everyone is everyone's neighbour.
+  l.x.setConstant(Dim, 50, 0.25);
+  l.h.setConstant(50, 0.1);
+  EXPECT_EQ(same(l, kSupport).entries(), 50 * 49);
+  // Zero smoothing lengths: nobody is a neighbour, even at distance zero.
+  l.h.setZero(50);
+  EXPECT_EQ(same(l, kSupport).entries(), 0);
+  // On a lattice at exactly the cut distance: |dx| = support * h is not a neighbour.
+  l.x.setZero(Dim, 20);
+  for (Index i = 0; i < 20; ++i) l.x(0, i) = 0.25 * double(i);
+  l.h.setConstant(20, 0.125);
+  EXPECT_EQ(same(l, kSupport).entries(), 0);
+  l.h.setConstant(20, 0.13);
+  EXPECT_EQ(same(l, kSupport).entries(), 2 * 19);
+  // Outliers so far away that a grid at the natural cell size would need ~1e30 cells.
+  auto big = random_layout<Dim>(500, 99, 0);
+  big.x.col(0).setConstant(1e12);
+  big.x.col(1).setConstant(-1e12);
+  same(big, kSupport);
+}
+
+TEST(NeighbourCellList, EdgeCases) {
+  check_edge_cases<1>();
+  check_edge_cases<2>();
+  check_edge_cases<3>();
+}
+
+TEST(NeighbourCellList, ReusedAcrossSizesAndThreads) {
+  auto ap = search<2>("all_pairs");
+  auto cl = search<2>("cell_list");
+  Neighbours<2> got;
+  for (Index n : {2000, 500, 2000, 10}) {  // shrinking and growing with the same buffers
+    const auto l = random_layout<2>(n, unsigned(n), 2);
+    Neighbours<2> ref;
+    ap->build(l.x, l.h, kSupport, ref);
+    cl->build(l.x, l.h, kSupport, got);
+    expect_same_rows(ref, got);
+  }
+  // Results do not depend on the number of threads.
+  const auto l = random_layout<2>(5000, 7, 3);
+  const int threads = omp_get_max_threads();
+  Neighbours<2> one, many;
+  omp_set_num_threads(1);
+  cl->build(l.x, l.h, kSupport, one);
+  omp_set_num_threads(std::max(threads, 3));
+  cl->build(l.x, l.h, kSupport, many);
+  omp_set_num_threads(threads);
+  expect_same_rows(one, many);
+}
+
+TEST(NeighbourCellList, RejectsNonFinitePositions) {
+  auto cl = search<2>("cell_list");
+  auto l = random_layout<2>(100, 5, 0);
+  l.x(1, 42) = std::numeric_limits<double>::quiet_NaN();
+  Neighbours<2> nb;
+  try {
+    cl->build(l.x, l.h, kSupport, nb);
+    FAIL() << "expected an exception";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("particle 42"), std::string::npos) << e.what();
+  }
+}
+
+// Timing, run by hand: cspm_tests --gtest_also_run_disabled_tests
+//   --gtest_filter='NeighbourTiming.*'
+TEST(NeighbourTiming, DISABLED_CellListVersusAllPairs2D) {
+  auto ap = search<2>("all_pairs");
+  auto cl = search<2>("cell_list");
+  for (Index n : {10000, 100000}) {
+    const auto l = random_layout<2>(n, 1, 0);
+    Neighbours<2> a, b;
+    using clock = std::chrono::steady_clock;
+    cl->build(l.x, l.h, kSupport, b);  // first call allocates
+    auto t0 = clock::now();
+    const int reps = 5;
+    for (int r = 0; r < reps; ++r) cl->build(l.x, l.h, kSupport, b);
+    const double t_cell = std::chrono::duration<double>(clock::now() - t0).count() / reps;
+    t0 = clock::now();
+    ap->build(l.x, l.h, kSupport, a);
+    const double t_all = std::chrono::duration<double>(clock::now() - t0).count();
+    expect_same_rows(a, b);
+    std::printf(
+        "2D n = %ld, %.1f neighbours/particle, threads %d: cell_list %.4f s, "
+        "all_pairs %.3f s\n",
+        long(n), double(b.entries()) / double(n), omp_get_max_threads(), t_cell, t_all);
+  }
+}
+
+}  // namespace
