@@ -1,25 +1,26 @@
 // The cspm command line: run | check | plugins [NAME] | --help | --version (DESIGN.md).
 // Exit codes: 0 completed, 1 internal error, 2 bad input, 3 unstable (see cspm/errors.hpp).
+#include <omp.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <boost/program_options.hpp>
 #include <cspm/deck.hpp>
 #include <cspm/errors.hpp>
 #include <cspm/loader.hpp>
 #include <cspm/registry.hpp>
 #include <cspm/simulation.hpp>
 #include <cspm/version.hpp>
-
-#include <boost/program_options.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
-#include <omp.h>
-#include <spdlog/sinks/stdout_color_sinks.h>
-#include <spdlog/spdlog.h>
 
 namespace po = boost::program_options;
 
 namespace {
 
-const char* kUsage = R"(cspm )" CSPM_VERSION R"( - stabilized Corrective Smoothed Particle Method for shock waves
+const char* kUsage =
+    R"(cspm )" CSPM_VERSION R"( - stabilized Corrective Smoothed Particle Method for shock waves
 and their reflection from fixed and moving walls.
 
 Usage:
@@ -41,10 +42,10 @@ void describe(const cspm::PluginEntry& e) {
   if (e.params.specs().empty()) std::cout << "  parameters: none\n";
   for (const auto& s : e.params.specs()) {
     std::cout << "  " << s.name << " (" << s.expected() << "; "
-              << (s.required()   ? std::string("required")
-                  : s.optional() ? std::string("optional")
-                                 : "default " + (s.default_value->empty() ? "empty"
-                                                                           : *s.default_value))
+              << (s.required() ? std::string("required")
+                  : s.optional()
+                      ? std::string("optional")
+                      : "default " + (s.default_value->empty() ? "empty" : *s.default_value))
               << ")\n      " << s.doc << "\n";
   }
 }
@@ -99,9 +100,9 @@ int main(int argc, char** argv) {
       "output,o", po::value(&outdir), "output folder (overrides [output] dir)")(
       "threads", po::value(&threads),
       "OpenMP threads (default: OMP_NUM_THREADS, else all cores); results do not depend on it")(
-      "log-level", po::value(&log_level),
-      "trace, debug, info (default), warn, error, off")("quiet,q", "only warnings and errors")(
-      "verbose,v", "debug output")("no-progress", "no progress lines");
+      "log-level", po::value(&log_level), "trace, debug, info (default), warn, error, off")(
+      "quiet,q", "only warnings and errors")("verbose,v", "debug output")("no-progress",
+                                                                          "no progress lines");
   po::options_description hidden;
   std::vector<std::string> positional;
   hidden.add_options()("args", po::value(&positional));
@@ -145,10 +146,10 @@ int main(int argc, char** argv) {
 
   const std::string& cmd = positional[0];
   try {
-    if (cmd == "plugins")
-      return list_plugins({positional.begin() + 1, positional.end()});
+    if (cmd == "plugins") return list_plugins({positional.begin() + 1, positional.end()});
     if (cmd != "run" && cmd != "check") {
-      std::string msg = "cspm: unknown command '" + cmd + "'. Valid commands are: (run, check, plugins)";
+      std::string msg =
+          "cspm: unknown command '" + cmd + "'. Valid commands are: (run, check, plugins)";
       const auto near = cspm::closest_match(cmd, {"run", "check", "plugins"});
       if (!near.empty()) msg += ". Did you mean '" + near + "'?";
       std::fprintf(stderr, "%s\n", msg.c_str());
@@ -161,7 +162,8 @@ int main(int argc, char** argv) {
     }
     const cspm::Deck deck = cspm::Deck::load(positional[1], sets);
     if (cmd == "check") {
-      std::cout << positional[1] << ": OK (" << cspm::check_deck(deck) << ")\n";
+      const std::string what = cspm::check_deck(deck);
+      std::cout << positional[1] << ": OK (" << what << ")\n";
       return cspm::kExitCompleted;
     }
     cspm::RunOptions ro;
@@ -169,8 +171,8 @@ int main(int argc, char** argv) {
     ro.progress = !vm.count("no-progress");
     const cspm::RunResult r = cspm::run_deck(deck, ro);
     std::cout << "status: " << r.status << (r.message.empty() ? "" : " (" + r.message + ")")
-              << "\nsteps: " << r.steps << ", t = " << r.t_final << ", wall time "
-              << r.wall_seconds << " s\noutput: " << r.output_dir << "\n";
+              << "\nsteps: " << r.steps << ", t = " << r.t_final << ", wall time " << r.wall_seconds
+              << " s\noutput: " << r.output_dir << "\n";
     if (!r.errors.empty()) {
       std::cout << "mean |error| against the exact solution:";
       for (const auto& [k, v] : r.errors) std::cout << " " << k << " " << v;

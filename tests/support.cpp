@@ -2,14 +2,14 @@
 // The scratch space is <build>/tests/scratch, recreated per test that asks for it.
 #include "support.hpp"
 
-#include <cspm/loader.hpp>
+#include <sys/wait.h>
 
 #include <array>
+#include <cspm/loader.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
 
 namespace cspm::test {
 

@@ -4,7 +4,6 @@
 
 #include <cspm/deck.hpp>
 #include <cspm/registry.hpp>
-
 #include <memory>
 #include <string>
 

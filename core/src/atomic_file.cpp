@@ -1,11 +1,11 @@
 // Crash-safe file writing by temporary file and rename (POSIX rename is atomic in one folder).
 // Used for every file a run writes: frames, the .pvd, final.csv, summary.json.
-#include <cspm/atomic_file.hpp>
+#include <unistd.h>
 
+#include <cspm/atomic_file.hpp>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace cspm {
 

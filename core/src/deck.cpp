@@ -1,10 +1,9 @@
 // Input deck: a line-aware INI reader, the XML reader of Boost.PropertyTree, --set overrides
 // and the checks that turn any typo into an error naming file, line, key and valid choices.
-#include <cspm/deck.hpp>
-#include <cspm/errors.hpp>
-
 #include <algorithm>
 #include <boost/property_tree/xml_parser.hpp>
+#include <cspm/deck.hpp>
+#include <cspm/errors.hpp>
 #include <fstream>
 #include <sstream>
 
@@ -14,7 +13,9 @@ namespace pt = boost::property_tree;
 
 namespace {
 
-pt::ptree::path_type path_of(const std::string& s) { return pt::ptree::path_type(s, '\x1f'); }
+pt::ptree::path_type path_of(const std::string& s) {
+  return pt::ptree::path_type(s, '\x1f');
+}
 std::string line_key(const std::string& section, const std::string& key) {
   return section + '\x1f' + key;
 }
@@ -104,8 +105,9 @@ std::string closest_match(const std::string& word, const std::vector<std::string
     for (std::size_t i = 1; i <= word.size(); ++i) {
       cur[0] = i;
       for (std::size_t j = 1; j <= c.size(); ++j)
-        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1,
-                           prev[j - 1] + (std::tolower(word[i - 1]) == std::tolower(c[j - 1]) ? 0 : 1)});
+        cur[j] =
+            std::min({prev[j] + 1, cur[j - 1] + 1,
+                      prev[j - 1] + (std::tolower(word[i - 1]) == std::tolower(c[j - 1]) ? 0 : 1)});
       std::swap(prev, cur);
     }
     if (prev[c.size()] < best_d) {
@@ -209,11 +211,15 @@ void Deck::apply_overrides(const std::vector<std::string>& overrides) {
     const std::string lhs = trim(o.substr(0, eq));
     const auto dot = lhs.rfind('.');
     if (eq == std::string::npos || dot == std::string::npos || dot == 0 || dot + 1 == lhs.size())
-      throw InputError("--set " + o + ": expected section.key=value, e.g. --set simulation.t_end=0.1");
+      throw InputError("--set " + o +
+                       ": expected section.key=value, e.g. --set simulation.t_end=0.1");
     const std::string section = lhs.substr(0, dot), key = lhs.substr(dot + 1);
     if (!valid_name(section) || !valid_name(key))
       throw InputError("--set " + o + ": invalid section or key name");
-    if (!has_section(section)) tree_.push_back({section, pt::ptree()});
+    if (!has_section(section)) {
+      tree_.push_back({section, pt::ptree()});
+      overridden_[line_key(section, "")] = o;
+    }
     tree_.get_child(path_of(section)).put(path_of(key), trim(o.substr(eq + 1)));
     overridden_[line_key(section, key)] = o;
   }
@@ -224,7 +230,9 @@ const pt::ptree* Deck::section_tree(const std::string& section) const {
   return it == tree_.not_found() ? nullptr : &it->second;
 }
 
-bool Deck::has_section(const std::string& section) const { return section_tree(section); }
+bool Deck::has_section(const std::string& section) const {
+  return section_tree(section);
+}
 
 bool Deck::has(const std::string& section, const std::string& key) const {
   return raw(section, key).has_value();
@@ -277,14 +285,14 @@ Params Deck::params(const std::string& section, const ParamList& specs,
   for (const auto& spec : specs.specs()) {
     const auto text = raw(section, spec.name);
     if (!text && spec.required())
-      throw InputError(path_ + ": [" + section + "]: missing required key '" + spec.name +
-                       "' (" + spec.doc + "; expected " + spec.expected() + ")");
+      throw InputError(path_ + ": [" + section + "]: missing required key '" + spec.name + "' (" +
+                       spec.doc + "; expected " + spec.expected() + ")");
     if (!text && spec.optional()) continue;
     try {
       out.set(spec.name, parse_value(spec, text ? *text : *spec.default_value), text.has_value());
     } catch (const std::invalid_argument& e) {
-      throw InputError((text ? where(section, spec.name) : path_ + ": [" + section + "] " +
-                                                                spec.name + " (default)") +
+      throw InputError((text ? where(section, spec.name)
+                             : path_ + ": [" + section + "] " + spec.name + " (default)") +
                        ": " + e.what() + "; expected " + spec.expected() + " (" + spec.doc + ")");
     }
   }
@@ -295,8 +303,8 @@ void Deck::check_sections(const std::set<std::string>& known) const {
   const std::vector<std::string> valid(known.begin(), known.end());
   for (const auto& s : sections()) {
     if (known.count(s)) continue;
-    std::string msg = where(s) + ": unknown section [" + s + "]. Valid sections here are: (" +
-                      join(valid) + ")";
+    std::string msg =
+        where(s) + ": unknown section [" + s + "]. Valid sections here are: (" + join(valid) + ")";
     const std::string near = closest_match(s, valid);
     if (!near.empty()) msg += ". Did you mean [" + near + "]?";
     throw InputError(msg);

@@ -1,16 +1,16 @@
 // Plugin loader: Boost.DLL opens each library, the plain-C descriptor is checked (ABI, core
 // version, build flavour) before the library registers any C++ object.
-#include <cspm/errors.hpp>
-#include <cspm/loader.hpp>
-#include <cspm/plugin.hpp>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
+#include <cspm/errors.hpp>
+#include <cspm/loader.hpp>
+#include <cspm/plugin.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <set>
-#include <spdlog/spdlog.h>
 
 namespace cspm {
 
@@ -23,7 +23,9 @@ PluginLoader& PluginLoader::instance() {
 
 std::vector<std::string> PluginLoader::default_dirs() const {
   std::vector<std::string> dirs;
-  const fs::path core = boost::dll::this_line_location().parent_path().string();
+  std::error_code ec;
+  fs::path core = boost::dll::this_line_location().parent_path().string();
+  if (const fs::path c = fs::weakly_canonical(core, ec); !ec) core = c;
   dirs.push_back((core / CSPM_PLUGIN_SUBDIR).string());
   if (const char* env = std::getenv("CSPM_PLUGIN_PATH")) {
     std::string s = env, item;

@@ -2,10 +2,9 @@
 // type = ...) and the listed stabilizers/boundaries ([stabilizer.NAME]); rejects unknown sections.
 #include "model.hpp"
 
+#include <algorithm>
 #include <cspm/errors.hpp>
 #include <cspm/registry.hpp>
-
-#include <algorithm>
 #include <filesystem>
 
 namespace cspm {
@@ -104,7 +103,8 @@ Settings read_settings(const Deck& deck) {
   s.dimension = int(sim.integer("dimension"));
   s.t_end = sim.real("t_end");
   if (sim.given("dt") == sim.given("cfl"))
-    throw InputError(deck.where("simulation") + ": give exactly one of 'dt' (fixed step) or "
+    throw InputError(deck.where("simulation") +
+                     ": give exactly one of 'dt' (fixed step) or "
                      "'cfl' (adaptive step)");
   if (sim.given("dt")) s.dt = sim.real("dt");
   if (sim.given("cfl")) s.cfl = sim.real("cfl");
@@ -143,7 +143,7 @@ template <int Dim>
 Model<Dim> Model<Dim>::build(const Deck& deck) {
   Model m;
   m.settings = read_settings(deck);
-  std::set<std::string> known{"simulation", "output", "verify",     "monitor",
+  std::set<std::string> known{"simulation", "output",      "verify",    "monitor",
                               "plugins",    "stabilizers", "boundaries"};
   for (const auto& f : kFamilies) known.insert(f.section);
   auto build = [&]<template <int> class Iface>(const Family& f) {
@@ -170,6 +170,17 @@ Model<Dim> Model<Dim>::build(const Deck& deck) {
     m.boundaries.push_back(make<BoundaryTreatment, Dim>(deck, "boundary." + name, name,
                                                         deck.where("boundaries", "list"), m.used));
   }
+  // Sections of stabilizers/boundaries not in the list are allowed (a --set of the list switches
+  // them on) but still checked, so a typo there is caught too.
+  for (const auto& section : deck.sections())
+    for (const char* family : {"stabilizer", "boundary"}) {
+      const std::string prefix = std::string(family) + ".";
+      if (section.rfind(prefix, 0) != 0 || known.count(section)) continue;
+      if (const auto* e = Registry::instance().find(family, section.substr(prefix.size()))) {
+        (void)deck.params(section, e->params);
+        known.insert(section);
+      }
+    }
   deck.check_sections(known);
   return m;
 }

@@ -11,7 +11,6 @@
 #include <cspm/neighbours.hpp>
 #include <cspm/scene.hpp>
 #include <cspm/stabilizer.hpp>
-
 #include <memory>
 #include <optional>
 #include <string>

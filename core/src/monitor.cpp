@@ -15,8 +15,9 @@ StabilityMonitor<Dim>::StabilityMonitor(const Particles<Dim>& ps, double speed_f
 }
 
 template <int Dim>
-std::optional<Instability<Dim>> StabilityMonitor<Dim>::check(
-    const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t) const {
+std::optional<Instability<Dim>> StabilityMonitor<Dim>::check(const Particles<Dim>& ps,
+                                                             const std::vector<Wall<Dim>>& walls,
+                                                             double t) const {
   const Index n = ps.n_owned;
   Index bad = n;
 #pragma omp parallel for schedule(static) reduction(min : bad)

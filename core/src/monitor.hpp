@@ -4,7 +4,6 @@
 
 #include <cspm/particles.hpp>
 #include <cspm/wall.hpp>
-
 #include <optional>
 #include <string>
 #include <vector>

@@ -1,34 +1,40 @@
 // Declared plugin parameters: builder, textual parsing with type and range checks.
 // Deck::params (deck.cpp) applies these to a deck section.
+#include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cspm/deck.hpp>
 #include <cspm/params.hpp>
-
-#include <cerrno>
-#include <cmath>
 #include <cstdlib>
-#include <sstream>
 #include <stdexcept>
 
 namespace cspm {
 
 const char* to_string(ParamType t) {
   switch (t) {
-    case ParamType::Real: return "real";
-    case ParamType::Integer: return "integer";
-    case ParamType::Boolean: return "boolean";
-    case ParamType::String: return "string";
-    case ParamType::RealList: return "list of reals";
-    case ParamType::StringList: return "list of names";
+    case ParamType::Real:
+      return "real";
+    case ParamType::Integer:
+      return "integer";
+    case ParamType::Boolean:
+      return "boolean";
+    case ParamType::String:
+      return "string";
+    case ParamType::RealList:
+      return "list of reals";
+    case ParamType::StringList:
+      return "list of names";
   }
   return "?";
 }
 
 namespace {
 
+/// Shortest text that reads back to the same double ("1.4", not "1.3999999999999999").
 std::string fmt_number(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 double parse_real(const std::string& text) {
@@ -56,12 +62,19 @@ long parse_integer(const std::string& text) {
 std::string ParamSpec::expected() const {
   std::string s;
   switch (type) {
-    case ParamType::Real: s = "a real number"; break;
-    case ParamType::Integer: s = "an integer"; break;
-    case ParamType::Boolean: return "true or false";
+    case ParamType::Real:
+      s = "a real number";
+      break;
+    case ParamType::Integer:
+      s = "an integer";
+      break;
+    case ParamType::Boolean:
+      return "true or false";
     case ParamType::String:
       return choices.empty() ? "a name" : "one of (" + join(choices) + ")";
-    case ParamType::RealList: s = "a list of real numbers"; break;
+    case ParamType::RealList:
+      s = "a list of real numbers";
+      break;
     case ParamType::StringList:
       return choices.empty() ? "a list of names" : "a list of names from (" + join(choices) + ")";
   }
@@ -79,8 +92,7 @@ std::string ParamSpec::expected() const {
 Params::Value parse_value(const ParamSpec& spec, const std::string& text) {
   auto check_range = [&](double v) {
     const bool low = spec.min_exclusive ? v <= spec.min : v < spec.min;
-    if (low || v > spec.max)
-      throw std::invalid_argument(fmt_number(v) + " is out of range");
+    if (low || v > spec.max) throw std::invalid_argument(fmt_number(v) + " is out of range");
   };
   auto check_choice = [&](const std::string& v) {
     if (spec.choices.empty()) return;
@@ -136,12 +148,7 @@ ParamList::Ref ParamList::add(ParamSpec s) {
 ParamList::Ref ParamList::real(const std::string& name, std::optional<double> def,
                                const std::string& doc) {
   std::optional<std::string> d;
-  if (def) {
-    std::ostringstream s;
-    s.precision(17);
-    s << *def;
-    d = s.str();
-  }
+  if (def) d = fmt_number(*def);
   return add({name, ParamType::Real, d, -INFINITY, INFINITY, false, {}, doc});
 }
 
@@ -159,8 +166,8 @@ ParamList::Ref ParamList::integer(const std::string& name, std::optional<long> d
 }
 
 ParamList::Ref ParamList::boolean(const std::string& name, bool def, const std::string& doc) {
-  return add({name, ParamType::Boolean, def ? "true" : "false", -INFINITY, INFINITY, false, {},
-              doc});
+  return add(
+      {name, ParamType::Boolean, def ? "true" : "false", -INFINITY, INFINITY, false, {}, doc});
 }
 
 ParamList::Ref ParamList::string(const std::string& name, std::optional<std::string> def,
@@ -203,22 +210,26 @@ template const std::vector<std::string>& Params::get<std::vector<std::string>>(
 std::map<std::string, std::string> Params::as_text() const {
   std::map<std::string, std::string> out;
   for (const auto& [k, v] : values_) {
-    std::ostringstream s;
-    s.precision(17);
+    std::string s;
     std::visit(
         [&](const auto& x) {
           using T = std::decay_t<decltype(x)>;
           if constexpr (std::is_same_v<T, bool>) {
-            s << (x ? "true" : "false");
-          } else if constexpr (std::is_same_v<T, std::vector<double>> ||
-                               std::is_same_v<T, std::vector<std::string>>) {
-            for (std::size_t i = 0; i < x.size(); ++i) s << (i ? " " : "") << x[i];
+            s = x ? "true" : "false";
+          } else if constexpr (std::is_same_v<T, double>) {
+            s = fmt_number(x);
+          } else if constexpr (std::is_same_v<T, long>) {
+            s = std::to_string(x);
+          } else if constexpr (std::is_same_v<T, std::string>) {
+            s = x;
+          } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+            for (std::size_t i = 0; i < x.size(); ++i) s += (i ? " " : "") + fmt_number(x[i]);
           } else {
-            s << x;
+            s = join(x, " ");
           }
         },
         v);
-    out[k] = s.str();
+    out[k] = s;
   }
   return out;
 }

@@ -2,9 +2,10 @@
 // Writes to stderr so stdout stays clean for the results.
 #include "progress.hpp"
 
-#include <cstdio>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
+
+#include <cstdio>
 
 namespace cspm {
 
@@ -23,8 +24,8 @@ void Progress::update(long step, double t, double dt) {
   if (tty_) {
     if (now - last_ < std::chrono::milliseconds(200)) return;
     last_ = now;
-    std::fprintf(stderr, "\r  step %8ld  t = %-11.6g dt = %-11.4g %5.1f %%  ETA %7.1f s ", step,
-                 t, dt, 100 * t / t_end_, eta);
+    std::fprintf(stderr, "\r  step %8ld  t = %-11.6g dt = %-11.4g %5.1f %%  ETA %7.1f s ", step, t,
+                 dt, 100 * t / t_end_, eta);
     std::fflush(stderr);
     drawn_ = true;
   } else if (t >= t_end_ * next_decile_ / 10.0 * (1 - 1e-12)) {

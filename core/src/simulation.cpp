@@ -1,18 +1,18 @@
 // The time loop (METHOD.md section 6): rates from neighbours, approximation, boundary treatments
 // and stabilizers; integrator step; stability monitor; frames, final.csv and summary.json.
+#include <omp.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
 #include <cspm/atomic_file.hpp>
 #include <cspm/errors.hpp>
 #include <cspm/loader.hpp>
 #include <cspm/simulation.hpp>
 #include <cspm/version.hpp>
 #include <cspm/vtk_output.hpp>
-
-#include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <omp.h>
-#include <spdlog/spdlog.h>
 
 #include "json_writer.hpp"
 #include "model.hpp"
@@ -177,8 +177,8 @@ class Simulation : public System<Dim> {
     Particles<Dim> last_good;
     std::optional<Instability<Dim>> instability;
     double dt = 0;
-    spdlog::info("running {} particles in {}D to t = {} ({} threads)", ps_.n_owned, Dim,
-                 s_.t_end, omp_get_max_threads());
+    spdlog::info("running {} particles in {}D to t = {} ({} threads)", ps_.n_owned, Dim, s_.t_end,
+                 omp_get_max_threads());
     try {
       while (next_out < s_.output_times.size()) {
         if (step >= s_.max_steps)
@@ -209,8 +209,9 @@ class Simulation : public System<Dim> {
           ps_ = std::move(last_good);
           t -= dt;
           --step;
-          instability->reason += " in step " + std::to_string(step + 1) + " (t = " +
-                                 std::to_string(t) + " -> " + std::to_string(t + dt) + ")";
+          instability->reason += " in step " + std::to_string(step + 1) +
+                                 " (t = " + std::to_string(t) + " -> " + std::to_string(t + dt) +
+                                 ")";
           break;
         }
         if (hits) {
@@ -367,9 +368,12 @@ class Simulation : public System<Dim> {
 template <class F>
 auto dispatch(int dim, F&& f) {
   switch (dim) {
-    case 1: return f(std::integral_constant<int, 1>{});
-    case 2: return f(std::integral_constant<int, 2>{});
-    case 3: return f(std::integral_constant<int, 3>{});
+    case 1:
+      return f(std::integral_constant<int, 1>{});
+    case 2:
+      return f(std::integral_constant<int, 2>{});
+    case 3:
+      return f(std::integral_constant<int, 3>{});
   }
   throw InputError("dimension must be 1, 2 or 3");
 }

@@ -8,8 +8,8 @@
 namespace cspm {
 
 template <int Dim>
-ExactComparison compare_with_riemann(const Particles<Dim>& ps, const RiemannSetup& rs,
-                                     double gamma, double t, const std::vector<double>& window) {
+ExactComparison compare_with_riemann(const Particles<Dim>& ps, const RiemannSetup& rs, double gamma,
+                                     double t, const std::vector<double>& window) {
   ExactComparison out;
   if (Dim != 1) {
     out.note = "exact Riemann comparison is for 1D scenes";

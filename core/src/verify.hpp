@@ -4,7 +4,6 @@
 
 #include <cspm/particles.hpp>
 #include <cspm/scene.hpp>
-
 #include <map>
 #include <string>
 #include <vector>
@@ -23,7 +22,7 @@ struct ExactComparison {
 /// may be empty: then the window is the region the disturbances from the tube's ends have not
 /// reached, [x_min + (v_L + c_L) t, x_max + (v_R - c_R) t].
 template <int Dim>
-ExactComparison compare_with_riemann(const Particles<Dim>& ps, const RiemannSetup& rs,
-                                     double gamma, double t, const std::vector<double>& window);
+ExactComparison compare_with_riemann(const Particles<Dim>& ps, const RiemannSetup& rs, double gamma,
+                                     double t, const std::vector<double>& window);
 
 }  // namespace cspm

@@ -1,10 +1,9 @@
 // CSPM gradients (METHOD.md section 4, Eq. 24-27): (grad f)_i = M_i^-1 b_i with the correction
 // matrix M_i solved in any dimension; an ill-conditioned M_i falls back to M_i = I (counted).
-#include <cspm/approximation.hpp>
-#include <cspm/plugin.hpp>
-
 #include <Eigen/LU>
 #include <cmath>
+#include <cspm/approximation.hpp>
+#include <cspm/plugin.hpp>
 
 namespace cspm {
 namespace {

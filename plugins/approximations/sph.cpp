@@ -34,8 +34,7 @@ class Sph : public Approximation<Dim> {
 
 void register_sph(Registry& r) {
   register_plugin<Approximation, Sph, 1, 2, 3>(
-      r, "sph",
-      "Standard SPH: symmetric pressure gradient, difference-form velocity gradient", {});
+      r, "sph", "Standard SPH: symmetric pressure gradient, difference-form velocity gradient", {});
 }
 
 }  // namespace cspm

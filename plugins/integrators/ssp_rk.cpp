@@ -1,8 +1,8 @@
 // Strong-stability-preserving Runge-Kutta schemes in Shu-Osher form for x, v, rho, u:
-// stage k: y <- a_k y0 + (1 - a_k) (y + dt f(y)); SSP-RK2 (Heun) a = {0, 1/2}, SSP-RK3 {0, 3/4, 1/3}.
+// stage k: y <- a_k y0 + (1 - a_k) (y + dt f(y)); SSP-RK2 (Heun) a = {0, 1/2}, SSP-RK3 {0, 3/4,
+// 1/3}.
 #include <cspm/integrator.hpp>
 #include <cspm/plugin.hpp>
-
 #include <vector>
 
 namespace cspm {

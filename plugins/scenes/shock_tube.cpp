@@ -1,11 +1,10 @@
 // 1D shock tube (METHOD.md section 7): regions with uniform states separated by edges, particles
 // evenly spaced per region (count or spacing), optionally of equal mass; a Riemann problem when
 // there are two regions.
+#include <cmath>
 #include <cspm/errors.hpp>
 #include <cspm/plugin.hpp>
 #include <cspm/scene.hpp>
-
-#include <cmath>
 
 namespace cspm {
 namespace {
@@ -71,7 +70,8 @@ class ShockTube : public Scene<Dim> {
       n[r] = std::lround(count);
       if (n[r] < 1 || std::abs(count - double(n[r])) > 1e-6 * std::max(1.0, count))
         throw InputError("[scene]: region " + std::to_string(r) + " would hold " +
-                         std::to_string(count) + " particles; choose counts or a spacing that "
+                         std::to_string(count) +
+                         " particles; choose counts or a spacing that "
                          "divide each region into a whole number of particles");
       if (r == 0) mass = rho_[0] * len / double(n[0]);
     }
@@ -80,8 +80,8 @@ class ShockTube : public Scene<Dim> {
         const double m = rho_[r] * (edges_[r + 1] - edges_[r]) / double(n[r]);
         if (std::abs(m - mass) > 1e-9 * mass)
           throw InputError("[scene] equal_mass = true but region " + std::to_string(r) +
-                           " has particle mass " + std::to_string(m) + " != " +
-                           std::to_string(mass));
+                           " has particle mass " + std::to_string(m) +
+                           " != " + std::to_string(mass));
       }
     long total = 0;
     for (long c : n) total += c;
@@ -125,7 +125,8 @@ class ShockTube : public Scene<Dim> {
 
 void register_shock_tube(Registry& r) {
   ParamList p;
-  p.reals("edges", std::nullopt, "Region edges x_0 < x_1 < ... [m] (two regions: a Riemann problem)");
+  p.reals("edges", std::nullopt,
+          "Region edges x_0 < x_1 < ... [m] (two regions: a Riemann problem)");
   p.reals("rho", std::nullopt, "Density of each region").positive();
   p.reals("p", std::nullopt, "Pressure of each region").positive();
   p.reals("v", "", "Velocity of each region (default 0)");

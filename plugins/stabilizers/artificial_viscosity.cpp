@@ -49,8 +49,7 @@ void register_artificial_viscosity(Registry& r) {
   p.real("beta", 1.0, "Quadratic (von Neumann-Richtmyer) coefficient beta of Eq. 28").min(0);
   p.real("eta2", 0.01, "eta^2 of Eq. 29, keeps phi finite for close particles").positive();
   register_plugin<Stabilizer, ArtificialViscosity, 1, 2, 3>(
-      r, "artificial_viscosity", "Monaghan-Gingold artificial viscosity (Eq. 28-29)",
-      std::move(p));
+      r, "artificial_viscosity", "Monaghan-Gingold artificial viscosity (Eq. 28-29)", std::move(p));
 }
 
 }  // namespace cspm

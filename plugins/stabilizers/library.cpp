@@ -6,6 +6,8 @@ namespace cspm {
 void register_artificial_viscosity(Registry& r);
 }  // namespace cspm
 
-static void register_all(cspm::Registry& r) { cspm::register_artificial_viscosity(r); }
+static void register_all(cspm::Registry& r) {
+  cspm::register_artificial_viscosity(r);
+}
 
 CSPM_PLUGIN_LIBRARY("stabilizer/artificial_viscosity", register_all)

@@ -52,7 +52,7 @@ struct Fixture {
     b = Mat<Dim>::Identity() * 0.5;
     b(0, Dim - 1) += 0.25;
     for (Index i = 0; i < ps.size(); ++i) {
-      ps.p[i] = 3.0 + a.dot(ps.x.col(i));   // p = 3 + a.x
+      ps.p[i] = 3.0 + a.dot(ps.x.col(i));         // p = 3 + a.x
       ps.v.col(i) = b.transpose() * ps.x.col(i);  // v_k = sum_l b(l,k) x_l: grad v = b
     }
   }

@@ -5,9 +5,8 @@
 #include <cspm/neighbours.hpp>
 #include <cspm/particles.hpp>
 #include <cspm/rates.hpp>
-
-#include <string>
 #include <map>
+#include <string>
 
 namespace cspm {
 
@@ -16,8 +15,7 @@ class Approximation {
  public:
   virtual ~Approximation() = default;
   /// Computes out.grad_v and out.grad_p for particles [0, ps.n_owned).
-  virtual void gradients(const Particles<Dim>& ps, const Neighbours<Dim>& nb,
-                         Rates<Dim>& out) = 0;
+  virtual void gradients(const Particles<Dim>& ps, const Neighbours<Dim>& nb, Rates<Dim>& out) = 0;
   /// Counters reported in summary.json (e.g. singular-matrix fallbacks).
   virtual std::map<std::string, double> statistics() const { return {}; }
 };

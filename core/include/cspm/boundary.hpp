@@ -6,7 +6,6 @@
 #include <cspm/particles.hpp>
 #include <cspm/rates.hpp>
 #include <cspm/step_context.hpp>
-
 #include <map>
 #include <string>
 

@@ -2,9 +2,8 @@
 // Every error names the file, the [section] key, the line where known, and what was expected.
 #pragma once
 
-#include <cspm/params.hpp>
-
 #include <boost/property_tree/ptree.hpp>
+#include <cspm/params.hpp>
 #include <map>
 #include <optional>
 #include <set>
@@ -46,8 +45,8 @@ class Deck {
 
  private:
   std::string path_;
-  boost::property_tree::ptree tree_;              // section -> key -> value
-  std::map<std::string, int> lines_;             // "section\x1fkey" -> line (0: unknown)
+  boost::property_tree::ptree tree_;               // section -> key -> value
+  std::map<std::string, int> lines_;               // "section\x1fkey" -> line (0: unknown)
   std::map<std::string, std::string> overridden_;  // keys set on the command line
   void apply_overrides(const std::vector<std::string>& overrides);
   const boost::property_tree::ptree* section_tree(const std::string& section) const;

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cspm/particles.hpp>
-
 #include <optional>
 
 namespace cspm {

@@ -1,5 +1,5 @@
 // Error types of cspm and the process exit codes they map to.
-// InputError: bad deck, option or plugin; InstabilityError: the run went unstable.
+// InputError: bad deck, option or plugin; an unstable run is a result (RunResult), not an error.
 #pragma once
 
 #include <stdexcept>

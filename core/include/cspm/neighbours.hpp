@@ -4,7 +4,6 @@
 
 #include <cspm/kernel.hpp>
 #include <cspm/types.hpp>
-
 #include <vector>
 
 namespace cspm {

@@ -40,10 +40,23 @@ class ParamList {
   class Ref {
    public:
     explicit Ref(ParamSpec& s) : s_(s) {}
-    Ref& min(double v) { s_.min = v; return *this; }
-    Ref& positive() { s_.min = 0; s_.min_exclusive = true; return *this; }
-    Ref& max(double v) { s_.max = v; return *this; }
-    Ref& choices(std::vector<std::string> c) { s_.choices = std::move(c); return *this; }
+    Ref& min(double v) {
+      s_.min = v;
+      return *this;
+    }
+    Ref& positive() {
+      s_.min = 0;
+      s_.min_exclusive = true;
+      return *this;
+    }
+    Ref& max(double v) {
+      s_.max = v;
+      return *this;
+    }
+    Ref& choices(std::vector<std::string> c) {
+      s_.choices = std::move(c);
+      return *this;
+    }
 
    private:
     ParamSpec& s_;
@@ -69,8 +82,8 @@ class ParamList {
 /// Validated parameter values of one plugin instance.
 class Params {
  public:
-  using Value = std::variant<double, long, bool, std::string, std::vector<double>,
-                             std::vector<std::string>>;
+  using Value =
+      std::variant<double, long, bool, std::string, std::vector<double>, std::vector<std::string>>;
 
   double real(const std::string& name) const { return get<double>(name); }
   long integer(const std::string& name) const { return get<long>(name); }

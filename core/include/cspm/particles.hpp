@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cspm/types.hpp>
-
 #include <cstdint>
 #include <map>
 #include <string>
@@ -13,21 +12,21 @@ namespace cspm {
 /// Per-particle flag bits, written to output ("flags").
 enum ParticleFlag : std::int32_t {
   kFlagNone = 0,
-  kFlagBoundary = 1,      // acted on by a boundary treatment this step
-  kFlagFallback = 2,      // CSPM matrix singular, plain SPH gradient used
-  kFlagGhost = 4,         // ghost/halo copy, not integrated
+  kFlagBoundary = 1,  // acted on by a boundary treatment this step
+  kFlagFallback = 2,  // CSPM matrix singular, plain SPH gradient used
+  kFlagGhost = 4,     // ghost/halo copy, not integrated
 };
 
 template <int Dim>
 struct Particles {
-  Points<Dim> x;    // position [m]
-  Points<Dim> v;    // velocity [m/s]
-  Scalars m;        // mass [kg]
-  Scalars rho;      // density [kg/m^Dim]
-  Scalars u;        // specific internal energy [J/kg]
-  Scalars p;        // pressure (from the EOS)
-  Scalars c;        // sound speed (from the EOS)
-  Scalars h;        // smoothing length [m]
+  Points<Dim> x;  // position [m]
+  Points<Dim> v;  // velocity [m/s]
+  Scalars m;      // mass [kg]
+  Scalars rho;    // density [kg/m^Dim]
+  Scalars u;      // specific internal energy [J/kg]
+  Scalars p;      // pressure (from the EOS)
+  Scalars c;      // sound speed (from the EOS)
+  Scalars h;      // smoothing length [m]
   Eigen::VectorXi flags;
   /// Extra named per-particle fields a plugin declared it needs (see require_field).
   std::map<std::string, Scalars> fields;

@@ -2,10 +2,9 @@
 // C++ object crosses the library boundary. Use CSPM_PLUGIN_LIBRARY once per library.
 #pragma once
 
+#include <boost/config.hpp>
 #include <cspm/registry.hpp>
 #include <cspm/version.hpp>
-
-#include <boost/config.hpp>
 
 extern "C" {
 /// Plain-C descriptor: only PODs, so it can be read whatever the library was built with.
@@ -25,11 +24,13 @@ struct cspm_plugin_descriptor {
 
 /// Defines the library's descriptor. REGISTER is a function void(cspm::Registry&) that calls
 /// cspm::register_plugin for every plugin of the library; NAMES lists them ("kernel/a kernel/b").
-#define CSPM_PLUGIN_LIBRARY(NAMES, REGISTER)                                               \
-  static void cspm_plugin_register_all(cspm::Registry* r) { REGISTER(*r); }               \
+#define CSPM_PLUGIN_LIBRARY(NAMES, REGISTER)                                                 \
+  static void cspm_plugin_register_all(cspm::Registry* r) {                                  \
+    REGISTER(*r);                                                                            \
+  }                                                                                          \
   extern "C" BOOST_SYMBOL_EXPORT const cspm_plugin_descriptor* cspm_plugin_descriptor_v1() { \
-    static const cspm_plugin_descriptor d{CSPM_PLUGIN_ABI_VERSION, CSPM_VERSION,           \
-                                          CSPM_BUILD_FLAVOUR,      CSPM_PLUGIN_BUILD_TYPE, \
-                                          NAMES,                   &cspm_plugin_register_all}; \
-    return &d;                                                                             \
+    static const cspm_plugin_descriptor d{                                                   \
+        CSPM_PLUGIN_ABI_VERSION, CSPM_VERSION, CSPM_BUILD_FLAVOUR,                           \
+        CSPM_PLUGIN_BUILD_TYPE,  NAMES,        &cspm_plugin_register_all};                   \
+    return &d;                                                                               \
   }

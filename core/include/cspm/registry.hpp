@@ -2,11 +2,10 @@
 // factory per supported dimension (ASPECT-style register_plugin; OpenFOAM-style error on lookup).
 #pragma once
 
-#include <cspm/errors.hpp>
-#include <cspm/params.hpp>
-
 #include <any>
 #include <array>
+#include <cspm/errors.hpp>
+#include <cspm/params.hpp>
 #include <functional>
 #include <map>
 #include <memory>
@@ -15,20 +14,29 @@
 
 namespace cspm {
 
-template <int Dim> class Kernel;
-template <int Dim> class NeighbourSearch;
-template <int Dim> class EquationOfState;
-template <int Dim> class Approximation;
-template <int Dim> class Integrator;
-template <int Dim> class Stabilizer;
-template <int Dim> class BoundaryTreatment;
-template <int Dim> class Scene;
+template <int Dim>
+class Kernel;
+template <int Dim>
+class NeighbourSearch;
+template <int Dim>
+class EquationOfState;
+template <int Dim>
+class Approximation;
+template <int Dim>
+class Integrator;
+template <int Dim>
+class Stabilizer;
+template <int Dim>
+class BoundaryTreatment;
+template <int Dim>
+class Scene;
 
 /// Family name of an interface ("kernel", "neighbours", ...): used in decks and messages.
-template <template <int> class Iface> struct FamilyOf;
-#define CSPM_FAMILY(IFACE, NAME) \
-  template <>                    \
-  struct FamilyOf<IFACE> {       \
+template <template <int> class Iface>
+struct FamilyOf;
+#define CSPM_FAMILY(IFACE, NAME)              \
+  template <>                                 \
+  struct FamilyOf<IFACE> {                    \
     static constexpr const char* name = NAME; \
   }
 CSPM_FAMILY(Kernel, "kernel");
@@ -49,7 +57,7 @@ struct PluginEntry {
   std::string name;
   std::string description;
   ParamList params;
-  std::string library;  // file it was loaded from
+  std::string library;                // file it was loaded from
   std::array<std::any, 4> factories;  // [Dim]: std::function<std::unique_ptr<Iface<Dim>>(Params)>
 
   bool supports(int dim) const { return dim >= 1 && dim <= 3 && factories[dim].has_value(); }

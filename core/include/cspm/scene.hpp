@@ -6,7 +6,6 @@
 #include <cspm/exact/riemann.hpp>
 #include <cspm/particles.hpp>
 #include <cspm/wall.hpp>
-
 #include <optional>
 #include <vector>
 

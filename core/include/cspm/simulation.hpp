@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cspm/deck.hpp>
-
 #include <map>
 #include <optional>
 #include <string>
@@ -11,7 +10,7 @@
 namespace cspm {
 
 struct RunOptions {
-  std::string output_dir;  // overrides [output] dir when not empty
+  std::string output_dir;    // overrides [output] dir when not empty
   bool write_output = true;  // false: no files at all (benchmarks)
   bool progress = true;      // progress lines (on a terminal: one updated line)
 };

@@ -5,7 +5,6 @@
 #include <cspm/kernel.hpp>
 #include <cspm/neighbours.hpp>
 #include <cspm/wall.hpp>
-
 #include <vector>
 
 namespace cspm {

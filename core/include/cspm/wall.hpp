@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cspm/types.hpp>
-
 #include <limits>
 #include <string>
 
@@ -15,8 +14,8 @@ struct Wall {
   Vec<Dim> point = Vec<Dim>::Zero();   // a point on the wall at t = 0
   Vec<Dim> normal = Vec<Dim>::Zero();  // unit normal, pointing into the gas
   double half_extent = std::numeric_limits<double>::infinity();  // along the wall (Dim >= 2)
-  Vec<Dim> velocity = Vec<Dim>::Zero();  // once moving
-  double start_time = std::numeric_limits<double>::infinity();  // when it starts to move
+  Vec<Dim> velocity = Vec<Dim>::Zero();                          // once moving
+  double start_time = std::numeric_limits<double>::infinity();   // when it starts to move
 
   /// Wall velocity at time t.
   Vec<Dim> velocity_at(double t) const { return t >= start_time ? velocity : Vec<Dim>::Zero(); }

@@ -1,0 +1,35 @@
+<?xml version="1.0"?>
+<!-- The paper's 1D shock tube, the XML twin of shock_tube_1d.ini: the same tree, the same run
+     (its final.csv is byte-identical). Sections are elements under <cspm>, keys their children. -->
+<cspm>
+  <simulation>
+    <dimension>1</dimension>
+    <t_end>0.2</t_end>
+    <dt>0.0005</dt>
+    <h_factor>1.5</h_factor>
+  </simulation>
+  <scene>
+    <type>shock_tube</type>
+    <edges>-0.6 0 0.6</edges>
+    <rho>1 0.25</rho>
+    <p>1 0.1795</p>
+    <v>0 0</v>
+    <particles>320 80</particles>
+    <equal_mass>true</equal_mass>
+  </scene>
+  <kernel><type>cubic_spline</type></kernel>
+  <neighbours><type>cell_list</type></neighbours>
+  <approximation><type>cspm</type></approximation>
+  <eos>
+    <type>ideal_gas</type>
+    <gamma>1.4</gamma>
+  </eos>
+  <integrator><type>euler</type></integrator>
+  <stabilizers><list>artificial_viscosity</list></stabilizers>
+  <stabilizer.artificial_viscosity>
+    <alpha>1</alpha>
+    <beta>1</beta>
+  </stabilizer.artificial_viscosity>
+  <verify><window>-0.35 0.35</window></verify>
+  <output><times>0.05 0.1 0.15</times></output>
+</cspm>

@@ -1,0 +1,73 @@
+// The command line: help, version, plugins listing, check, and the distinct exit codes
+// (0 completed, 1 internal, 2 bad input, 3 unstable) of DESIGN.md.
+#include <gtest/gtest.h>
+
+#include "support.hpp"
+
+namespace cspm {
+namespace {
+
+int cspm(const std::string& args, std::string* out) {
+  return test::run_command(std::string(CSPM_PROGRAM) + " " + args, out);
+}
+
+const std::string kDeck = std::string(CSPM_SOURCE_DIR) + "/share/decks/shock_tube_1d.ini";
+
+TEST(Cli, HelpAndVersion) {
+  std::string out;
+  EXPECT_EQ(cspm("--help", &out), 0);
+  EXPECT_NE(out.find("cspm run DECK"), std::string::npos);
+  EXPECT_NE(out.find("Exit codes"), std::string::npos);
+  EXPECT_NE(out.find("--threads"), std::string::npos);
+  EXPECT_EQ(cspm("--version", &out), 0);
+  EXPECT_NE(out.find("cspm 0."), std::string::npos);
+  EXPECT_EQ(cspm("", &out), 2);  // no command: usage, bad input
+}
+
+TEST(Cli, PluginsListsFamiliesAndDescribesOne) {
+  std::string out;
+  EXPECT_EQ(cspm("plugins", &out), 0);
+  for (const char* name : {"kernel:", "cubic_spline", "cell_list", "all_pairs", "cspm", "sph",
+                           "ideal_gas", "euler", "ssp_rk2", "artificial_viscosity", "shock_tube"})
+    EXPECT_NE(out.find(name), std::string::npos) << name;
+  EXPECT_EQ(cspm("plugins artificial_viscosity", &out), 0);
+  EXPECT_NE(out.find("alpha (a real number >= 0; default 1)"), std::string::npos) << out;
+  EXPECT_EQ(cspm("plugins artificial_viscosty", &out), 2);
+  EXPECT_NE(out.find("Did you mean 'artificial_viscosity'?"), std::string::npos) << out;
+}
+
+TEST(Cli, CheckAcceptsGoodDeckAndRejectsBadOnes) {
+  std::string out;
+  EXPECT_EQ(cspm("check " + kDeck, &out), 0) << out;
+  EXPECT_NE(out.find("OK (400 particles in 1D"), std::string::npos) << out;
+  EXPECT_EQ(cspm("check " + kDeck + " --set kernel.type=nope", &out), 2);
+  EXPECT_NE(out.find("unknown kernel 'nope'"), std::string::npos) << out;
+  EXPECT_EQ(cspm("check /nonexistent.ini", &out), 2);
+  EXPECT_NE(out.find("cannot open the deck"), std::string::npos) << out;
+  EXPECT_EQ(cspm("check " + kDeck + " --threads 0", &out), 2);
+  EXPECT_EQ(cspm("run", &out), 2);
+  EXPECT_EQ(cspm("rnu " + kDeck, &out), 2);
+  EXPECT_NE(out.find("Did you mean 'run'?"), std::string::npos) << out;
+  EXPECT_EQ(cspm("run " + kDeck + " --bogus", &out), 2);
+}
+
+TEST(Cli, InternalErrorHasItsOwnCode) {
+  std::string out;
+  // An output folder that cannot be created (a file is in the way) is an environment failure.
+  const std::string dir = test::scratch_dir("cli_internal");
+  test::run_command("touch " + dir + "/file");
+  EXPECT_EQ(cspm("run " + kDeck + " -q --no-progress -o " + dir + "/file/sub", &out), 1) << out;
+  EXPECT_NE(out.find("internal error"), std::string::npos) << out;
+}
+
+TEST(Cli, RunPrintsWhereTheOutputWentAndTheError) {
+  std::string out;
+  const std::string dir = test::scratch_dir("cli_run");
+  EXPECT_EQ(cspm("run " + kDeck + " --no-progress -o " + dir, &out), 0) << out;
+  EXPECT_NE(out.find("output: " + dir), std::string::npos) << out;
+  EXPECT_NE(out.find("mean |error| against the exact solution"), std::string::npos) << out;
+  EXPECT_NE(out.find("step 400"), std::string::npos) << out;  // plain progress lines
+}
+
+}  // namespace
+}  // namespace cspm
