@@ -220,7 +220,13 @@ void Deck::apply_overrides(const std::vector<std::string>& overrides) {
       tree_.push_back({section, pt::ptree()});
       overridden_[line_key(section, "")] = o;
     }
-    tree_.get_child(path_of(section)).put(path_of(key), trim(o.substr(eq + 1)));
+    const std::string value = trim(o.substr(eq + 1));
+    auto& sec = tree_.get_child(path_of(section));
+    if (value.empty()) {  // "--set section.key=" removes the key: its default applies
+      sec.erase(key);
+      continue;
+    }
+    sec.put(path_of(key), value);
     overridden_[line_key(section, key)] = o;
   }
 }

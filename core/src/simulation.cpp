@@ -192,6 +192,8 @@ class Simulation : public System<Dim> {
         }
         const bool hits = target - t <= dt * (1 + 1e-9);
         if (hits) dt = target - t;
+        dt_min_ = std::min(dt_min_, dt);
+        dt_max_ = std::max(dt_max_, dt);
         ctx_.t = t;
         ctx_.dt = dt;
         last_good = ps_;
@@ -297,6 +299,8 @@ class Simulation : public System<Dim> {
     j.value("t_final", res.t_final);
     j.value("steps", res.steps);
     j.value("rate_evaluations", rate_evaluations_);
+    j.value("dt_min", dt_min_);
+    j.value("dt_max", dt_max_);
     j.value("wall_seconds", res.wall_seconds);
     j.value("threads", omp_get_max_threads());
     j.value("frames", long(vtk ? vtk->frames() : 0));
@@ -362,6 +366,7 @@ class Simulation : public System<Dim> {
   StepContext<Dim> ctx_;
   PhaseTimer timer_;
   long rate_evaluations_ = 0;
+  double dt_min_ = INFINITY, dt_max_ = 0;
   double last_frame_time_ = 0;
 };
 

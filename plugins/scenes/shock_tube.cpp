@@ -1,6 +1,7 @@
 // 1D shock tube (METHOD.md section 7): regions with uniform states separated by edges, particles
 // evenly spaced per region (count or spacing), optionally of equal mass; a Riemann problem when
 // there are two regions.
+#include <algorithm>
 #include <cmath>
 #include <cspm/errors.hpp>
 #include <cspm/plugin.hpp>
@@ -19,7 +20,9 @@ class ShockTube : public Scene<Dim> {
         vel_(p.reals("v")),
         given_particles_(p.given("particles")),
         given_spacing_(p.given("spacing")),
-        equal_mass_(p.boolean("equal_mass")) {
+        equal_mass_(p.boolean("equal_mass")),
+        centred_(p.boolean("centred")),
+        smoothing_(p.real("initial_smoothing")) {
     const std::size_t k = edges_.size() - 1;
     if (edges_.size() < 2) throw InputError("[scene] edges: give at least two edges");
     for (std::size_t i = 0; i < k; ++i)
@@ -91,9 +94,11 @@ class ShockTube : public Scene<Dim> {
     Index i = 0;
     // Liu & Liu's layout: the first region's particles start on its left edge, every later
     // region's one spacing after its left edge, so the last particle sits on the right edge.
+    // That leaves a gap of dx_L + dx_R at each inner edge; centred = true puts every particle at
+    // the centre of its own interval instead (gap (dx_L + dx_R) / 2, as inside a region).
     for (std::size_t r = 0; r < k; ++r) {
       const double a = edges_[r], dx = (edges_[r + 1] - a) / double(n[r]);
-      const double offset = r == 0 ? 0.0 : 1.0;  // left region starts at its edge, others after it
+      const double offset = centred_ ? 0.5 : r == 0 ? 0.0 : 1.0;
       for (long q = 0; q < n[r]; ++q, ++i) {
         ps.x(0, i) = a + (double(q) + offset) * dx;
         ps.v(0, i) = vel_[r];
@@ -103,6 +108,26 @@ class ShockTube : public Scene<Dim> {
         ps.h[i] = ctx.h_factor * dx;
       }
     }
+    // Initial smoothing (Monaghan 1997, the paper's Eq. 32) of rho and u across each inner edge:
+    // f = (f_L + f_R e^(x/d)) / (1 + e^(x/d)), x the distance from the edge, d = initial_smoothing
+    // x half the larger of the two adjacent spacings; p follows from the EOS. Masses stay.
+    if (smoothing_ > 0)
+      for (std::size_t r = 1; r < k; ++r) {
+        const double dxl = (edges_[r] - edges_[r - 1]) / double(n[r - 1]);
+        const double dxr = (edges_[r + 1] - edges_[r]) / double(n[r]);
+        const double d = smoothing_ * 0.5 * std::max(dxl, dxr);
+        const double ul = ctx.eos->internal_energy(rho_[r - 1], pres_[r - 1]);
+        const double ur = ctx.eos->internal_energy(rho_[r], pres_[r]);
+        const double lo = r == 1 ? -INFINITY : 0.5 * (edges_[r - 1] + edges_[r]);
+        const double hi = r + 1 == k ? INFINITY : 0.5 * (edges_[r] + edges_[r + 1]);
+        for (Index q = 0; q < total; ++q) {
+          const double x = ps.x(0, q);
+          if (x < lo || x >= hi) continue;  // each particle is smoothed by its nearest edge only
+          const double e = std::exp(std::min(50.0, (x - edges_[r]) / d));
+          ps.rho[q] = (rho_[r - 1] + rho_[r] * e) / (1 + e);
+          ps.u[q] = (ul + ur * e) / (1 + e);
+        }
+      }
     if (k == 2) {
       RiemannSetup rs;
       rs.left = {rho_[0], vel_[0], pres_[0]};
@@ -117,8 +142,8 @@ class ShockTube : public Scene<Dim> {
 
  private:
   std::vector<double> edges_, rho_, pres_, vel_, counts_;
-  bool given_particles_, given_spacing_, equal_mass_;
-  double spacing_ = 0;
+  bool given_particles_, given_spacing_, equal_mass_, centred_;
+  double spacing_ = 0, smoothing_;
 };
 
 }  // namespace
@@ -136,6 +161,13 @@ void register_shock_tube(Registry& r) {
       .positive();
   p.boolean("equal_mass", false,
             "All particles of equal mass: the counts of later regions follow from the first");
+  p.boolean("centred", false,
+            "Particles at the centres of their intervals (false: Liu & Liu's layout, which "
+            "leaves a gap of dx_L + dx_R at each inner edge)");
+  p.real("initial_smoothing", 0.0,
+         "Eq. 32 smoothing of rho and u across each inner edge, width d in units of half the "
+         "larger adjacent spacing (0: off)")
+      .min(0);
   register_plugin<Scene, ShockTube, 1>(
       r, "shock_tube", "1D tube of uniform regions, free ends (the paper's section 7.1)",
       std::move(p));

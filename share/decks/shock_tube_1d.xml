@@ -6,7 +6,7 @@
     <dimension>1</dimension>
     <t_end>0.2</t_end>
     <dt>0.0005</dt>
-    <h_factor>1.5</h_factor>
+    <h_factor>1</h_factor>
   </simulation>
   <scene>
     <type>shock_tube</type>
@@ -16,6 +16,8 @@
     <v>0 0</v>
     <particles>320 80</particles>
     <equal_mass>true</equal_mass>
+    <centred>true</centred>
+    <initial_smoothing>1</initial_smoothing>
   </scene>
   <kernel><type>cubic_spline</type></kernel>
   <neighbours><type>cell_list</type></neighbours>
@@ -24,7 +26,7 @@
     <type>ideal_gas</type>
     <gamma>1.4</gamma>
   </eos>
-  <integrator><type>euler</type></integrator>
+  <integrator><type>ssp_rk3</type></integrator>
   <stabilizers><list>artificial_viscosity</list></stabilizers>
   <stabilizer.artificial_viscosity>
     <alpha>1</alpha>

@@ -100,7 +100,7 @@ TEST(Deck, MissingRequiredKey) {
   const std::string msg = check_error(dir + "/m.ini", {});
   EXPECT_NE(msg.find("m.ini: [scene]: missing required key 'edges'"), std::string::npos) << msg;
   const std::string t = check_error(dir + "/m.ini", {"simulation.t_end="});
-  EXPECT_NE(t.find("[simulation] t_end"), std::string::npos) << t;
+  EXPECT_NE(t.find("[simulation]: missing required key 't_end'"), std::string::npos) << t;
 }
 
 TEST(Deck, NonNumericAndOutOfRangeValues) {

@@ -63,7 +63,7 @@ TEST(Cli, InternalErrorHasItsOwnCode) {
 TEST(Cli, RunPrintsWhereTheOutputWentAndTheError) {
   std::string out;
   const std::string dir = test::scratch_dir("cli_run");
-  EXPECT_EQ(cspm("run " + kDeck + " --no-progress -o " + dir, &out), 0) << out;
+  EXPECT_EQ(cspm("run " + kDeck + " -o " + dir, &out), 0) << out;
   EXPECT_NE(out.find("output: " + dir), std::string::npos) << out;
   EXPECT_NE(out.find("mean |error| against the exact solution"), std::string::npos) << out;
   EXPECT_NE(out.find("step 400"), std::string::npos) << out;  // plain progress lines

@@ -14,7 +14,8 @@ namespace cspm {
 
 class Deck {
  public:
-  /// Reads `path` (.ini or .xml by extension) and applies overrides "section.key=value".
+  /// Reads `path` (.ini or .xml by extension) and applies overrides "section.key=value"
+  /// ("section.key=" removes the key, so its default applies).
   static Deck load(const std::string& path, const std::vector<std::string>& overrides = {});
   /// Builds a deck from INI text (tests, generated decks); `name` stands for the file name.
   static Deck from_ini_text(const std::string& text, const std::string& name,
