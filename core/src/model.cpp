@@ -6,6 +6,7 @@
 #include <cspm/errors.hpp>
 #include <cspm/registry.hpp>
 #include <filesystem>
+#include <spdlog/spdlog.h>
 
 namespace cspm {
 
@@ -120,11 +121,13 @@ Settings read_settings(const Deck& deck) {
   if (out.given("interval"))
     for (double t = out.real("interval"); t < s.t_end * (1 - 1e-12); t += out.real("interval"))
       s.output_times.push_back(t);
+  const auto late = std::remove_if(s.output_times.begin(), s.output_times.end(),
+                                   [&](double t) { return t > s.t_end * (1 - 1e-12); });
+  if (late != s.output_times.end())
+    spdlog::warn("{}: {} output time(s) at or after t_end = {} ignored",
+                 deck.where("output", "times"), s.output_times.end() - late, s.t_end);
+  s.output_times.erase(late, s.output_times.end());
   s.output_times.push_back(s.t_end);
-  for (double t : s.output_times)
-    if (t > s.t_end * (1 + 1e-12))
-      throw InputError(deck.where("output", "times") + ": " + std::to_string(t) +
-                       " is after t_end = " + std::to_string(s.t_end));
   std::sort(s.output_times.begin(), s.output_times.end());
   s.output_times.erase(std::unique(s.output_times.begin(), s.output_times.end(),
                                    [](double a, double b) { return std::abs(a - b) < 1e-12; }),
