@@ -16,8 +16,9 @@ StabilityMonitor<Dim>::StabilityMonitor(const Particles<Dim>& ps, double speed_f
 
 template <int Dim>
 std::optional<Instability<Dim>> StabilityMonitor<Dim>::check(const Particles<Dim>& ps,
+                                                             const Points<Dim>& before,
                                                              const std::vector<Wall<Dim>>& walls,
-                                                             double t) const {
+                                                             double t0, double t1) const {
   const Index n = ps.n_owned;
   Index bad = n;
 #pragma omp parallel for schedule(static) reduction(min : bad)
@@ -27,7 +28,7 @@ std::optional<Instability<Dim>> StabilityMonitor<Dim>::check(const Particles<Dim
                     ps.p[i] > 0 && ps.v.col(i).norm() <= speed_limit_;
     bool inside = true;
     for (const auto& w : walls)
-      if (std::isinf(w.half_extent) && w.distance(ps.x.col(i), t) < 0) inside = false;
+      if (w.crossed(before.col(i), t0, ps.x.col(i), t1)) inside = false;
     if (!ok || !inside) bad = std::min(bad, i);
   }
   if (bad == n) return std::nullopt;
@@ -47,7 +48,11 @@ std::optional<Instability<Dim>> StabilityMonitor<Dim>::check(const Particles<Dim
     why << "speed |v| = " << ps.v.col(bad).norm() << " above the limit " << speed_limit_
         << " (max_speed_factor x largest initial signal speed)";
   else
-    why << "particle behind a wall";
+    for (const auto& w : walls)
+      if (w.crossed(before.col(bad), t0, ps.x.col(bad), t1)) {
+        why << "particle went through wall '" << w.name << "'";
+        break;
+      }
   r.reason = why.str();
   return r;
 }

@@ -22,9 +22,11 @@ class StabilityMonitor {
  public:
   /// speed_factor times the largest initial signal speed max(c + |v|) is the speed limit.
   StabilityMonitor(const Particles<Dim>& initial, double speed_factor);
-  /// The first violation among owned particles (lowest index), if any.
-  std::optional<Instability<Dim>> check(const Particles<Dim>& ps,
-                                        const std::vector<Wall<Dim>>& walls, double t) const;
+  /// The first violation among owned particles (lowest index), if any, after a step that moved
+  /// them from `before` (at t0) to ps.x (at t1).
+  std::optional<Instability<Dim>> check(const Particles<Dim>& ps, const Points<Dim>& before,
+                                        const std::vector<Wall<Dim>>& walls, double t0,
+                                        double t1) const;
   double speed_limit() const { return speed_limit_; }
 
  private:

@@ -18,6 +18,7 @@
 #include "model.hpp"
 #include "monitor.hpp"
 #include "progress.hpp"
+#include "reflection_probe.hpp"
 #include "verify.hpp"
 
 namespace cspm {
@@ -93,6 +94,7 @@ class Simulation : public System<Dim> {
     h0_ = ps_.h;
     rho0_ = ps_.rho;
     ctx_.walls = &setup_.walls;
+    ctx_.discontinuities = &setup_.discontinuities;
     ctx_.kernel = model_.kernel.get();
     ctx_.search = model_.search.get();
     close(ps_);
@@ -158,7 +160,10 @@ class Simulation : public System<Dim> {
     close(ps_);
     const Totals<Dim> initial = totals(ps_);
     const StabilityMonitor<Dim> monitor(ps_, s_.max_speed_factor);
-    if (auto bad = monitor.check(ps_, setup_.walls, 0.0))
+    const Scalars p_initial = ps_.p;
+    if (model_.eos->ideal_gamma())
+      probe_ = ReflectionProbe::create(setup_, *model_.eos->ideal_gamma(), s_.t_end);
+    if (auto bad = monitor.check(ps_, ps_.x, setup_.walls, 0.0, 0.0))
       throw InputError(deck_.path() + ": the initial state is invalid: " + bad->reason +
                        " at particle " + std::to_string(bad->particle));
     auto write_frame = [&](double t) {
@@ -198,14 +203,16 @@ class Simulation : public System<Dim> {
         ctx_.dt = dt;
         last_good = ps_;
         t0 = Clock::now();
+        for (Index i = 0; i < ps_.n_owned; ++i) ps_.flags[i] &= ~kFlagBoundary;
         model_.integrator->step(ps_, dt, *this);
-        for (auto& b : model_.boundaries) b->after_step(ps_, ctx_);
+        // Stabilizers first, so the wall conditions have the last word.
         for (auto& st : model_.stabilizers) st->after_step(ps_, ctx_);
+        for (auto& b : model_.boundaries) b->after_step(ps_, ctx_);
         timer_.add("integrate", t0);
         t = hits ? target : t + dt;
         ++step;
         t0 = Clock::now();
-        instability = monitor.check(ps_, setup_.walls, t);
+        instability = monitor.check(ps_, last_good.x, setup_.walls, t - dt, t);
         timer_.add("monitor", t0);
         if (instability) {
           ps_ = std::move(last_good);
@@ -216,6 +223,8 @@ class Simulation : public System<Dim> {
                                  ")";
           break;
         }
+        start_walls(p_initial, t);
+        if (probe_) probe_->observe(ps_, setup_.walls, t);
         if (hits) {
           write_frame(t);
           ++next_out;
@@ -245,6 +254,21 @@ class Simulation : public System<Dim> {
   }
 
  private:
+  /// Walls waiting for the incident shock start moving at the end of the step in which a
+  /// particle within 2h of them first exceeds trigger_ratio x its initial pressure.
+  void start_walls(const Scalars& p_initial, double t) {
+    for (auto& w : setup_.walls) {
+      if (!w.start_on_shock || std::isfinite(w.start_time)) continue;
+      for (Index i = 0; i < ps_.n_owned; ++i)
+        if (std::abs(w.distance(ps_.x.col(i), t)) < 2 * ps_.h[i] &&
+            ps_.p[i] > w.trigger_ratio * p_initial[i]) {
+          w.start_time = t;
+          spdlog::info("wall '{}' starts moving at t = {:.6g} (shock arrived)", w.name, t);
+          break;
+        }
+    }
+  }
+
   void prepare_output_dir(const std::string& dir) {
     fs::create_directories(dir);
     // Frames of an earlier run in the same folder would mix with this one's in ParaView.
@@ -336,6 +360,20 @@ class Simulation : public System<Dim> {
       j.value("position", std::vector<double>(bad->position.data(), bad->position.data() + Dim));
       j.end_object();
     }
+    if (!setup_.walls.empty()) {
+      j.begin_array("walls");
+      for (const auto& w : setup_.walls) {
+        j.begin_object();
+        j.value("name", w.name);
+        j.value("point", std::vector<double>(w.point.data(), w.point.data() + Dim));
+        j.value("normal", std::vector<double>(w.normal.data(), w.normal.data() + Dim));
+        j.value("velocity", std::vector<double>(w.velocity.data(), w.velocity.data() + Dim));
+        j.value("start_time", w.start_time);
+        j.end_object();
+      }
+      j.end_array();
+    }
+    if (probe_) probe_->write(j, res.t_final);
     if (setup_.riemann) {
       j.begin_object("exact_riemann");
       j.value("valid", cmp.valid);
@@ -368,6 +406,7 @@ class Simulation : public System<Dim> {
   long rate_evaluations_ = 0;
   double dt_min_ = INFINITY, dt_max_ = 0;
   double last_frame_time_ = 0;
+  std::optional<ReflectionProbe> probe_;
 };
 
 template <class F>

@@ -1,8 +1,9 @@
 // 1D shock tube (METHOD.md section 7): regions with uniform states separated by edges, particles
-// evenly spaced per region (count or spacing), optionally of equal mass; a Riemann problem when
-// there are two regions.
+// evenly spaced per region (count or spacing), optionally of equal mass; free or closed ends (a
+// wall at each, which may move); a Riemann problem when there are two regions.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cspm/errors.hpp>
 #include <cspm/plugin.hpp>
 #include <cspm/scene.hpp>
@@ -22,7 +23,19 @@ class ShockTube : public Scene<Dim> {
         given_spacing_(p.given("spacing")),
         equal_mass_(p.boolean("equal_mass")),
         centred_(p.boolean("centred")),
-        smoothing_(p.real("initial_smoothing")) {
+        smoothing_(p.real("initial_smoothing")),
+        closed_(p.string("ends") == "closed"),
+        wall_velocity_(p.reals("wall_velocity")),
+        wall_start_(p.strings("wall_start")),
+        trigger_ratio_(p.real("wall_trigger_ratio")) {
+    if (wall_velocity_.size() != 2 || wall_start_.size() != 2)
+      throw InputError("[scene] wall_velocity and wall_start: give two values (left, right end)");
+    for (const auto& st : wall_start_) {
+      char* end = nullptr;
+      const double t = std::strtod(st.c_str(), &end);
+      if (st != "shock" && st != "never" && (end == st.c_str() || *end != '\0' || !(t >= 0)))
+        throw InputError("[scene] wall_start: '" + st + "' is not 'shock', 'never' or a time >= 0");
+    }
     const std::size_t k = edges_.size() - 1;
     if (edges_.size() < 2) throw InputError("[scene] edges: give at least two edges");
     for (std::size_t i = 0; i < k; ++i)
@@ -128,6 +141,31 @@ class ShockTube : public Scene<Dim> {
           ps.u[q] = (ul + ur * e) / (1 + e);
         }
       }
+    for (std::size_t r = 1; r < k; ++r) {
+      const double edge = edges_[r];
+      Discontinuity<Dim> d;
+      d.distance = [edge](const Vec<Dim>& y) { return y[0] - edge; };
+      d.rho_in = rho_[r - 1];
+      d.rho_out = rho_[r];
+      d.u_in = ctx.eos->internal_energy(rho_[r - 1], pres_[r - 1]);
+      d.u_out = ctx.eos->internal_energy(rho_[r], pres_[r]);
+      d.spacing_in = (edge - edges_[r - 1]) / double(n[r - 1]);
+      d.spacing_out = (edges_[r + 1] - edge) / double(n[r]);
+      s.discontinuities.push_back(d);
+    }
+    if (closed_)
+      for (int side = 0; side < 2; ++side) {
+        Wall<Dim> w;
+        w.name = side == 0 ? "left" : "right";
+        w.point[0] = side == 0 ? edges_.front() : edges_.back();
+        w.normal[0] = side == 0 ? 1.0 : -1.0;
+        w.velocity[0] = wall_velocity_[std::size_t(side)];
+        const std::string& start = wall_start_[std::size_t(side)];
+        w.start_on_shock = start == "shock" && w.velocity[0] != 0;
+        if (start != "shock" && start != "never") w.start_time = std::stod(start);
+        w.trigger_ratio = trigger_ratio_;
+        s.walls.push_back(w);
+      }
     if (k == 2) {
       RiemannSetup rs;
       rs.left = {rho_[0], vel_[0], pres_[0]};
@@ -144,6 +182,10 @@ class ShockTube : public Scene<Dim> {
   std::vector<double> edges_, rho_, pres_, vel_, counts_;
   bool given_particles_, given_spacing_, equal_mass_, centred_;
   double spacing_ = 0, smoothing_;
+  bool closed_;
+  std::vector<double> wall_velocity_;
+  std::vector<std::string> wall_start_;
+  double trigger_ratio_;
 };
 
 }  // namespace
@@ -168,8 +210,16 @@ void register_shock_tube(Registry& r) {
          "Eq. 32 smoothing of rho and u across each inner edge, width d in units of half the "
          "larger adjacent spacing (0: off)")
       .min(0);
+  p.string("ends", "free", "free: nothing beyond the outer particles; closed: a wall at each end")
+      .choices({"free", "closed"});
+  p.reals("wall_velocity", "0 0", "Velocity of the left and right end walls once they move [m/s]");
+  p.strings("wall_start", "shock shock",
+            "When each end wall starts to move: 'shock' (when the incident shock arrives: a "
+            "particle within 2h has p above wall_trigger_ratio x its initial p), 'never', or a time");
+  p.real("wall_trigger_ratio", 1.5, "Pressure ratio that signals the shock's arrival at a wall")
+      .positive();
   register_plugin<Scene, ShockTube, 1>(
-      r, "shock_tube", "1D tube of uniform regions, free ends (the paper's section 7.1)",
+      r, "shock_tube", "1D tube of uniform regions, free or closed ends (the paper's section 7.1)",
       std::move(p));
 }
 

@@ -2,6 +2,7 @@
 // problem, the exact-solution data the summary compares against (METHOD.md section 7).
 #pragma once
 
+#include <cspm/discontinuity.hpp>
 #include <cspm/eos.hpp>
 #include <cspm/exact/riemann.hpp>
 #include <cspm/particles.hpp>
@@ -22,6 +23,7 @@ template <int Dim>
 struct SceneSetup {
   Particles<Dim> particles;  // x, v, m, rho, u, h set; p, c are filled by the EOS
   std::vector<Wall<Dim>> walls;
+  std::vector<Discontinuity<Dim>> discontinuities;  // initial jumps (for initial smoothing)
   std::optional<RiemannSetup> riemann;
 };
 

@@ -1,7 +1,9 @@
 // What stabilizers and boundary treatments see of the run besides the particles: time, step,
-// the walls, the kernel and neighbour search (e.g. for a second neighbour set of their own).
+// the walls, the scene's initial discontinuities, the kernel and neighbour search (e.g. for a
+// second neighbour set of their own).
 #pragma once
 
+#include <cspm/discontinuity.hpp>
 #include <cspm/kernel.hpp>
 #include <cspm/neighbours.hpp>
 #include <cspm/wall.hpp>
@@ -14,6 +16,7 @@ struct StepContext {
   double t = 0;   // time at the start of the step
   double dt = 0;  // step size
   const std::vector<Wall<Dim>>* walls = nullptr;
+  const std::vector<Discontinuity<Dim>>* discontinuities = nullptr;  // posed by the scene
   const Kernel<Dim>* kernel = nullptr;
   NeighbourSearch<Dim>* search = nullptr;
 };

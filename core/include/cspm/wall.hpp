@@ -1,8 +1,11 @@
 // A solid slip wall: a point with a unit normal pointing into the gas, a finite or infinite
-// extent and a motion (velocity from a start time). Used by scenes and boundary treatments.
+// extent, one or both faces active, and a motion (a velocity from a start time, or from the
+// moment the incident shock arrives). Used by scenes, boundary treatments and the monitor.
 #pragma once
 
 #include <cspm/types.hpp>
+
+#include <cmath>
 #include <limits>
 #include <string>
 
@@ -11,18 +14,44 @@ namespace cspm {
 template <int Dim>
 struct Wall {
   std::string name;
-  Vec<Dim> point = Vec<Dim>::Zero();   // a point on the wall at t = 0
+  Vec<Dim> point = Vec<Dim>::Zero();   // a point on the wall (its centre when finite) at t = 0
   Vec<Dim> normal = Vec<Dim>::Zero();  // unit normal, pointing into the gas
   double half_extent = std::numeric_limits<double>::infinity();  // along the wall (Dim >= 2)
-  Vec<Dim> velocity = Vec<Dim>::Zero();                          // once moving
-  double start_time = std::numeric_limits<double>::infinity();   // when it starts to move
+  bool two_sided = false;  // gas on both faces (a finite wall inside the gas)
+  Vec<Dim> velocity = Vec<Dim>::Zero();  // once moving
+  double start_time = std::numeric_limits<double>::infinity();  // when it starts to move
+  /// Start when the incident shock arrives: the first step after which a particle within
+  /// `trigger_distance` of the wall has a pressure above trigger_ratio x its initial pressure
+  /// there (the core then sets start_time). Ignored once start_time is finite.
+  bool start_on_shock = false;
+  double trigger_ratio = 1.5;
 
+  /// Displacement of the wall at time t.
+  Vec<Dim> shift(double t) const {
+    return t > start_time ? Vec<Dim>(velocity * (t - start_time)) : Vec<Dim>::Zero();
+  }
   /// Wall velocity at time t.
   Vec<Dim> velocity_at(double t) const { return t >= start_time ? velocity : Vec<Dim>::Zero(); }
-  /// Signed distance of y from the wall plane at time t (> 0 on the gas side).
+  /// Signed distance of y from the wall plane at time t (> 0 on the side the normal points to).
   double distance(const Vec<Dim>& y, double t) const {
-    const double moved = t > start_time ? t - start_time : 0.0;
-    return normal.dot(y - point - velocity * moved);
+    return normal.dot(y - point - shift(t));
+  }
+  /// Distance of y's projection onto the wall plane from the wall's centre (0 in 1D).
+  double lateral(const Vec<Dim>& y, double t) const {
+    const Vec<Dim> r = y - point - shift(t);
+    return (r - normal.dot(r) * normal).norm();
+  }
+  /// Whether y's projection lies on the wall, widened by `margin`.
+  bool covers(const Vec<Dim>& y, double t, double margin = 0) const {
+    return std::isinf(half_extent) || lateral(y, t) <= half_extent + margin;
+  }
+  /// Whether a particle moving from y0 (time t0) to y1 (time t1) went through the wall.
+  bool crossed(const Vec<Dim>& y0, double t0, const Vec<Dim>& y1, double t1) const {
+    const double d0 = distance(y0, t0), d1 = distance(y1, t1);
+    if (!two_sided) return d1 < 0 && covers(y1, t1);
+    if ((d0 > 0) == (d1 > 0) || d0 == d1) return false;
+    const double s = d0 / (d0 - d1);  // where the straight path meets the plane
+    return covers(y0 + s * (y1 - y0), t0 + s * (t1 - t0));
   }
 };
 

@@ -1,0 +1,55 @@
+// Which particles a boundary treatment acts on (METHOD.md section 3 leaves it open): a particle
+// is a boundary particle of a wall when it is on the wall's gas side, closer than one local
+// spacing dn_i = V_i^(1/D) to it, and its projection falls on the wall (within dn_i of an end).
+#pragma once
+
+#include <cspm/particles.hpp>
+#include <cspm/wall.hpp>
+
+#include <cmath>
+#include <vector>
+
+namespace cspm {
+
+template <int Dim>
+struct WallContact {
+  Index particle = -1;
+  int wall = -1;
+  double distance = 0;                  // from the wall, on the gas side (< 0: behind it)
+  double dn = 0;                        // local spacing V_i^(1/D)
+  Vec<Dim> normal = Vec<Dim>::Zero();   // unit normal into the particle's side of the wall
+  Vec<Dim> wall_velocity = Vec<Dim>::Zero();
+};
+
+/// Local particle spacing dn_i = V_i^(1/D) (1D: m_i / rho_i, METHOD.md Eq. 8-12 and 15-19).
+template <int Dim>
+double local_spacing(const Particles<Dim>& ps, Index i) {
+  return std::pow(ps.volume(i), 1.0 / Dim);
+}
+
+/// Contacts of owned particles with the walls at time t: every particle closer than reach x dn_i
+/// to a wall's face it is on, or behind a one-sided wall (any depth; for a two-sided wall the
+/// side is where the particle is, so "behind" is not defined), in particle order. A particle
+/// near two walls appears twice.
+template <int Dim>
+void find_wall_contacts(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t,
+                        double reach, std::vector<WallContact<Dim>>& out) {
+  out.clear();
+  for (Index i = 0; i < ps.n_owned; ++i) {
+    const Vec<Dim> y = ps.x.col(i);
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      const Wall<Dim>& wall = walls[w];
+      double d = wall.distance(y, t);
+      const double dn = local_spacing(ps, i);
+      Vec<Dim> n = wall.normal;
+      if (wall.two_sided && d < 0) {
+        d = -d;
+        n = -n;
+      }
+      if (d >= reach * dn || !wall.covers(y, t, dn)) continue;
+      out.push_back({i, int(w), d, dn, n, wall.velocity_at(t)});
+    }
+  }
+}
+
+}  // namespace cspm

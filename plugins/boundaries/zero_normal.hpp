@@ -1,0 +1,36 @@
+// Zero normal relative velocity at a wall (METHOD.md section 3b): v <- v - ((v - v_B) . n) n for
+// boundary particles; a particle found behind the wall is put back onto its face.
+#pragma once
+
+#include <cspm/wall_contact.hpp>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace cspm {
+
+struct ZeroNormalStats {
+  double corrected = 0, put_back = 0;
+  std::map<std::string, double> as_map(const std::string& prefix) const {
+    return {{prefix + "_normal_velocity_corrections", corrected},
+            {prefix + "_particles_put_back_on_wall", put_back}};
+  }
+};
+
+template <int Dim>
+void impose_zero_normal_velocity(Particles<Dim>& ps, const std::vector<WallContact<Dim>>& contacts,
+                                 ZeroNormalStats& stats) {
+  for (const auto& c : contacts) {
+    auto v = ps.v.col(c.particle);
+    v -= (v - c.wall_velocity).dot(c.normal) * c.normal;
+    ps.flags[c.particle] |= kFlagBoundary;
+    stats.corrected += 1;
+    if (c.distance < 0) {  // crossed within the step: back onto the wall's face
+      ps.x.col(c.particle) -= c.distance * c.normal;
+      stats.put_back += 1;
+    }
+  }
+}
+
+}  // namespace cspm

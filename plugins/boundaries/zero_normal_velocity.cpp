@@ -1,0 +1,43 @@
+// Zero normal relative velocity (METHOD.md section 3b) as a treatment of its own: after each
+// step a boundary particle's normal velocity becomes the wall's; tangential velocity is free.
+#include <cspm/boundary.hpp>
+#include <cspm/plugin.hpp>
+
+#include "zero_normal.hpp"
+
+namespace cspm {
+namespace {
+
+template <int Dim>
+class ZeroNormalVelocity : public BoundaryTreatment<Dim> {
+ public:
+  explicit ZeroNormalVelocity(const Params& p) : reach_(p.real("reach")) {}
+
+  void after_step(Particles<Dim>& ps, const StepContext<Dim>& ctx) override {
+    find_wall_contacts(ps, *ctx.walls, ctx.t + ctx.dt, reach_, contacts_);
+    impose_zero_normal_velocity(ps, contacts_, stats_);
+  }
+
+  std::map<std::string, double> statistics() const override {
+    return stats_.as_map("zero_normal_velocity");
+  }
+
+ private:
+  double reach_;
+  ZeroNormalStats stats_;
+  std::vector<WallContact<Dim>> contacts_;
+};
+
+}  // namespace
+
+void register_zero_normal_velocity(Registry& r) {
+  ParamList p;
+  p.real("reach", 1.0, "Boundary particles: closer to the wall than reach x local spacing dn_i")
+      .positive();
+  register_plugin<BoundaryTreatment, ZeroNormalVelocity, 1, 2, 3>(
+      r, "zero_normal_velocity",
+      "Normal velocity of boundary particles set to the wall's after each step (METHOD.md 3b)",
+      std::move(p));
+}
+
+}  // namespace cspm
