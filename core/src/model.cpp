@@ -2,11 +2,12 @@
 // type = ...) and the listed stabilizers/boundaries ([stabilizer.NAME]); rejects unknown sections.
 #include "model.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cspm/errors.hpp>
 #include <cspm/registry.hpp>
 #include <filesystem>
-#include <spdlog/spdlog.h>
 
 namespace cspm {
 

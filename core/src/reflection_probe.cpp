@@ -51,8 +51,7 @@ double ReflectionProbe::mean_pressure(const Particles<1>& ps, double a, double b
   return *count ? sum / double(*count) : NAN;
 }
 
-void ReflectionProbe::observe(const Particles<1>& ps, const std::vector<Wall<1>>& walls,
-                              double t) {
+void ReflectionProbe::observe(const Particles<1>& ps, const std::vector<Wall<1>>& walls, double t) {
   const Wall<1>& wall = walls[std::size_t(wall_)];
   if (std::isnan(p1_) && t >= 0.9 * t_arrival_) {
     const double contact = x0_ + u_star_ * t, shock = x0_ + shock_speed_ * t;

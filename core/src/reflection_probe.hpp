@@ -4,7 +4,6 @@
 
 #include <cspm/particles.hpp>
 #include <cspm/scene.hpp>
-
 #include <optional>
 #include <vector>
 

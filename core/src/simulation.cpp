@@ -157,6 +157,7 @@ class Simulation : public System<Dim> {
     if (opts_.write_output && s_.frames)
       vtk = std::make_unique<VtkOutput<Dim>>(res.output_dir, parse_vtk_encoding(s_.encoding));
     for (auto& st : model_.stabilizers) st->initialize(ps_, ctx_);
+    rho0_ = ps_.rho;  // h follows the density from the (possibly smoothed) initial state
     close(ps_);
     const Totals<Dim> initial = totals(ps_);
     const StabilityMonitor<Dim> monitor(ps_, s_.max_speed_factor);

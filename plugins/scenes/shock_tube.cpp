@@ -3,10 +3,10 @@
 // wall at each, which may move); a Riemann problem when there are two regions.
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <cspm/errors.hpp>
 #include <cspm/plugin.hpp>
 #include <cspm/scene.hpp>
+#include <cstdlib>
 
 namespace cspm {
 namespace {
@@ -23,7 +23,6 @@ class ShockTube : public Scene<Dim> {
         given_spacing_(p.given("spacing")),
         equal_mass_(p.boolean("equal_mass")),
         centred_(p.boolean("centred")),
-        smoothing_(p.real("initial_smoothing")),
         closed_(p.string("ends") == "closed"),
         wall_velocity_(p.reals("wall_velocity")),
         wall_start_(p.strings("wall_start")),
@@ -121,26 +120,6 @@ class ShockTube : public Scene<Dim> {
         ps.h[i] = ctx.h_factor * dx;
       }
     }
-    // Initial smoothing (Monaghan 1997, the paper's Eq. 32) of rho and u across each inner edge:
-    // f = (f_L + f_R e^(x/d)) / (1 + e^(x/d)), x the distance from the edge, d = initial_smoothing
-    // x half the larger of the two adjacent spacings; p follows from the EOS. Masses stay.
-    if (smoothing_ > 0)
-      for (std::size_t r = 1; r < k; ++r) {
-        const double dxl = (edges_[r] - edges_[r - 1]) / double(n[r - 1]);
-        const double dxr = (edges_[r + 1] - edges_[r]) / double(n[r]);
-        const double d = smoothing_ * 0.5 * std::max(dxl, dxr);
-        const double ul = ctx.eos->internal_energy(rho_[r - 1], pres_[r - 1]);
-        const double ur = ctx.eos->internal_energy(rho_[r], pres_[r]);
-        const double lo = r == 1 ? -INFINITY : 0.5 * (edges_[r - 1] + edges_[r]);
-        const double hi = r + 1 == k ? INFINITY : 0.5 * (edges_[r] + edges_[r + 1]);
-        for (Index q = 0; q < total; ++q) {
-          const double x = ps.x(0, q);
-          if (x < lo || x >= hi) continue;  // each particle is smoothed by its nearest edge only
-          const double e = std::exp(std::min(50.0, (x - edges_[r]) / d));
-          ps.rho[q] = (rho_[r - 1] + rho_[r] * e) / (1 + e);
-          ps.u[q] = (ul + ur * e) / (1 + e);
-        }
-      }
     for (std::size_t r = 1; r < k; ++r) {
       const double edge = edges_[r];
       Discontinuity<Dim> d;
@@ -181,7 +160,7 @@ class ShockTube : public Scene<Dim> {
  private:
   std::vector<double> edges_, rho_, pres_, vel_, counts_;
   bool given_particles_, given_spacing_, equal_mass_, centred_;
-  double spacing_ = 0, smoothing_;
+  double spacing_ = 0;
   bool closed_;
   std::vector<double> wall_velocity_;
   std::vector<std::string> wall_start_;
@@ -206,16 +185,13 @@ void register_shock_tube(Registry& r) {
   p.boolean("centred", false,
             "Particles at the centres of their intervals (false: Liu & Liu's layout, which "
             "leaves a gap of dx_L + dx_R at each inner edge)");
-  p.real("initial_smoothing", 0.0,
-         "Eq. 32 smoothing of rho and u across each inner edge, width d in units of half the "
-         "larger adjacent spacing (0: off)")
-      .min(0);
   p.string("ends", "free", "free: nothing beyond the outer particles; closed: a wall at each end")
       .choices({"free", "closed"});
   p.reals("wall_velocity", "0 0", "Velocity of the left and right end walls once they move [m/s]");
-  p.strings("wall_start", "shock shock",
-            "When each end wall starts to move: 'shock' (when the incident shock arrives: a "
-            "particle within 2h has p above wall_trigger_ratio x its initial p), 'never', or a time");
+  p.strings(
+      "wall_start", "shock shock",
+      "When each end wall starts to move: 'shock' (when the incident shock arrives: a "
+      "particle within 2h has p above wall_trigger_ratio x its initial p), 'never', or a time");
   p.real("wall_trigger_ratio", 1.5, "Pressure ratio that signals the shock's arrival at a wall")
       .positive();
   register_plugin<Scene, ShockTube, 1>(

@@ -17,7 +17,6 @@
     <particles>320 80</particles>
     <equal_mass>true</equal_mass>
     <centred>true</centred>
-    <initial_smoothing>1</initial_smoothing>
   </scene>
   <kernel><type>cubic_spline</type></kernel>
   <neighbours><type>cell_list</type></neighbours>
@@ -27,7 +26,7 @@
     <gamma>1.4</gamma>
   </eos>
   <integrator><type>ssp_rk3</type></integrator>
-  <stabilizers><list>artificial_viscosity</list></stabilizers>
+  <stabilizers><list>initial_smoothing artificial_viscosity</list></stabilizers>
   <stabilizer.artificial_viscosity>
     <alpha>1</alpha>
     <beta>1</beta>

@@ -1,0 +1,89 @@
+// Initial smoothing (Monaghan 1997; METHOD.md section 5, Eq. 32) of rho and u across the scene's
+// initial discontinuity: f = (f_in + f_out e^(x/d)) / (1 + e^(x/d)), applied once before step 1.
+#include <algorithm>
+#include <cmath>
+#include <cspm/errors.hpp>
+#include <cspm/plugin.hpp>
+#include <cspm/stabilizer.hpp>
+#include <string>
+#include <vector>
+
+namespace cspm {
+namespace {
+
+/// Beyond |x/d| = kMaxExponent the blend equals the side state to e^-50 ~ 2e-22 relative:
+/// such particles keep the scene's values (and the exponential never overflows).
+constexpr double kMaxExponent = 50.0;
+
+/// Each owned particle takes the discontinuity nearest to it (smallest |distance|); x is the
+/// signed distance (< 0 inside), d = width x half the larger adjacent particle spacing. Masses and
+/// velocities are unchanged; p and c follow from the EOS (the core closes the state afterwards).
+template <int Dim>
+class InitialSmoothing : public Stabilizer<Dim> {
+ public:
+  explicit InitialSmoothing(const Params& p) : width_(p.real("width")) {}
+
+  void initialize(Particles<Dim>& ps, const StepContext<Dim>& ctx) override {
+    if (!ctx.discontinuities || ctx.discontinuities->empty())
+      throw InputError("initial_smoothing: the scene poses no initial discontinuity");
+    const std::vector<Discontinuity<Dim>>& ds = *ctx.discontinuities;
+    std::vector<double> d(ds.size());
+    for (std::size_t k = 0; k < ds.size(); ++k) {
+      if (!ds[k].distance)
+        throw InputError("initial_smoothing: initial discontinuity " + std::to_string(k) +
+                         " has no distance function");
+      d[k] = width_ * 0.5 * std::max(ds[k].spacing_in, ds[k].spacing_out);
+      if (!(d[k] > 0) || !std::isfinite(d[k]))
+        throw InputError("initial_smoothing: initial discontinuity " + std::to_string(k) +
+                         " has no particle spacing (spacing_in, spacing_out must be > 0)");
+    }
+    changed_ = 0;
+    for (Index i = 0; i < ps.n_owned; ++i) {
+      const Vec<Dim> xi = ps.x.col(i);
+      std::size_t best = 0;
+      double x = ds[0].distance(xi);
+      for (std::size_t k = 1; k < ds.size(); ++k) {
+        const double xk = ds[k].distance(xi);
+        if (std::abs(xk) < std::abs(x)) best = k, x = xk;
+      }
+      if (!std::isfinite(x))
+        throw InputError("initial_smoothing: the distance of particle " + std::to_string(i) +
+                         " from the initial discontinuity is not finite");
+      const double s = std::abs(x / d[best]);
+      if (s >= kMaxExponent) continue;
+      // Eq. 32 as f_near + (f_far - f_near) / (1 + e^|x/d|): the same function, but it tends to
+      // the near side's state exactly (no round-off step at the edge of the band) and is
+      // monotone on either side in floating point too.
+      const Discontinuity<Dim>& dc = ds[best];
+      const bool inside = x < 0;
+      const double weight = 1.0 / (1.0 + std::exp(s));
+      const double rho_near = inside ? dc.rho_in : dc.rho_out,
+                   rho_far = inside ? dc.rho_out : dc.rho_in;
+      const double u_near = inside ? dc.u_in : dc.u_out, u_far = inside ? dc.u_out : dc.u_in;
+      ps.rho[i] = rho_near + (rho_far - rho_near) * weight;
+      ps.u[i] = u_near + (u_far - u_near) * weight;
+      ++changed_;
+    }
+  }
+
+  std::map<std::string, double> statistics() const override {
+    return {{"initial_smoothing_particles", double(changed_)}};
+  }
+
+ private:
+  double width_;
+  long changed_ = 0;  // particles within 50 d of a discontinuity
+};
+
+}  // namespace
+
+void register_initial_smoothing(Registry& r) {
+  ParamList p;
+  p.real("width", 1.0, "d in units of half the larger adjacent particle spacing").positive();
+  register_plugin<Stabilizer, InitialSmoothing, 1, 2, 3>(
+      r, "initial_smoothing",
+      "Initial smoothing of rho and u across the initial discontinuity (Monaghan 1997, Eq. 32)",
+      std::move(p));
+}
+
+}  // namespace cspm

@@ -1,0 +1,94 @@
+// Velocity field smoothing (METHOD.md section 5, Eq. 31): after every step the Shepard average
+// v_i <- sum_j v_j W'_ij V_j / sum_j W'_ij V_j (self term included) over h' = h_factor x h.
+#include <algorithm>
+#include <cspm/plugin.hpp>
+#include <cspm/stabilizer.hpp>
+#include <stdexcept>
+
+namespace cspm {
+namespace {
+
+/// Second, independent Shepard average of the velocity with its own smoothing length h'_i and
+/// its own neighbour set (pairs use h'_ij = (h'_i + h'_j) / 2, like the main set). The new
+/// velocities are gathered into a buffer and copied back, so the result depends neither on the
+/// particle order nor on the thread count. Buffers are members: no allocation per step after
+/// the first at the same particle count.
+template <int Dim>
+class VelocitySmoothing : public Stabilizer<Dim> {
+ public:
+  explicit VelocitySmoothing(const Params& p) : h_factor_(p.real("h_factor")) {}
+
+  void after_step(Particles<Dim>& ps, const StepContext<Dim>& ctx) override {
+    if (!ctx.kernel || !ctx.search)
+      throw std::invalid_argument(
+          "velocity_smoothing: the step context has no kernel or neighbour search");
+    const Kernel<Dim>& kernel = *ctx.kernel;
+    const Index n = ps.n_owned;
+    h_ = h_factor_ * ps.h;  // all particles: ghosts are neighbours too
+    ctx.search->build(ps.x, h_, kernel.support(), nb_);
+    nb_.compute_geometry(ps.x, h_);
+    nb_.compute_kernel(kernel);
+
+    // Self terms W'(0, h'_i) of the owned particles.
+    if (zeros_.size() != n) zeros_.setZero(n);
+    w0_.resize(n);
+    dw0_.resize(n);
+    kernel.evaluate(zeros_.data(), h_.data(), w0_.data(), dw0_.data(), n);
+
+    v_new_.resize(Dim, n);
+    double max_change = 0;
+#pragma omp parallel for schedule(static) reduction(max : max_change)
+    for (Index i = 0; i < n; ++i) {
+      const double self = w0_[i] * ps.volume(i);
+      Vec<Dim> num = self * ps.v.col(i);
+      double den = self;
+      for (Index e = nb_.offset[std::size_t(i)]; e < nb_.offset[std::size_t(i) + 1]; ++e) {
+        const Index j = nb_.j[std::size_t(e)];
+        const double wv = nb_.w[std::size_t(e)] * ps.volume(j);
+        num += wv * ps.v.col(j);
+        den += wv;
+      }
+      v_new_.col(i) = num / den;
+      max_change = std::max(max_change, (v_new_.col(i) - ps.v.col(i)).norm());
+    }
+    ps.v.leftCols(n) = v_new_;
+
+    calls_ += 1;
+    particle_updates_ += double(n);
+    neighbours_ += n > 0 ? double(nb_.offset[std::size_t(n)] - nb_.offset[0]) : 0.0;
+    max_change_ = std::max(max_change_, max_change);
+  }
+
+  std::map<std::string, double> statistics() const override {
+    return {{"velocity_smoothing_calls", double(calls_)},
+            {"velocity_smoothing_mean_neighbours",
+             particle_updates_ > 0 ? neighbours_ / particle_updates_ : 0.0},
+            {"velocity_smoothing_max_velocity_change", max_change_}};
+  }
+
+ private:
+  double h_factor_;
+  Neighbours<Dim> nb_;  // the h' neighbour set (self excluded, as in the main set)
+  Scalars h_;           // h'_i of all particles
+  Scalars zeros_, w0_, dw0_;
+  Points<Dim> v_new_;
+  long calls_ = 0;
+  double particle_updates_ = 0, neighbours_ = 0;  // sums over calls (self excluded)
+  double max_change_ = 0;                         // largest |v_new - v| over the run
+};
+
+}  // namespace
+
+void register_velocity_smoothing(Registry& r) {
+  ParamList p;
+  p.real("h_factor", 0.6,
+         "h' = h_factor x h: the field-smoothing length of Eq. 31 (calibrated on the 1D tube "
+         "with h = one spacing, see README; too large damps too much, <= 0.5 does nothing)")
+      .positive();
+  register_plugin<Stabilizer, VelocitySmoothing, 1, 2, 3>(
+      r, "velocity_smoothing",
+      "Velocity field smoothing (Eq. 31): Shepard average of v over h' after every step",
+      std::move(p));
+}
+
+}  // namespace cspm

@@ -1,0 +1,553 @@
+// Unit tests of the stabilizers: velocity field smoothing (METHOD.md Eq. 31), initial smoothing
+// (Eq. 32, Monaghan 1997) and the Monaghan-Gingold artificial viscosity (Eq. 28-29).
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cspm/errors.hpp>
+#include <cspm/kernel.hpp>
+#include <cspm/neighbours.hpp>
+#include <cspm/stabilizer.hpp>
+#include <numeric>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "support.hpp"
+
+namespace cspm {
+namespace {
+
+/// "key = value" with the value printed exactly.
+std::string param(const std::string& key, double value) {
+  std::ostringstream s;
+  s.precision(17);
+  s << key << " = " << value;
+  return s.str();
+}
+
+/// Lattice coordinate k_d of particle i of a lattice with per_axis points per axis.
+template <int Dim>
+int lattice_index(Index i, int per_axis, int d) {
+  for (int e = 0; e < d; ++e) i /= per_axis;
+  return int(i % per_axis);
+}
+
+/// Particles on a lattice of spacing dx in [0, (per_axis - 1) dx]^Dim, optionally jittered and
+/// with irregular densities (hence volumes); h = h_over_dx * dx, all owned.
+template <int Dim>
+Particles<Dim> lattice(int per_axis, double dx, double h_over_dx, double jitter = 0,
+                       bool irregular_rho = false, unsigned seed = 42) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> u(-jitter * dx, jitter * dx);
+  Index n = 1;
+  for (int d = 0; d < Dim; ++d) n *= per_axis;
+  Particles<Dim> ps;
+  ps.resize(n);
+  for (Index i = 0; i < n; ++i) {
+    for (int d = 0; d < Dim; ++d)
+      ps.x(d, i) = double(lattice_index<Dim>(i, per_axis, d)) * dx + (jitter > 0 ? u(gen) : 0.0);
+    ps.rho[i] = irregular_rho ? 1.0 + 0.3 * std::sin(double(i)) : 1.0;
+    ps.m[i] = ps.rho[i] * std::pow(dx, Dim);
+    ps.h[i] = h_over_dx * dx;
+    ps.c[i] = 1.0;
+  }
+  return ps;
+}
+
+/// Kernel, neighbour search and a step context pointing at them.
+template <int Dim>
+struct Tools {
+  std::unique_ptr<Kernel<Dim>> kernel = test::make<Kernel, Dim>("cubic_spline");
+  std::unique_ptr<NeighbourSearch<Dim>> search = test::make<NeighbourSearch, Dim>("cell_list");
+  StepContext<Dim> ctx;
+  Tools() {
+    ctx.kernel = kernel.get();
+    ctx.search = search.get();
+  }
+};
+
+/// Applies velocity_smoothing with h_factor `calls` times (same plugin object).
+template <int Dim>
+void smooth(Particles<Dim>& ps, double h_factor, int calls = 1) {
+  Tools<Dim> t;
+  auto st = test::make<Stabilizer, Dim>("velocity_smoothing", param("h_factor", h_factor));
+  for (int k = 0; k < calls; ++k) st->after_step(ps, t.ctx);
+}
+
+/// Whether every lattice coordinate of particle i is at least `reach` from the lattice's edges:
+/// then the whole kernel support of i lies inside the lattice.
+template <int Dim>
+bool interior(const Particles<Dim>& ps, Index i, double x_max, double reach) {
+  for (int d = 0; d < Dim; ++d)
+    if (ps.x(d, i) < reach - 1e-12 || ps.x(d, i) > x_max - reach + 1e-12) return false;
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// velocity_smoothing (Eq. 31)
+
+template <int Dim>
+void check_uniform_field(int per_axis) {
+  // Jittered lattice, irregular volumes: a Shepard average reproduces a constant exactly up to
+  // round-off (sum c W V / sum W V = c): ~10-50 terms of O(1) give a few 1e-16.
+  auto ps = lattice<Dim>(per_axis, 0.1, 1.3, 0.3, true);
+  Vec<Dim> v0;
+  for (int d = 0; d < Dim; ++d) v0[d] = 0.3 - 0.7 * d;
+  for (Index i = 0; i < ps.size(); ++i) ps.v.col(i) = v0;
+  smooth(ps, 1.0);
+  for (Index i = 0; i < ps.size(); ++i) EXPECT_LT((ps.v.col(i) - v0).norm(), 1e-14) << i;
+}
+
+TEST(StabilizerVelocitySmoothing, UniformFieldExact1D) {
+  check_uniform_field<1>(60);
+}
+TEST(StabilizerVelocitySmoothing, UniformFieldExact2D) {
+  check_uniform_field<2>(15);
+}
+
+template <int Dim>
+void check_linear_field(int per_axis, double h_factor) {
+  // Regular lattice, uniform volumes and h: where the whole support of W' lies inside the
+  // lattice, the first moment sum_j W'_ij V_j (x_j - x_i) vanishes by symmetry, so the Shepard
+  // average reproduces a linear field. Tolerance 1e-12: round-off of sums of ~10-50 terms of
+  // O(1) (a few 1e-16) and of the nearly-but-not-bitwise symmetric distances i*dx - j*dx, with a
+  // wide margin, yet far below the O(1e-2) error next to a free end (also checked).
+  const double dx = 0.1, h = 1.3 * dx;
+  auto ps = lattice<Dim>(per_axis, dx, h / dx);
+  Vec<Dim> a;
+  Mat<Dim> b;
+  for (int d = 0; d < Dim; ++d) a[d] = 0.2 + d;
+  b = Mat<Dim>::Identity() * 0.5;
+  b(0, Dim - 1) += 0.25;
+  auto field = [&](const Vec<Dim>& x) -> Vec<Dim> { return a + b.transpose() * x; };
+  for (Index i = 0; i < ps.size(); ++i) ps.v.col(i) = field(ps.x.col(i));
+  smooth(ps, h_factor);
+  const double x_max = (per_axis - 1) * dx, reach = 2.0 * h_factor * h;  // cubic: support 2h'
+  double interior_error = 0, edge_error = 0;
+  Index interior_count = 0;
+  for (Index i = 0; i < ps.size(); ++i) {
+    const double err = (ps.v.col(i) - field(ps.x.col(i))).norm();
+    if (interior(ps, i, x_max, reach)) {
+      interior_error = std::max(interior_error, err);
+      ++interior_count;
+    } else {
+      edge_error = std::max(edge_error, err);
+    }
+  }
+  EXPECT_GT(interior_count, 0);
+  EXPECT_LT(interior_error, 1e-12);
+  EXPECT_GT(edge_error, 1e-3);  // a free end biases the average: why only the interior is exact
+}
+
+TEST(StabilizerVelocitySmoothing, LinearFieldExactInInterior1D) {
+  check_linear_field<1>(60, 1.0);
+  check_linear_field<1>(60, 1.5);
+}
+TEST(StabilizerVelocitySmoothing, LinearFieldExactInInterior2D) {
+  check_linear_field<2>(20, 1.0);
+  check_linear_field<2>(20, 1.5);
+}
+
+TEST(StabilizerVelocitySmoothing, DampsZigZagMode1D) {
+  // 1D regular lattice, spacing 1, h = 1, v_i = (-1)^i. With W(q) ~ 1 - 3/2 q^2 + 3/4 q^3 (q < 1),
+  // (2 - q)^3 / 4 (1 <= q < 2) and q = k / h' at the lattice distances k, an interior particle
+  // gets v_new / v_old = sum_k (-1)^k W(k/h') / sum_k W(k/h') (the normalisation cancels):
+  //   h' = 0.5: no neighbour inside r < 2h' = 1            -> 1        (no damping)
+  //   h' = 1:   W = 1, 1/4 (k = +-1)                        -> (1 - 1/2) / (1 + 1/2) = 1/3
+  //   h' = 1.5: W = 1, 5/9 (k = +-1), 2/27 (k = +-2)        -> (1/27) / (61/27) = 1/61
+  struct Case {
+    double h_factor, factor, bound;
+  };
+  for (const Case c :
+       {Case{0.5, 1.0, 1.0}, Case{1.0, 1.0 / 3.0, 0.34}, Case{1.5, 1.0 / 61, 0.02}}) {
+    auto ps = lattice<1>(41, 1.0, 1.0);
+    for (Index i = 0; i < ps.size(); ++i) ps.v(0, i) = (i % 2 ? -1.0 : 1.0);
+    const Scalars v0 = ps.v.row(0).transpose();
+    smooth(ps, c.h_factor);
+    for (Index i = 3; i < ps.size() - 3; ++i) {
+      const double ratio = ps.v(0, i) / v0[i];
+      EXPECT_NEAR(ratio, c.factor, 1e-14) << "h_factor " << c.h_factor << " particle " << i;
+      EXPECT_LE(std::abs(ratio), c.bound);
+    }
+  }
+}
+
+TEST(StabilizerVelocitySmoothing, ReusedBuffersRepeatTheDamping) {
+  // A second call on the same object (buffers reused at the same size) damps by 1/3 again.
+  auto ps = lattice<1>(41, 1.0, 1.0);
+  for (Index i = 0; i < ps.size(); ++i) ps.v(0, i) = (i % 2 ? -1.0 : 1.0);
+  Tools<1> t;
+  auto st = test::make<Stabilizer, 1>("velocity_smoothing", "h_factor = 1");
+  st->after_step(ps, t.ctx);
+  st->after_step(ps, t.ctx);
+  for (Index i = 4; i < ps.size() - 4; ++i)
+    EXPECT_NEAR(ps.v(0, i), (i % 2 ? -1.0 : 1.0) / 9.0, 1e-14) << i;
+  // Rows: 2 neighbours (r < 2h' = 2) inside, 1 at either end, 2 calls.
+  const auto stats = st->statistics();
+  EXPECT_EQ(stats.at("velocity_smoothing_calls"), 2.0);
+  EXPECT_DOUBLE_EQ(stats.at("velocity_smoothing_mean_neighbours"), 80.0 / 41.0);
+  EXPECT_DOUBLE_EQ(stats.at("velocity_smoothing_max_velocity_change"), 2.0 / 3.0);
+}
+
+TEST(StabilizerVelocitySmoothing, DampsCheckerboard2D) {
+  // v_x = (-1)^(kx + ky) on a 2D lattice, h = 1.3 dx: the interior amplitude is reduced by the
+  // same factor everywhere, below 1/2 for h_factor = 1.
+  const int per_axis = 20;
+  auto ps = lattice<2>(per_axis, 1.0, 1.3);
+  auto sign = [&](Index i) {
+    return (lattice_index<2>(i, per_axis, 0) + lattice_index<2>(i, per_axis, 1)) % 2 ? -1.0 : 1.0;
+  };
+  for (Index i = 0; i < ps.size(); ++i) ps.v(0, i) = sign(i);
+  smooth(ps, 1.0);
+  double lo = INFINITY, hi = -INFINITY;
+  for (Index i = 0; i < ps.size(); ++i) {
+    if (!interior(ps, i, per_axis - 1.0, 2.6)) continue;
+    EXPECT_EQ(ps.v(1, i), 0.0);
+    lo = std::min(lo, ps.v(0, i) * sign(i));
+    hi = std::max(hi, ps.v(0, i) * sign(i));
+  }
+  EXPECT_LT(hi - lo, 1e-14);
+  EXPECT_LT(std::abs(hi), 0.5);
+}
+
+TEST(StabilizerVelocitySmoothing, IndependentOfParticleOrderAndThreads) {
+  auto ps = lattice<2>(15, 0.1, 1.3, 0.3, true);
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (Index i = 0; i < ps.size(); ++i) ps.v.col(i) = Vec<2>(u(gen), u(gen));
+  const Index n = ps.size();
+  std::vector<Index> perm(static_cast<std::size_t>(n));
+  std::iota(perm.begin(), perm.end(), Index(0));
+  std::shuffle(perm.begin(), perm.end(), gen);
+  Particles<2> q;  // q's particle k is ps's particle perm[k]
+  q.resize(n);
+  for (Index k = 0; k < n; ++k) {
+    const Index i = perm[std::size_t(k)];
+    q.x.col(k) = ps.x.col(i);
+    q.v.col(k) = ps.v.col(i);
+    q.m[k] = ps.m[i];
+    q.rho[k] = ps.rho[i];
+    q.h[k] = ps.h[i];
+  }
+  Particles<2> one = ps;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  smooth(one, 1.0);
+  omp_set_num_threads(std::max(threads, 3));
+  smooth(ps, 1.0);
+  smooth(q, 1.0);
+  omp_set_num_threads(threads);
+  EXPECT_EQ(ps.v, one.v);  // bitwise: each particle's sum is formed by one thread, in row order
+  for (Index k = 0; k < n; ++k)  // only the summation order differs: round-off
+    EXPECT_LT((q.v.col(k) - ps.v.col(perm[std::size_t(k)])).norm(), 1e-15) << k;
+}
+
+TEST(StabilizerVelocitySmoothing, LargerHFactorDampsMore) {
+  // A random field on a 2D lattice: the interior variance about the mean falls with h'.
+  const int per_axis = 30;
+  auto base = lattice<2>(per_axis, 1.0, 1.3);
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (Index i = 0; i < base.size(); ++i) base.v.col(i) = Vec<2>(u(gen), u(gen));
+  auto variance = [&](const Particles<2>& ps) {
+    Vec<2> mean = Vec<2>::Zero();
+    double sum2 = 0;
+    Index count = 0;
+    for (int pass = 0; pass < 2; ++pass)
+      for (Index i = 0; i < ps.size(); ++i) {
+        if (!interior(ps, i, per_axis - 1.0, 4.0)) continue;
+        if (pass == 0) {
+          mean += ps.v.col(i);
+          ++count;
+        } else {
+          sum2 += (ps.v.col(i) - mean / double(count)).squaredNorm();
+        }
+      }
+    return sum2 / double(count);
+  };
+  double previous = variance(base);
+  for (double h_factor : {0.5, 1.0, 1.5}) {
+    auto ps = base;
+    smooth(ps, h_factor);
+    const double var = variance(ps);
+    EXPECT_LT(var, previous) << "h_factor " << h_factor;
+    previous = var;
+  }
+}
+
+TEST(StabilizerVelocitySmoothing, ActsOnOwnedParticlesOnly) {
+  // Ghosts [n_owned, size) are neighbours but keep their velocities.
+  auto ps = lattice<1>(30, 1.0, 1.0);
+  for (Index i = 0; i < ps.size(); ++i) ps.v(0, i) = (i % 2 ? -1.0 : 1.0);
+  ps.n_owned = ps.size() - 5;
+  smooth(ps, 1.0);
+  for (Index i = ps.n_owned; i < ps.size(); ++i) EXPECT_EQ(ps.v(0, i), (i % 2 ? -1.0 : 1.0));
+  const Index last = ps.n_owned - 1;  // its ghost neighbour counted: damped by 1/3 as inside
+  EXPECT_NEAR(ps.v(0, last), (last % 2 ? -1.0 : 1.0) / 3.0, 1e-14);
+}
+
+// ---------------------------------------------------------------------------------------------
+// initial_smoothing (Eq. 32)
+
+/// Eq. 32 literally. The plugin evaluates it in an equivalent form (see initial_smoothing.cpp):
+/// they agree to a few ulps, hence the 4e-15 tolerances below (values are O(1)).
+double blend(double f_in, double f_out, double s) {
+  return (f_in + f_out * std::exp(s)) / (1.0 + std::exp(s));
+}
+
+/// Expects `f` to throw an InputError whose message contains `what`.
+template <class F>
+void expect_input_error(F f, const std::string& what) {
+  try {
+    f();
+    ADD_FAILURE() << "no InputError; expected one containing '" << what << "'";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+  }
+}
+
+TEST(StabilizerInitialSmoothing, TwoRegions1D) {
+  // Left x in [-2, 0] spacing 0.01 (rho 1, u 2.5), right (0, 2] spacing 0.04 (rho 0.25, u 1.795):
+  // d = 0.5 * 0.04 = 0.02.
+  const double dl = 0.01, dr = 0.04, d = 0.02;
+  Discontinuity<1> jump{[](const Vec<1>& y) { return y[0]; }, 1.0, 2.5, 0.25, 1.795, dl, dr};
+  Particles<1> ps;
+  ps.resize(201 + 50);
+  for (Index i = 0; i < ps.size(); ++i) {
+    const bool left = i <= 200;
+    ps.x(0, i) = left ? -double(200 - i) * dl : double(i - 200) * dr;
+    ps.rho[i] = left ? jump.rho_in : jump.rho_out;
+    ps.u[i] = left ? jump.u_in : jump.u_out;
+    ps.m[i] = ps.rho[i] * (left ? dl : dr);
+    ps.v(0, i) = 0.1 * double(i);
+    ps.h[i] = 1.3 * (left ? dl : dr);
+  }
+  const Particles<1> before = ps;
+  std::vector<Discontinuity<1>> jumps{jump};
+  StepContext<1> ctx;
+  ctx.discontinuities = &jumps;
+  auto st = test::make<Stabilizer, 1>("initial_smoothing");
+  st->initialize(ps, ctx);
+
+  EXPECT_EQ(ps.m, before.m);
+  EXPECT_EQ(ps.v, before.v);
+  for (Index i = 0; i < ps.size(); ++i) {
+    const double x = ps.x(0, i);
+    // Everywhere Eq. 32; beyond 30 d it differs from the side state by < e^-30 ~ 1e-13.
+    EXPECT_NEAR(ps.rho[i], blend(1.0, 0.25, x / d), 4e-15) << x;
+    EXPECT_NEAR(ps.u[i], blend(2.5, 1.795, x / d), 4e-15) << x;
+    if (std::abs(x) >= 30 * d) {
+      EXPECT_NEAR(ps.rho[i], before.rho[i], 1e-12) << x;
+      EXPECT_NEAR(ps.u[i], before.u[i], 1e-12) << x;
+    }
+    if (i > 0) {  // monotone across the jump (x ascending), strictly so within 10 d
+      EXPECT_LE(ps.rho[i], ps.rho[i - 1]) << x;
+      EXPECT_LE(ps.u[i], ps.u[i - 1]) << x;
+      if (std::abs(x) < 10 * d) {
+        EXPECT_LT(ps.rho[i], ps.rho[i - 1]) << x;
+        EXPECT_LT(ps.u[i], ps.u[i - 1]) << x;
+      }
+    }
+  }
+  // At the jump, the mean; one right spacing out (x = 2d), (f_in + f_out e^2) / (1 + e^2).
+  EXPECT_DOUBLE_EQ(ps.rho[200], 0.625);
+  EXPECT_DOUBLE_EQ(ps.u[200], 0.5 * (2.5 + 1.795));
+  const double e2 = std::exp(2.0);
+  EXPECT_NEAR(ps.rho[201], (1.0 + 0.25 * e2) / (1.0 + e2), 4e-15);
+  EXPECT_GT(st->statistics().at("initial_smoothing_particles"), 0.0);
+
+  // width = 2 doubles d: one right spacing out is x = d.
+  Particles<1> wide = before;
+  test::make<Stabilizer, 1>("initial_smoothing", "width = 2")->initialize(wide, ctx);
+  EXPECT_NEAR(wide.rho[201], blend(1.0, 0.25, 1.0), 4e-15);
+  EXPECT_GT(wide.rho[201], ps.rho[201]);
+}
+
+TEST(StabilizerInitialSmoothing, NearestOfSeveralDiscontinuities1D) {
+  // Three regions: rho 1 | 0.25 | 0.5 with jumps at x = 0 and x = 1, spacing 0.01 (d = 0.005).
+  const double s = 0.01;
+  std::vector<Discontinuity<1>> jumps{
+      {[](const Vec<1>& y) { return y[0]; }, 1.0, 3.0, 0.25, 2.0, s, s},
+      {[](const Vec<1>& y) { return y[0] - 1.0; }, 0.25, 2.0, 0.5, 1.0, s, s}};
+  Particles<1> ps;
+  ps.resize(301);
+  for (Index i = 0; i < ps.size(); ++i) {
+    const double x = -1.0 + double(i) * s;
+    ps.x(0, i) = x;
+    const int region = i < 100 ? 0 : i < 200 ? 1 : 2;  // at the jumps: the inner state
+    ps.rho[i] = region == 0 ? 1.0 : region == 1 ? 0.25 : 0.5;
+    ps.u[i] = region == 0 ? 3.0 : region == 1 ? 2.0 : 1.0;
+    ps.m[i] = ps.rho[i] * s;
+  }
+  StepContext<1> ctx;
+  ctx.discontinuities = &jumps;
+  const Particles<1> before = ps;
+  test::make<Stabilizer, 1>("initial_smoothing")->initialize(ps, ctx);
+  EXPECT_NEAR(ps.rho[100], 0.625, 1e-13);  // x = 0 (-1 + 100 * 0.01 up to round-off)
+  EXPECT_NEAR(ps.u[100], 2.5, 1e-13);
+  EXPECT_NEAR(ps.rho[200], 0.375, 1e-13);  // x = 1 (-1 + 200 * 0.01 up to round-off)
+  EXPECT_NEAR(ps.u[200], 1.5, 1e-13);
+  EXPECT_NEAR(ps.rho[150], 0.25, 1e-12);  // midway, 50 d from both
+  for (Index i : {0, 60, 140, 160, 240, 300}) {
+    EXPECT_NEAR(ps.rho[i], before.rho[i], 1e-12) << i;
+    EXPECT_NEAR(ps.u[i], before.u[i], 1e-12) << i;
+  }
+  EXPECT_GT(ps.rho[199], 0.25);  // region 1 side of the second jump rises towards 0.5
+  EXPECT_LT(ps.rho[199], 0.375);
+}
+
+TEST(StabilizerInitialSmoothing, CircularDiscontinuity2D) {
+  // Lattice of spacing 1/64 on [-1, 1]^2, a circle R = 0.5 (32 spacings): d = 1/128.
+  const int per_axis = 129;
+  const double s = 1.0 / 64, R = 0.5, d = 0.5 * s;
+  Discontinuity<2> circle{
+      [R](const Vec<2>& y) { return y.norm() - R; }, 1.0, 2.5, 0.125, 2.0, s, s};
+  auto ps = lattice<2>(per_axis, s, 1.3);
+  for (Index i = 0; i < ps.size(); ++i) {
+    ps.x.col(i) -= Vec<2>(1.0, 1.0);
+    const bool inside = ps.x.col(i).norm() <= R;
+    ps.rho[i] = inside ? 1.0 : 0.125;
+    ps.u[i] = inside ? 2.5 : 2.0;
+    ps.m[i] = ps.rho[i] * s * s;
+  }
+  const Particles<2> before = ps;
+  std::vector<Discontinuity<2>> jumps{circle};
+  StepContext<2> ctx;
+  ctx.discontinuities = &jumps;
+  test::make<Stabilizer, 2>("initial_smoothing")->initialize(ps, ctx);
+
+  std::vector<Index> by_radius(std::size_t(ps.size()));
+  std::iota(by_radius.begin(), by_radius.end(), Index(0));
+  std::stable_sort(by_radius.begin(), by_radius.end(),
+                   [&](Index a, Index b) { return ps.x.col(a).norm() < ps.x.col(b).norm(); });
+  for (std::size_t k = 0; k < by_radius.size(); ++k) {
+    const Index i = by_radius[k];
+    const double x = ps.x.col(i).norm() - R;
+    EXPECT_NEAR(ps.rho[i], blend(1.0, 0.125, x / d), 4e-15) << i;
+    EXPECT_NEAR(ps.u[i], blend(2.5, 2.0, x / d), 4e-15) << i;
+    if (std::abs(x) >= 30 * d) {
+      EXPECT_NEAR(ps.rho[i], before.rho[i], 1e-12) << i;
+      EXPECT_NEAR(ps.u[i], before.u[i], 1e-12) << i;
+    }
+    if (k > 0) {
+      EXPECT_LE(ps.rho[i], ps.rho[by_radius[k - 1]]) << i;  // monotone in radius
+    }
+  }
+  const Index on_circle = 64 + 96 * 129;  // (0, 0.5): lattice point (64, 96)
+  EXPECT_DOUBLE_EQ(ps.x(1, on_circle), 0.5);
+  EXPECT_DOUBLE_EQ(ps.rho[on_circle], 0.5625);
+  EXPECT_DOUBLE_EQ(ps.u[on_circle], 2.25);
+  EXPECT_EQ(ps.m, before.m);
+}
+
+TEST(StabilizerInitialSmoothing, ErrorWithoutDiscontinuity) {
+  auto ps = lattice<1>(10, 0.1, 1.3);
+  auto st = test::make<Stabilizer, 1>("initial_smoothing");
+  StepContext<1> ctx;  // discontinuities == nullptr
+  expect_input_error([&] { st->initialize(ps, ctx); }, "the scene poses no initial discontinuity");
+  std::vector<Discontinuity<1>> none;
+  ctx.discontinuities = &none;
+  expect_input_error([&] { st->initialize(ps, ctx); }, "the scene poses no initial discontinuity");
+  std::vector<Discontinuity<1>> no_spacing{{[](const Vec<1>& y) { return y[0]; }, 1, 1, 2, 2}};
+  ctx.discontinuities = &no_spacing;
+  expect_input_error([&] { st->initialize(ps, ctx); }, "has no particle spacing");
+}
+
+// ---------------------------------------------------------------------------------------------
+// artificial_viscosity (Eq. 28-29)
+
+struct ViscosityCase {
+  Particles<2> ps;
+  Neighbours<2> nb;
+  Rates<2> out;
+
+  explicit ViscosityCase(Particles<2> p) : ps(std::move(p)) {}
+
+  void evaluate(const std::string& params = "") {
+    Tools<2> t;
+    t.search->build(ps.x, ps.h, t.kernel->support(), nb);
+    nb.compute_geometry(ps.x, ps.h);
+    nb.compute_kernel(*t.kernel);
+    out.resize(ps.size());
+    test::make<Stabilizer, 2>("artificial_viscosity", params)->add_rates(ps, nb, out, t.ctx);
+  }
+};
+
+TEST(StabilizerArtificialViscosity, ZeroForRecedingPairs) {
+  // Uniform expansion v = 0.5 x: v_ij . x_ij = 0.5 |x_ij|^2 > 0 for every pair.
+  ViscosityCase c(lattice<2>(10, 0.1, 1.3, 0.3, true));
+  c.ps.v = 0.5 * c.ps.x;
+  c.evaluate();
+  EXPECT_GT(c.nb.entries(), 0);
+  EXPECT_EQ(c.out.dv.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(c.out.du.cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(StabilizerArtificialViscosity, HeatsApproachingPairs) {
+  // Uniform compression v = -0.5 x: every particle with neighbours is heated.
+  ViscosityCase c(lattice<2>(10, 0.1, 1.3, 0.3, true));
+  c.ps.v = -0.5 * c.ps.x;
+  c.evaluate();
+  for (Index i = 0; i < c.ps.size(); ++i) EXPECT_GT(c.out.du[i], 0.0) << i;
+
+  // Two particles head-on: Eq. 28-29 by hand (alpha = beta = 1, eta^2 = 0.01, c = rho = 1).
+  Particles<2> two;
+  two.resize(2);
+  two.x << 0.0, 0.1, 0.0, 0.0;
+  two.v << 1.0, -1.0, 0.0, 0.0;
+  two.m.setConstant(0.01);
+  two.rho.setConstant(1.0);
+  two.c.setConstant(1.0);
+  two.h.setConstant(0.1);
+  ViscosityCase p(two);
+  p.evaluate();
+  const double h = 0.1, r = 0.1, vx = -0.2;  // v_01 . x_01 = 2 * (-0.1)
+  const double phi = h * vx / (r * r + 0.01 * h * h);
+  const double pi01 = -phi + phi * phi;
+  const double g = test::make<Kernel, 2>("cubic_spline")->dwdr(r, h) * (-1.0);  // x_01 / r = -1
+  EXPECT_NEAR(p.out.dv(0, 0), -0.01 * pi01 * g, 1e-12);
+  EXPECT_LT(p.out.dv(0, 0), 0.0);  // particle 0 (moving +x) decelerates
+  EXPECT_NEAR(p.out.dv(0, 1), -p.out.dv(0, 0), 1e-12);
+  EXPECT_NEAR(p.out.du[0], 0.5 * 0.01 * pi01 * 2.0 * g, 1e-12);
+  EXPECT_GT(p.out.du[0], 0.0);
+  EXPECT_DOUBLE_EQ(p.out.du[0], p.out.du[1]);
+}
+
+TEST(StabilizerArtificialViscosity, ConservesMomentumAndEnergy2D) {
+  // Random layout, masses, sound speeds and velocities. Pi_ij is symmetric and grad_i W_ij
+  // antisymmetric, so sum_i m_i dv_i = 0 and sum_i m_i (v_i . dv_i + du_i) = 0 up to round-off,
+  // measured against the sum of the magnitudes of the terms.
+  std::mt19937 gen(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  Particles<2> ps;
+  ps.resize(400);
+  for (Index i = 0; i < ps.size(); ++i) {
+    ps.x.col(i) = Vec<2>(u(gen), u(gen));
+    ps.v.col(i) = Vec<2>(u(gen) - 0.5, u(gen) - 0.5);
+    ps.rho[i] = 0.5 + u(gen);
+    ps.m[i] = ps.rho[i] * 0.0025 * (0.8 + 0.4 * u(gen));
+    ps.c[i] = 0.5 + u(gen);
+    ps.h[i] = 0.05 * (1.0 + 0.5 * u(gen));
+  }
+  ViscosityCase c(ps);
+  c.evaluate("alpha = 1\nbeta = 2");
+  Vec<2> momentum = Vec<2>::Zero();
+  double momentum_scale = 0, energy = 0, energy_scale = 0;
+  for (Index i = 0; i < ps.size(); ++i) {
+    momentum += ps.m[i] * c.out.dv.col(i);
+    momentum_scale += ps.m[i] * c.out.dv.col(i).norm();
+    const double de = ps.m[i] * (ps.v.col(i).dot(c.out.dv.col(i)) + c.out.du[i]);
+    energy += de;
+    energy_scale +=
+        std::abs(ps.m[i] * ps.v.col(i).dot(c.out.dv.col(i))) + std::abs(ps.m[i] * c.out.du[i]);
+  }
+  EXPECT_GT(momentum_scale, 0.0);
+  EXPECT_LT(momentum.norm(), 1e-14 * momentum_scale);
+  EXPECT_LT(std::abs(energy), 1e-14 * energy_scale);
+}
+
+}  // namespace
+}  // namespace cspm
