@@ -53,4 +53,4 @@ if(CSPM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-install(DIRECTORY share/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cspm)
+install(DIRECTORY share/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cspm PATTERN "build*" EXCLUDE)

@@ -31,3 +31,11 @@ endforeach()
 
 gtest_discover_tests(cspm_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+
+# Install test: cmake --install to a scratch prefix, build the out-of-tree plugin example from
+# the installed share/cspm/examples/custom_boundary against it, run its deck (tests/install/).
+add_test(NAME Install.OutOfTreePluginExample
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${PROJECT_BINARY_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/scratch/install)
+set_tests_properties(Install.OutOfTreePluginExample PROPERTIES TIMEOUT 300
+  ENVIRONMENT "OMP_NUM_THREADS=2")
