@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
+#include <cspm/deck.hpp>
 #include <cspm/errors.hpp>
 #include <cspm/loader.hpp>
 #include <cspm/plugin.hpp>
@@ -123,6 +124,20 @@ void PluginLoader::load_file(const std::string& path) {
     throw;
   }
   reg.current_library.clear();
+  // The descriptor's names must be exactly what the library registered.
+  std::set<std::string> declared, registered;
+  for (const auto& n : split_list(d->names ? d->names : "")) declared.insert(n);
+  for (const auto* e : reg.entries())
+    if (e->library == key) registered.insert(e->family + "/" + e->name);
+  if (declared != registered) {
+    std::vector<std::string> diff;
+    std::set_symmetric_difference(declared.begin(), declared.end(), registered.begin(),
+                                  registered.end(), std::back_inserter(diff));
+    throw PluginError("plugin library '" + key + "' declares (" + join(std::vector<std::string>(
+        declared.begin(), declared.end())) + ") but registers (" +
+        join(std::vector<std::string>(registered.begin(), registered.end())) +
+        "); fix its CSPM_PLUGIN_LIBRARY names (differing: " + join(diff) + ")");
+  }
   loaded_.push_back({key, d->names ? d->names : "", d->build_type ? d->build_type : ""});
   spdlog::debug("loaded plugin library {} ({})", key, loaded_.back().names);
 }

@@ -18,7 +18,9 @@
 #include "model.hpp"
 #include "monitor.hpp"
 #include "progress.hpp"
+#include "radial_probe.hpp"
 #include "reflection_probe.hpp"
+#include "wall_probe.hpp"
 #include "verify.hpp"
 
 namespace cspm {
@@ -162,8 +164,11 @@ class Simulation : public System<Dim> {
     const Totals<Dim> initial = totals(ps_);
     const StabilityMonitor<Dim> monitor(ps_, s_.max_speed_factor);
     const Scalars p_initial = ps_.p;
-    if (model_.eos->ideal_gamma())
+    if (model_.eos->ideal_gamma()) {
       probe_ = ReflectionProbe::create(setup_, *model_.eos->ideal_gamma(), s_.t_end);
+      radial_ = RadialProbe::create(setup_, *model_.eos->ideal_gamma(), s_.output_times);
+    }
+    wall_probe_.emplace(setup_.walls);
     if (auto bad = monitor.check(ps_, ps_.x, setup_.walls, 0.0, 0.0))
       throw InputError(deck_.path() + ": the initial state is invalid: " + bad->reason +
                        " at particle " + std::to_string(bad->particle));
@@ -226,6 +231,8 @@ class Simulation : public System<Dim> {
         }
         start_walls(p_initial, t);
         if (probe_) probe_->observe(ps_, setup_.walls, t);
+        wall_probe_->observe(ps_, setup_.walls, t);
+        if (hits && radial_) radial_->record(ps_, t);
         if (hits) {
           write_frame(t);
           ++next_out;
@@ -298,6 +305,9 @@ class Simulation : public System<Dim> {
     write_text_atomically((fs::path(res.output_dir) / "final.csv").string(),
                           csv_text(Dim, ps_.n_owned, ps_));
     if (vtk) vtk->write_walls(setup_.walls, bounding_box());
+    if (wall_probe_ && wall_probe_->active())
+      write_text_atomically((fs::path(res.output_dir) / "wall_pressure.csv").string(),
+                            wall_probe_->csv());
     timer_.add("output", t0);
     res.wall_seconds = seconds_since(start);
     write_summary(res, initial, bad, cmp, vtk);
@@ -375,6 +385,8 @@ class Simulation : public System<Dim> {
       j.end_array();
     }
     if (probe_) probe_->write(j, res.t_final);
+    if (radial_) radial_->write(j);
+    if (wall_probe_ && wall_probe_->active()) wall_probe_->write(j, setup_.walls);
     if (setup_.riemann) {
       j.begin_object("exact_riemann");
       j.value("valid", cmp.valid);
@@ -408,6 +420,8 @@ class Simulation : public System<Dim> {
   double dt_min_ = INFINITY, dt_max_ = 0;
   double last_frame_time_ = 0;
   std::optional<ReflectionProbe> probe_;
+  std::optional<RadialProbe> radial_;
+  std::optional<WallPressureProbe<Dim>> wall_probe_;
 };
 
 template <class F>

@@ -143,6 +143,7 @@ class ShockTube : public Scene<Dim> {
         w.start_on_shock = start == "shock" && w.velocity[0] != 0;
         if (start != "shock" && start != "never") w.start_time = std::stod(start);
         w.trigger_ratio = trigger_ratio_;
+        w.probe = true;
         s.walls.push_back(w);
       }
     if (k == 2) {

@@ -19,12 +19,21 @@ struct RiemannSetup {
   double x_min = 0, x_max = 0;  // extent of the gas (ends)
 };
 
+/// A radially symmetric problem (the explosion): what the radial reference solver needs.
+struct RadialSetup {
+  exact::GasState inner, outer;
+  double r0 = 0;      // radius of the initial discontinuity
+  double r_max = 0;   // distance to the nearest closed boundary
+  double spacing = 0; // particle spacing (the unit of the comparison's tolerances)
+};
+
 template <int Dim>
 struct SceneSetup {
   Particles<Dim> particles;  // x, v, m, rho, u, h set; p, c are filled by the EOS
   std::vector<Wall<Dim>> walls;
   std::vector<Discontinuity<Dim>> discontinuities;  // initial jumps (for initial smoothing)
   std::optional<RiemannSetup> riemann;
+  std::optional<RadialSetup> radial;  // set when the scene is radially symmetric (no wall)
 };
 
 /// What a scene needs of the rest of the deck.

@@ -25,6 +25,8 @@ struct Wall {
   /// there (the core then sets start_time). Ignored once start_time is finite.
   bool start_on_shock = false;
   double trigger_ratio = 1.5;
+  /// Record the peak pressure next to this wall over time (summary.json, wall_pressure.csv).
+  bool probe = false;
 
   /// Displacement of the wall at time t.
   Vec<Dim> shift(double t) const {

@@ -1,0 +1,82 @@
+// Wall pressure probe: a scan of the owned particles per probed wall and step; the peak over
+// time, when and where it happened go to summary.json, the time series to wall_pressure.csv.
+#include "wall_probe.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cspm/wall_contact.hpp>
+
+namespace cspm {
+
+template <int Dim>
+WallPressureProbe<Dim>::WallPressureProbe(const std::vector<Wall<Dim>>& walls) {
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    if (walls[w].probe) walls_.push_back(w);
+  peak_.assign(walls_.size(), 0.0);
+  peak_t_.assign(walls_.size(), NAN);
+  peak_x_.assign(walls_.size(), Vec<Dim>::Zero());
+}
+
+template <int Dim>
+void WallPressureProbe<Dim>::observe(const Particles<Dim>& ps,
+                                     const std::vector<Wall<Dim>>& walls, double t) {
+  if (walls_.empty()) return;
+  std::vector<double> row(walls_.size(), 0.0);
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    const Wall<Dim>& w = walls[walls_[k]];
+    for (Index i = 0; i < ps.n_owned; ++i) {
+      const Vec<Dim> y = ps.x.col(i);
+      const double dn = local_spacing(ps, i);
+      const double d = w.distance(y, t);
+      if ((w.two_sided ? std::abs(d) : d) >= 2 * dn || !w.covers(y, t, dn)) continue;
+      if (ps.p[i] > row[k]) row[k] = ps.p[i];
+      if (ps.p[i] > peak_[k]) {
+        peak_[k] = ps.p[i];
+        peak_t_[k] = t;
+        peak_x_[k] = y;
+      }
+    }
+  }
+  times_.push_back(t);
+  p_.push_back(std::move(row));
+}
+
+template <int Dim>
+std::string WallPressureProbe<Dim>::csv() const {
+  std::string out = "t";
+  for (std::size_t k = 0; k < walls_.size(); ++k) out += ",p_max_wall" + std::to_string(walls_[k]);
+  out += "\n";
+  char buf[32];
+  for (std::size_t s = 0; s < times_.size(); ++s) {
+    std::snprintf(buf, sizeof buf, "%.17g", times_[s]);
+    out += buf;
+    for (double p : p_[s]) {
+      std::snprintf(buf, sizeof buf, ",%.17g", p);
+      out += buf;
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+template <int Dim>
+void WallPressureProbe<Dim>::write(JsonWriter& j, const std::vector<Wall<Dim>>& walls) const {
+  j.begin_array("wall_pressure_probe");
+  for (std::size_t k = 0; k < walls_.size(); ++k) {
+    j.begin_object();
+    j.value("wall", walls[walls_[k]].name);
+    j.value("method", "largest p of the particles within 2 local spacings of the wall's face");
+    j.value("peak_pressure", peak_[k]);
+    j.value("peak_time", peak_t_[k]);
+    j.value("peak_position", std::vector<double>(peak_x_[k].data(), peak_x_[k].data() + Dim));
+    j.value("series", "wall_pressure.csv");
+    j.end_object();
+  }
+  j.end_array();
+}
+
+template class WallPressureProbe<1>;
+template class WallPressureProbe<2>;
+template class WallPressureProbe<3>;
+
+}  // namespace cspm
