@@ -39,3 +39,11 @@ add_test(NAME Install.OutOfTreePluginExample
           ${CMAKE_CURRENT_BINARY_DIR}/scratch/install)
 set_tests_properties(Install.OutOfTreePluginExample PROPERTIES TIMEOUT 300
   ENVIRONMENT "OMP_NUM_THREADS=2")
+
+# Plot script test: short runs plotted by share/scripts/plot_run.py (/usr/bin/python3 with numpy,
+# matplotlib, vtk); skipped (77) when those are missing.
+add_test(NAME Scripts.PlotRun
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_plot_run.sh $<TARGET_FILE:cspm>
+          ${CMAKE_CURRENT_BINARY_DIR}/scratch/plot_run)
+set_tests_properties(Scripts.PlotRun PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77
+  ENVIRONMENT "OMP_NUM_THREADS=2")

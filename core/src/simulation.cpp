@@ -210,7 +210,15 @@ class Simulation : public System<Dim> {
         last_good = ps_;
         t0 = Clock::now();
         for (Index i = 0; i < ps_.n_owned; ++i) ps_.flags[i] &= ~kFlagBoundary;
-        model_.integrator->step(ps_, dt, *this);
+        try {
+          model_.integrator->step(ps_, dt, *this);
+        } catch (const NumericalBreakdown& e) {
+          ps_ = std::move(last_good);
+          instability = Instability<Dim>{std::string(e.what()) + " in step " +
+                                         std::to_string(step + 1) + " (t = " + std::to_string(t) +
+                                         " -> " + std::to_string(t + dt) + ")"};
+          break;
+        }
         // Stabilizers first, so the wall conditions have the last word.
         for (auto& st : model_.stabilizers) st->after_step(ps_, ctx_);
         for (auto& b : model_.boundaries) b->after_step(ps_, ctx_);
@@ -313,9 +321,15 @@ class Simulation : public System<Dim> {
     write_summary(res, initial, bad, cmp, vtk);
   }
 
+  /// The particles and the walls' reference points, with a margin of the largest support: the
+  /// box infinite walls are clipped to in walls.vtu.
   Eigen::AlignedBox<double, Dim> bounding_box() const {
     Eigen::AlignedBox<double, Dim> box;
     for (Index i = 0; i < ps_.n_owned; ++i) box.extend(Vec<Dim>(ps_.x.col(i)));
+    for (const auto& w : setup_.walls) box.extend(w.point);
+    const double margin = model_.kernel->support() * (ps_.n_owned ? ps_.h.maxCoeff() : 0.0);
+    box.min().array() -= margin;
+    box.max().array() += margin;
     return box;
   }
 

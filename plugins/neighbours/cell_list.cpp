@@ -2,6 +2,7 @@
 // size >= support * max h; each particle scans its 3^Dim adjacent cells (any dimension).
 #include <algorithm>
 #include <cmath>
+#include <cspm/errors.hpp>
 #include <cspm/neighbours.hpp>
 #include <cspm/registry.hpp>
 #include <limits>
@@ -92,7 +93,7 @@ class CellList : public cspm::NeighbourSearch<Dim> {
         bool ok = std::isfinite(h[i]);
         for (int d = 0; d < Dim; ++d) ok = ok && std::isfinite(xs[Dim * i + d]);
         if (!ok)
-          throw std::runtime_error("cell_list: particle " + std::to_string(i) +
+          throw cspm::NumericalBreakdown("cell_list: particle " + std::to_string(i) +
                                    " has a non-finite position or smoothing length");
       }
     }

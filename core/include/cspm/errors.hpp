@@ -20,6 +20,13 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The numbers broke down inside a step (e.g. a non-finite position reached the neighbour
+/// search): the time loop treats it as an instability, not as an internal error.
+class NumericalBreakdown : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Raised when a plugin library cannot be used (missing, wrong ABI, ...). Also bad input.
 class PluginError : public InputError {
  public:

@@ -347,6 +347,10 @@ class RadialSolver {
   std::vector<double> inv_rho_;         // 1 / rho, indexed like w_
 };
 
+// Width of the window behind the shock foot searched for the post-shock peak, in mean sample
+// spacings (the numerical shock spans 3-5 cells of this solver, a few spacings of particle data).
+constexpr double kShockWindow = 8.0;
+
 void validate_profile(const RadialProfile& prof, const char* who) {
   const size_t n = prof.r.size();
   if (n == 0 || prof.rho.size() != n || prof.v.size() != n || prof.p.size() != n) {
@@ -379,21 +383,25 @@ std::vector<RadialProfile> solve_radial(const RadialProblem& pb, const std::vect
 double shock_radius(const RadialProfile& prof, double p_ambient) {
   validate_profile(prof, "shock_radius");
   const auto& p = prof.p;
+  const auto& r = prof.r;
   const int n = static_cast<int>(p.size());
-  const double foot_level = p_ambient + 1e-3 * std::abs(p_ambient);
+  const double p_max = *std::max_element(p.begin(), p.end());
+  const double foot_level =
+      p_ambient + std::max(1e-3 * std::abs(p_ambient), 0.05 * (p_max - p_ambient));
   int foot = n - 1;
   while (foot >= 0 && !(p[foot] > foot_level)) --foot;
   if (foot < 0) return std::numeric_limits<double>::quiet_NaN();
-  int peak = foot;
-  while (peak > 0 && p[peak - 1] >= p[peak]) --peak;
-  const double level = p_ambient + 0.5 * (p[peak] - p_ambient);
-  // Outermost crossing: the outermost cell i in [peak, foot] with p[i] >= level; p[i+1] < level.
-  int i = foot;
-  while (i > peak && p[i] < level) --i;
-  if (i == n - 1) return prof.r[i];
-  const double p0 = p[i], p1 = p[i + 1];
-  const double s = (p0 - level) / (p0 - p1);
-  return prof.r[i] + s * (prof.r[i + 1] - prof.r[i]);
+  const double spacing = n > 1 ? (r.back() - r.front()) / (n - 1) : 0.0;
+  const double window_end = r[foot] - kShockWindow * spacing;
+  double p_peak = p[foot];
+  for (int i = foot; i >= 0 && r[i] >= window_end; --i) p_peak = std::max(p_peak, p[i]);
+  const double level = p_ambient + 0.5 * (p_peak - p_ambient);
+  int i = n - 1;
+  while (i > 0 && !(p[i] >= level)) --i;  // stops at the latest at the peak sample
+  if (!(p[i] >= level)) return std::numeric_limits<double>::quiet_NaN();  // NaN in the data
+  if (i == n - 1) return r[i];
+  const double s = (p[i] - level) / (p[i] - p[i + 1]);
+  return r[i] + s * (r[i + 1] - r[i]);
 }
 
 GasState sample(const RadialProfile& prof, double r) {

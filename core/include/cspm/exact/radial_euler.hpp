@@ -34,14 +34,17 @@ struct RadialProblem {
 ///    predictor of the face values with the primitive equations including the geometric terms
 ///    -a rho v / r and -a gamma p v / r, falling back to first order in a cell whose predicted
 ///    face values lose positivity;
-///  - HLLC fluxes (Toro sec. 10.4) with Toro's pressure-based wave-speed estimates (sec. 10.5.2);
+///  - HLLC fluxes (Toro sec. 10.4) with Davis's wave-speed estimates (Toro Eq. 10.48);
 ///  - the update on the exact cell volumes V_i = (r_{i+1/2}^(a+1) - r_{i-1/2}^(a+1))/(a+1) with
 ///    face areas A = r^a, the geometric momentum source written as p_i (A_{i+1/2} - A_{i-1/2})
 ///    and folded into the flux difference, A+ (F+ - p_i) - A- (F- - p_i), so that a uniform
 ///    state at rest stays at rest exactly (p_i: the cell-centre pressure at the half step);
 ///  - reflective walls at r = 0 and r = r_max (mirror ghost cells for the slopes; zero mass and
 ///    energy flux through the walls, so total mass and energy are conserved to round-off);
-///  - the initial cell straddling r0 gets the volume-weighted average of the two conserved states.
+///  - the initial cell straddling r0 gets the volume-weighted average of the two conserved states;
+///  - cells outside an active window (on either side one uniform state at rest, e.g. ahead of the
+///    shock) are skipped: they provably do not change, so the result is bit-identical to updating
+///    every cell (about 2.5x faster for the explosion up to 0.5 s).
 /// Returns one profile per requested time, in ascending order of time (times are sorted first;
 /// the steps are shortened to hit each time exactly; t = 0 gives the initial state).
 /// Throws std::invalid_argument for invalid input (r_max <= 0, r0 outside (0, r_max), cells < 4,
@@ -50,16 +53,19 @@ struct RadialProblem {
 /// or non-positive density/pressure, which is not expected for valid input).
 std::vector<RadialProfile> solve_radial(const RadialProblem& pb, const std::vector<double>& times);
 
-/// Position of the outermost (outgoing) shock, valid while the gas ahead of it is still at the
-/// ambient pressure p_ambient (i.e. before the shock reaches r_max). Definition:
-///  1. foot: the outermost cell with p > p_ambient + 1e-3 |p_ambient| (a 0.1% threshold, far
-///     above round-off and far below any shock of interest);
-///  2. peak: from the foot, move inward while p does not decrease; the post-shock peak p_peak is
-///     the pressure where this climb stops (the top of the numerically smeared shock);
-///  3. the shock radius is where p crosses p_ambient + (p_peak - p_ambient)/2 between the peak and
-///     the foot, the outermost such crossing, by linear interpolation between cell centres.
+/// Position of the outermost (outgoing) shock in a profile (this solver's, or any samples sorted by
+/// r, e.g. particles along a ray), valid while the gas ahead of it is still at the ambient pressure
+/// p_ambient (i.e. before the shock reaches r_max). Definition:
+///  1. foot: the outermost sample with p > p_ambient + max(1e-3 |p_ambient|, 0.05 (p_max -
+///     p_ambient)), p_max the profile's largest p (5% of the largest excess: above round-off and
+///     moderate noise ahead of the shock, below any shock of interest);
+///  2. post-shock peak p_peak: the largest p within 8 mean sample spacings behind the foot (the
+///     numerically smeared shock is 3-5 cells wide; a window rather than the global maximum, since
+///     the pressure near the centre can be far higher than behind the shock);
+///  3. the shock radius is the outermost position where p reaches p_ambient + (p_peak -
+///     p_ambient)/2 (half the jump), by linear interpolation between neighbouring samples.
 /// For a conservative scheme the smeared shock straddles the exact position, so the half-jump
-/// crossing is within about a cell of it. Returns NaN if no cell exceeds the foot threshold.
+/// crossing is within about a cell of it. Returns NaN if no sample exceeds the foot threshold.
 /// Throws std::invalid_argument if the profile's arrays are empty or of different sizes.
 double shock_radius(const RadialProfile& prof, double p_ambient);
 

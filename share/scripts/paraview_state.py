@@ -1,0 +1,343 @@
+# ParaView view of a cspm run: particles.pvd as Point Gaussian discs coloured by a field (p by
+# default) with a colour bar, walls.vtu as black lines at the frame time, 2D camera; screenshots.
+"""ParaView (paraview.simple) script for a cspm run folder.
+
+  pvpython share/scripts/paraview_state.py RUN_DIR [--field p] [--screenshots [DIR]]
+                                                   [--size 1600 1200] [--state FILE.pvsm]
+
+From pvpython it builds the pipeline and, unless --no-state, saves a state file
+(default RUN_DIR/cspm_view.pvsm: open it with `paraview --state=RUN_DIR/cspm_view.pvsm`);
+--screenshots writes DIR/<field>_NNNNN.png (default DIR = RUN_DIR/screenshots), one per frame.
+In the ParaView GUI: View > Python Shell > Run Script (the run folder is then $CSPM_RUN_DIR, or
+the current folder), or paste `exec(open('.../paraview_state.py').read())` after setting
+sys.argv = ['paraview_state.py', 'RUN_DIR'].
+
+The walls: walls.vtu holds every wall at every frame time (cell data `time`); a Threshold on
+`time` keeps the current one, moved on by a Python animation cue when the time changes. Walls of
+summary.json that walls.vtu has no cell of (infinite walls outside its clipping box, such as the
+box's own walls) are drawn as static lines across the particles' bounds.
+"""
+
+import argparse
+import json
+import math
+import os
+import sys
+
+from paraview import servermanager
+from paraview.simple import (
+    AnnotateTimeFilter, ColorBy, GetActiveViewOrCreate, GetAnimationScene, GetColorTransferFunction,
+    GetScalarBar, Line, OpenDataFile, PythonAnimationCue, Render, RenameSource,
+    ResetCamera, SaveScreenshot, SaveState, SetActiveSource, SetActiveView, Show, Threshold,
+    XMLUnstructuredGridReader)
+
+FIELDS = {  # name -> (association, array, component or None, colour bar title)
+    "p": ("POINTS", "p", None, "p [Pa]"),
+    "rho": ("POINTS", "rho", None, "rho [kg/m^3]"),
+    "u": ("POINTS", "u", None, "u [J/kg]"),
+    "c": ("POINTS", "c", None, "c [m/s]"),
+    "h": ("POINTS", "h", None, "h [m]"),
+    "speed": ("POINTS", "velocity", "Magnitude", "|v| [m/s]"),
+    "vx": ("POINTS", "velocity", "X", "vx [m/s]"),
+    "vy": ("POINTS", "velocity", "Y", "vy [m/s]"),
+}
+WALLS_SOURCE = "walls at frame time"  # registration name the animation cue looks for
+
+
+def fail(message):
+    print(f"paraview_state.py: error: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+def set_property(proxy, name, value):
+    """Sets a property that not every ParaView version has; False if this one has not."""
+    try:
+        setattr(proxy, name, value)
+        return True
+    except (AttributeError, ValueError, TypeError):
+        return False
+
+
+def parse_args():
+    argv = list(getattr(sys, "argv", None) or [""])
+    gui = len(argv) <= 1  # Python shell of the GUI: no arguments
+    parser = argparse.ArgumentParser(prog="paraview_state.py",
+                                     description="ParaView view of a cspm run folder.")
+    parser.add_argument("run_dir", metavar="RUN_DIR", nargs="?",
+                        default=os.environ.get("CSPM_RUN_DIR", os.getcwd()),
+                        help="folder written by `cspm run -o` (default: $CSPM_RUN_DIR or .)")
+    parser.add_argument("--field", default="p", choices=sorted(FIELDS),
+                        help="colour the particles by this field (default p)")
+    parser.add_argument("--screenshots", nargs="?", const="", metavar="DIR",
+                        help="save a PNG per frame (default DIR: RUN_DIR/screenshots)")
+    parser.add_argument("--size", type=int, nargs=2, default=[1600, 1200], metavar=("W", "H"),
+                        help="screenshot size in pixels (default 1600 1200)")
+    parser.add_argument("--state", metavar="FILE", help="state file to save "
+                        "(default RUN_DIR/cspm_view.pvsm when run from pvpython)")
+    parser.add_argument("--no-state", action="store_true", help="do not save a state file")
+    args = parser.parse_args(argv[1:])
+    args.gui = gui
+    return args
+
+
+def read_summary(run_dir):
+    path = os.path.join(run_dir, "summary.json")
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return {}
+
+
+def wall_ids_in_file(walls_reader):
+    """wall_id values that have cells in walls.vtu (empty set if it cannot be fetched)."""
+    try:
+        data = servermanager.Fetch(walls_reader)
+        ids = data.GetCellData().GetArray("wall_id")
+        return {int(ids.GetTuple1(i)) for i in range(ids.GetNumberOfTuples())} if ids else set()
+    except Exception:  # noqa: BLE001 - only decides which walls get a fallback line
+        return set()
+
+
+def clip_line(q, tangent, lo, hi):
+    """The segment of the line q + s tangent inside the 2D box [lo, hi], or None."""
+    s0, s1 = -math.inf, math.inf
+    for d in range(2):
+        if tangent[d] == 0.0:
+            if not lo[d] <= q[d] <= hi[d]:
+                return None
+            continue
+        a, b = (lo[d] - q[d]) / tangent[d], (hi[d] - q[d]) / tangent[d]
+        s0, s1 = max(s0, min(a, b)), min(s1, max(a, b))
+    if not s0 < s1:
+        return None
+    return ([q[0] + s0 * tangent[0], q[1] + s0 * tangent[1], 0.0],
+            [q[0] + s1 * tangent[0], q[1] + s1 * tangent[1], 0.0])
+
+
+def set_threshold_range(threshold, lo, hi):
+    if hasattr(threshold, "LowerThreshold"):  # ParaView >= 5.10
+        threshold.ThresholdMethod = "Between"
+        threshold.LowerThreshold = lo
+        threshold.UpperThreshold = hi
+    else:
+        threshold.ThresholdRange = [lo, hi]
+
+
+def frame_times(reader):
+    """The frame times of a reader (TimestepValues is a float for a single frame)."""
+    values = reader.TimestepValues
+    if values is None:
+        return [0.0]
+    if not hasattr(values, "__len__"):
+        return [float(values)]
+    return [float(t) for t in values] or [0.0]
+
+
+def nearest(times, t):
+    return min(times, key=lambda s: abs(s - t)) if times else t
+
+
+def half_gap(times):
+    gaps = [b - a for a, b in zip(times, times[1:]) if b > a]
+    return 0.5 * min(gaps) if gaps else 1e-6
+
+
+# The cue's script runs in its own interpreter: everything it needs is in the string.
+CUE_SCRIPT = """
+from paraview.simple import FindSource, GetTimeKeeper
+
+_times = {times!r}
+_tol = {tol!r}
+
+
+def _update():
+    walls = FindSource({name!r})
+    if walls is None or not _times:
+        return
+    t = GetTimeKeeper().Time
+    tw = min(_times, key=lambda s: abs(s - t))
+    if hasattr(walls, "LowerThreshold"):
+        walls.ThresholdMethod = "Between"
+        walls.LowerThreshold = tw - _tol
+        walls.UpperThreshold = tw + _tol
+    else:
+        walls.ThresholdRange = [tw - _tol, tw + _tol]
+
+
+def start_cue(self):
+    _update()
+
+
+def tick(self):
+    _update()
+
+
+def end_cue(self):
+    pass
+"""
+
+
+def main():
+    args = parse_args()
+    run_dir = os.path.abspath(args.run_dir)
+    pvd = os.path.join(run_dir, "particles.pvd")
+    walls_vtu = os.path.join(run_dir, "walls.vtu")
+    if not os.path.isdir(run_dir):
+        fail(f"no run folder {run_dir}")
+    if not os.path.isfile(pvd):
+        fail(f"missing file {pvd}")
+    summary = read_summary(run_dir)
+    dim = int(summary.get("dimension", 2))
+    association, array, component, title = FIELDS[args.field]
+
+    view = GetActiveViewOrCreate("RenderView")
+    SetActiveView(view)
+    set_property(view, "UseColorPaletteForBackground", 0)  # ParaView >= 5.10
+    view.Background = [1.0, 1.0, 1.0]
+    view.OrientationAxesVisibility = 0
+
+    # --- particles
+    particles = OpenDataFile(pvd)
+    RenameSource("particles", particles)
+    particles.UpdatePipelineInformation()
+    times = frame_times(particles)
+    particles.UpdatePipeline(times[0])
+    scene = GetAnimationScene()
+    scene.UpdateAnimationUsingDataTimeSteps()
+    set_property(scene, "PlayMode", "Snap To TimeSteps")
+
+    pdisp = Show(particles, view)
+    pdisp.SetRepresentationType("Point Gaussian")
+    if set_property(pdisp, "ShaderPreset", "Plain circle"):
+        # discs of radius 0.55 h (h ~ 1.3 spacings in the 2D decks): they touch, as in plot_run.py
+        set_property(pdisp, "ScaleByArray", 1)
+        set_property(pdisp, "SetScaleArray", ["POINTS", "h"])
+        set_property(pdisp, "UseScaleFunction", 0)
+        set_property(pdisp, "GaussianRadius", 0.55)
+    else:  # no Point Gaussian: plain points
+        pdisp.SetRepresentationType("Points")
+        set_property(pdisp, "PointSize", 3.0)
+    if component is None:
+        ColorBy(pdisp, (association, array))
+    else:
+        ColorBy(pdisp, (association, array, component))
+    lut = GetColorTransferFunction(array)
+    set_property(lut, "AutomaticRescaleRangeMode", "Never")  # one scale for the whole run
+    try:
+        pdisp.RescaleTransferFunctionToDataRangeOverTime()
+    except AttributeError:
+        pdisp.RescaleTransferFunctionToDataRange(False, True)
+    try:
+        lut.ApplyPreset("Inferno (matplotlib)" if args.field == "p" else "Viridis (matplotlib)",
+                        True)
+    except Exception:  # noqa: BLE001 - a missing preset keeps the default map
+        pass
+    pdisp.SetScalarBarVisibility(view, True)
+    bar = GetScalarBar(lut, view)
+    bar.Title = title
+    bar.ComponentTitle = ""
+    set_property(bar, "TitleColor", [0.0, 0.0, 0.0])
+    set_property(bar, "LabelColor", [0.0, 0.0, 0.0])
+
+    # --- walls at the frame time
+    tol = half_gap(times)
+    if os.path.isfile(walls_vtu):
+        walls_reader = XMLUnstructuredGridReader(FileName=[walls_vtu])
+        RenameSource("walls.vtu", walls_reader)
+        walls = Threshold(Input=walls_reader)
+        RenameSource(WALLS_SOURCE, walls)
+        walls.Scalars = ["CELLS", "time"]
+        set_threshold_range(walls, times[0] - tol, times[0] + tol)
+        wdisp = Show(walls, view)
+        wdisp.SetRepresentationType("Points" if dim == 1 else "Wireframe")
+        ColorBy(wdisp, None)
+        wdisp.AmbientColor = [0.0, 0.0, 0.0]
+        wdisp.DiffuseColor = [0.0, 0.0, 0.0]
+        wdisp.LineWidth = 3.0
+        wdisp.PointSize = 12.0
+        set_property(wdisp, "RenderPointsAsSpheres", 1)
+        cue = PythonAnimationCue()
+        cue.Script = CUE_SCRIPT.format(times=times, tol=tol, name=WALLS_SOURCE)
+        scene.Cues.append(cue)
+        in_file = wall_ids_in_file(walls_reader)
+    else:
+        walls, in_file = None, set()
+
+    # static infinite walls that walls.vtu lacks (2D), across the particles' bounds + 10 %
+    if dim == 2:
+        b = particles.GetDataInformation().GetBounds()
+        margin = 0.1 * max(b[1] - b[0], b[3] - b[2], 1e-12)
+        for i, w in enumerate(summary.get("walls") or []):
+            velocity = w.get("velocity") or [0.0, 0.0]
+            if i in in_file or any(v != 0.0 for v in velocity):
+                continue
+            try:
+                q, n = [float(c) for c in w["point"]], [float(c) for c in w["normal"]]
+            except (KeyError, TypeError, ValueError):
+                continue
+            if len(q) != 2 or len(n) != 2:
+                continue
+            tangent = [-n[1], n[0]]
+            grow = [margin * abs(n[0]), margin * abs(n[1])]
+            seg = clip_line(q, tangent, [b[0] - grow[0], b[2] - grow[1]],
+                            [b[1] + grow[0], b[3] + grow[1]])
+            if seg is None:
+                continue
+            line = Line(Point1=seg[0], Point2=seg[1])
+            RenameSource(f"wall {w.get('name', i)}", line)
+            ldisp = Show(line, view)
+            ColorBy(ldisp, None)
+            ldisp.AmbientColor = [0.0, 0.0, 0.0]
+            ldisp.DiffuseColor = [0.0, 0.0, 0.0]
+            ldisp.LineWidth = 3.0
+
+    # --- time and run name
+    annotation = AnnotateTimeFilter(Input=particles)
+    RenameSource("time", annotation)
+    major = servermanager.vtkSMProxyManager.GetVersionMajor()
+    minor = servermanager.vtkSMProxyManager.GetVersionMinor()
+    label = os.path.basename(run_dir)
+    if (major, minor) >= (5, 10):
+        annotation.Format = label + ": t = {time:.4g} s"
+    else:
+        annotation.Format = label + ": t = %.4g s"
+    adisp = Show(annotation, view)
+    set_property(adisp, "Color", [0.0, 0.0, 0.0])
+    set_property(adisp, "FontSize", 14)
+    # "Upper Center" since ParaView 5.11, "UpperCenter" before
+    set_property(adisp, "WindowLocation", "Upper Center") or \
+        set_property(adisp, "WindowLocation", "UpperCenter")
+
+    # --- 2D camera
+    view.InteractionMode = "2D"
+    set_property(view, "CameraParallelProjection", 1)
+    view.CameraPosition = [0.0, 0.0, 10.0]
+    view.CameraFocalPoint = [0.0, 0.0, 0.0]
+    view.CameraViewUp = [0.0, 1.0, 0.0]
+    ResetCamera(view)
+    SetActiveSource(particles)
+    Render(view)
+
+    if args.screenshots is not None:
+        out = args.screenshots or os.path.join(run_dir, "screenshots")
+        os.makedirs(out, exist_ok=True)
+        for k, t in enumerate(times):
+            scene.AnimationTime = t
+            if walls is not None:  # the cue also does it; explicit, in case it did not tick
+                tw = nearest(times, t)
+                set_threshold_range(walls, tw - tol, tw + tol)
+            Render(view)
+            path = os.path.join(out, f"{args.field}_{k:05d}.png")
+            SaveScreenshot(path, view, ImageResolution=list(args.size))
+            print(f"{path} (t = {t:g})")
+        scene.AnimationTime = times[0]
+
+    if not args.no_state and (args.state or not args.gui):
+        state = args.state or os.path.join(run_dir, "cspm_view.pvsm")
+        SaveState(state)
+        print(f"state: {state} (paraview --state={state})")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,175 @@
+// End to end on the 2D explosion decks (share/decks/explosion_2d_*.ini): the free explosion
+// against the radial reference, mirror symmetry, and every wall treatment on both walls.
+#include <gtest/gtest.h>
+
+#include <boost/property_tree/json_parser.hpp>
+#include <fstream>
+#include <sstream>
+#include <vtkFieldData.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridReader.h>
+
+#include "support.hpp"
+
+namespace cspm {
+namespace {
+
+namespace pt = boost::property_tree;
+
+int run(const std::string& deck, const std::string& dir, const std::string& args) {
+  std::string out;
+  const int code = test::run_command(std::string(CSPM_PROGRAM) + " run " + CSPM_SOURCE_DIR +
+                                         "/share/decks/" + deck + " -o " + dir +
+                                         " --no-progress -q " + args,
+                                     &out);
+  if (code != 0 && code != 3) ADD_FAILURE() << out;
+  return code;
+}
+
+pt::ptree summary(const std::string& dir) {
+  pt::ptree t;
+  pt::read_json(dir + "/summary.json", t);
+  return t;
+}
+
+TEST(Explosion, FreeExplosionMatchesRadialReference) {
+  const std::string dir = test::scratch_dir("explosion_free");
+  ASSERT_EQ(run("explosion_2d_free.ini", dir, ""), 0);
+  const auto s = summary(dir);
+  EXPECT_EQ(s.get<long>("particles"), 9216);
+  const double spacing = s.get<double>("radial_probe.spacing");
+  int checked = 0;
+  for (const auto& [k, v] : s.get_child("radial_probe.times")) {
+    const double t = v.get<double>("t");
+    if (std::abs(t - 0.3) > 1e-9 && std::abs(t - 0.5) > 1e-9) continue;
+    const double ref = v.get<double>("shock_radius_reference");
+    // The issue's tolerance: within 1.5 particle spacings of the reference on each ray.
+    for (const char* ray : {"shock_radius_x", "shock_radius_y", "shock_radius_diagonal"})
+      EXPECT_NEAR(v.get<double>(ray), ref, 1.5 * spacing) << ray << " at t = " << t;
+    // Mean relative pressure error along the x axis, outside the shock's smeared width:
+    // measured 4.8 % at 0.3 s and 6.4 % at 0.5 s (the smeared contact and rarefaction tail of
+    // a 1.3-spacing kernel); 10 % flags a real regression.
+    const double e = v.get<double>("pressure_mean_relative_error_x");
+    EXPECT_LT(e, 0.10) << "t = " << t;
+    std::printf("t = %.1f: shock radius ref %.4f, x %.4f, y %.4f, diagonal %.4f; p error %.3f\n",
+                t, ref, v.get<double>("shock_radius_x"), v.get<double>("shock_radius_y"),
+                v.get<double>("shock_radius_diagonal"), e);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2);
+  // The 2D frames open in VTK's reader (ParaView's): the t = 0.3 frame is the fourth.
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  reader->SetFileName((dir + "/particles_00003.vtu").c_str());
+  reader->Update();
+  EXPECT_EQ(reader->GetOutput()->GetNumberOfPoints(), 9216);
+  EXPECT_NEAR(reader->GetOutput()->GetFieldData()->GetArray("TIME")->GetTuple1(0), 0.3, 1e-12);
+  EXPECT_NE(reader->GetOutput()->GetPointData()->GetArray("p"), nullptr);
+}
+
+/// Columns of final.csv (x,y,vx,vy,rho,p,u,h,m).
+std::vector<std::vector<double>> read_csv(const std::string& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string cell;
+    rows.emplace_back();
+    while (std::getline(ss, cell, ',')) rows.back().push_back(std::stod(cell));
+  }
+  return rows;
+}
+
+/// Largest relative difference between each particle and its mirror image (sx, sy = +-1).
+double mirror_error(const std::vector<std::vector<double>>& rows, double sx, double sy) {
+  double worst = 0;
+  for (const auto& a : rows) {
+    const std::vector<double>* b = nullptr;
+    double best = INFINITY;
+    for (const auto& c : rows) {
+      const double d = std::hypot(c[0] - sx * a[0], c[1] - sy * a[1]);
+      if (d < best) {
+        best = d;
+        b = &c;
+      }
+    }
+    worst = std::max(worst, best);
+    worst = std::max({worst, std::abs((*b)[2] - sx * a[2]), std::abs((*b)[3] - sy * a[3])});
+    for (int f = 4; f < 9; ++f) worst = std::max(worst, std::abs((*b)[f] - a[f]) / a[f]);
+  }
+  return worst;
+}
+
+// A coarse, short run (3600 particles to t = 0.2): the symmetry is a check of the neighbour
+// search, walls and summation order. Mirror partners sum their neighbours in different orders,
+// so they differ by round-off: measured 5e-15 after 600 stages; 1e-12 leaves room for growth
+// while any real asymmetry (a wrong cell, a one-sided wall) is orders of magnitude larger.
+TEST(Explosion, FreeExplosionIsMirrorSymmetric) {
+  const std::string dir = test::scratch_dir("explosion_symmetry");
+  ASSERT_EQ(run("explosion_2d_free.ini", dir,
+                "--set scene.spacing=0.05 --set simulation.t_end=0.2 --set output.times= "
+                "--set output.frames=false"),
+            0);
+  const auto rows = read_csv(dir + "/final.csv");
+  ASSERT_EQ(rows.size(), 3600u);
+  EXPECT_LT(mirror_error(rows, 1, -1), 1e-12);
+  EXPECT_LT(mirror_error(rows, -1, 1), 1e-12);
+}
+
+TEST(Explosion, FiniteWallRunIsMirrorSymmetricAboutTheXAxis) {
+  const std::string dir = test::scratch_dir("explosion_symmetry_finite");
+  ASSERT_EQ(run("explosion_2d_finite_wall.ini", dir,
+                "--set scene.spacing=0.05 --set simulation.t_end=0.2 --set output.times= "
+                "--set output.frames=false"),
+            0);
+  EXPECT_LT(mirror_error(read_csv(dir + "/final.csv"), 1, -1), 1e-12);
+}
+
+struct WallCase {
+  std::string scene, boundary;
+};
+
+class Walls2D : public testing::TestWithParam<WallCase> {};
+
+// Every treatment on both walls, at a coarser spacing (0.05 m, ~3600 particles) to keep the
+// suite short: stable to 0.5 s (and then no particle crossed a wall, or the monitor would have
+// stopped the run) or detected unstable with a reason.
+TEST_P(Walls2D, StableOrDetectedUnstable) {
+  const WallCase c = GetParam();
+  const std::string dir = test::scratch_dir("walls2d_" + c.scene + "_" + c.boundary);
+  const int code = run("explosion_2d_" + c.scene + "_wall.ini", dir,
+                       "--set scene.spacing=0.05 --set output.frames=false --set \"boundaries.list=" +
+                           c.boundary + "\"");
+  const auto s = summary(dir);
+  if (code == 0) {
+    EXPECT_EQ(s.get<std::string>("status"), "completed");
+    EXPECT_NEAR(s.get<double>("t_final"), 0.5, 1e-12);
+    const double peak = s.get_child("wall_pressure_probe").front().second.get<double>(
+        "peak_pressure");
+    EXPECT_GT(peak, 0.4);  // the reflected shock raised the pressure on the wall
+    std::printf("%s wall, %s: stable, wall peak pressure %.3f\n", c.scene.c_str(),
+                c.boundary.c_str(), peak);
+  } else {
+    EXPECT_EQ(s.get<std::string>("status"), "unstable");
+    EXPECT_FALSE(s.get<std::string>("instability.reason").empty());
+    std::printf("%s wall, %s: unstable at t = %.3f: %s\n", c.scene.c_str(), c.boundary.c_str(),
+                s.get<double>("instability.time"),
+                s.get<std::string>("instability.reason").c_str());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Treatments, Walls2D,
+    testing::Values(WallCase{"infinite", "modified_equations"},
+                    WallCase{"infinite", "zero_normal_velocity"},
+                    WallCase{"infinite", "elastic_impact"},
+                    WallCase{"finite", "modified_equations"},
+                    WallCase{"finite", "zero_normal_velocity"},
+                    WallCase{"finite", "elastic_impact"}),
+    [](const auto& info) { return info.param.scene + "_" + info.param.boundary; });
+
+}  // namespace
+}  // namespace cspm
