@@ -1,10 +1,9 @@
 // 2D (or 3D) explosion (METHOD.md section 7.5): a high-pressure disk in low-pressure gas on a
 // square or hexagonal lattice, closed by slip walls, with an optional infinite or finite wall.
+#include <cmath>
 #include <cspm/errors.hpp>
 #include <cspm/plugin.hpp>
 #include <cspm/scene.hpp>
-
-#include <cmath>
 
 namespace cspm {
 namespace {
@@ -103,11 +102,13 @@ class Explosion : public Scene<Dim> {
   }
 
  private:
-  /// Lattice points kept: inside the box, left of an infinite wall, clear of a finite one.
+  /// Lattice points kept: inside the box, left of an infinite wall, clear of a finite one. Only
+  /// points within 0.05 spacings of a wall go: dropping a whole column would leave a void next
+  /// to the wall, and CSPM feels no force across a void.
   bool keep(const Vec<Dim>& y) const {
-    if (wall_ == "infinite" && y[0] > wall_x_ - 0.25 * spacing_) return false;
-    if (wall_ == "finite" && std::abs(y[0] - wall_x_) < 0.25 * spacing_ &&
-        std::abs(y[1]) <= wall_half_length_ + 0.25 * spacing_)
+    if (wall_ == "infinite" && y[0] > wall_x_ - 0.05 * spacing_) return false;
+    if (wall_ == "finite" && std::abs(y[0] - wall_x_) < 0.05 * spacing_ &&
+        std::abs(y[1]) <= wall_half_length_ + 0.05 * spacing_)
       return false;
     return true;
   }
@@ -131,8 +132,7 @@ void register_explosion(Registry& r) {
   p.real("p_out", 0.1795, "Pressure outside").positive();
   p.real("spacing", 0.031, "Lattice spacing [m] (0.031: about 9200 particles in the box)")
       .positive();
-  p.string("lattice", "square", "Particle lattice: square, or hex (2D)")
-      .choices({"square", "hex"});
+  p.string("lattice", "square", "Particle lattice: square, or hex (2D)").choices({"square", "hex"});
   p.real("half_width", 1.5, "The box [-half_width, half_width]^D, closed by slip walls [m]")
       .positive();
   p.string("wall", "none",

@@ -248,6 +248,39 @@ TEST(RadialEuler, ShockRadiusAndSampleOnASyntheticProfile) {
   EXPECT_THROW(shock_radius(RadialProfile{}, 1.0), std::invalid_argument);
 }
 
+// Particle-like data (radial_probe applies shock_radius to particles along a ray): a centre at far
+// higher pressure than the shock (as at 0.3 s), a post-shock dip, a ramp over 3 samples, and
+// +-1% noise ahead of the shock. The centre must not be taken as the peak, nor noise as the foot.
+TEST(RadialEuler, ShockRadiusIgnoresCentreAndNoise) {
+  RadialProfile prof;
+  prof.t = 0.3;
+  const double dr = 0.03, p0 = kPAmbient;
+  for (int i = 0; i < 60; ++i) {
+    const double r = (i + 0.5) * dr;                             // 0.015 ... 1.785
+    double p = p0 * (1.0 + 0.01 * ((i * 7919) % 13 - 6) / 6.0);  // deterministic +-1% "noise"
+    if (r < 0.3) {
+      p = 1.0;
+    } else if (r < 0.6) {
+      p = 1.0 + (0.33 - 1.0) * (r - 0.3) / 0.3;
+    } else if (r < 0.98) {
+      p = 0.33 + 0.04 * (r - 0.6) / 0.38 + (i % 2 ? 0.004 : -0.004);  // rising, noisy
+    } else if (r < 1.07) {
+      p = 0.37 + (p0 - 0.37) * (r - 0.98) / 0.09;  // ramp 0.995, 1.025, 1.055
+    }
+    prof.r.push_back(r);
+    prof.p.push_back(p);
+    prof.rho.push_back(1.0);
+    prof.v.push_back(0.0);
+  }
+  // Samples at 0.975 (0.366), 1.005 (0.317), 1.035 (0.254), 1.065 (0.190). Peak: the largest p
+  // of the noisy rise next to the ramp, 0.370 at r = 0.945; half level 0.275, which the linear
+  // ramp reaches at r = 1.0249. Bracketed by the samples at 1.005 and 1.035; +-0.004 of noise in
+  // the peak moves the level by 0.002, i.e. r by 0.001.
+  const double rs = shock_radius(prof, p0);
+  std::printf("synthetic noisy profile: shock at %.4f\n", rs);
+  EXPECT_NEAR(rs, 1.0249, 2e-3);
+}
+
 TEST(RadialEuler, RejectsInvalidInput) {
   const auto bad = [](auto edit) {
     RadialProblem pb;

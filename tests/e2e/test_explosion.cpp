@@ -1,15 +1,15 @@
 // End to end on the 2D explosion decks (share/decks/explosion_2d_*.ini): the free explosion
 // against the radial reference, mirror symmetry, and every wall treatment on both walls.
 #include <gtest/gtest.h>
-
-#include <boost/property_tree/json_parser.hpp>
-#include <fstream>
-#include <sstream>
 #include <vtkFieldData.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridReader.h>
+
+#include <boost/property_tree/json_parser.hpp>
+#include <fstream>
+#include <sstream>
 
 #include "support.hpp"
 
@@ -20,10 +20,10 @@ namespace pt = boost::property_tree;
 
 int run(const std::string& deck, const std::string& dir, const std::string& args) {
   std::string out;
-  const int code = test::run_command(std::string(CSPM_PROGRAM) + " run " + CSPM_SOURCE_DIR +
-                                         "/share/decks/" + deck + " -o " + dir +
-                                         " --no-progress -q " + args,
-                                     &out);
+  const int code =
+      test::run_command(std::string(CSPM_PROGRAM) + " run " + CSPM_SOURCE_DIR + "/share/decks/" +
+                            deck + " -o " + dir + " --no-progress -q " + args,
+                        &out);
   if (code != 0 && code != 3) ADD_FAILURE() << out;
   return code;
 }
@@ -53,8 +53,8 @@ TEST(Explosion, FreeExplosionMatchesRadialReference) {
     // a 1.3-spacing kernel); 10 % flags a real regression.
     const double e = v.get<double>("pressure_mean_relative_error_x");
     EXPECT_LT(e, 0.10) << "t = " << t;
-    std::printf("t = %.1f: shock radius ref %.4f, x %.4f, y %.4f, diagonal %.4f; p error %.3f\n",
-                t, ref, v.get<double>("shock_radius_x"), v.get<double>("shock_radius_y"),
+    std::printf("t = %.1f: shock radius ref %.4f, x %.4f, y %.4f, diagonal %.4f; p error %.3f\n", t,
+                ref, v.get<double>("shock_radius_x"), v.get<double>("shock_radius_y"),
                 v.get<double>("shock_radius_diagonal"), e);
     ++checked;
   }
@@ -131,6 +131,9 @@ TEST(Explosion, FiniteWallRunIsMirrorSymmetricAboutTheXAxis) {
 struct WallCase {
   std::string scene, boundary;
 };
+void PrintTo(const WallCase& c, std::ostream* os) {
+  *os << c.scene << " wall, " << c.boundary;
+}
 
 class Walls2D : public testing::TestWithParam<WallCase> {};
 
@@ -140,15 +143,16 @@ class Walls2D : public testing::TestWithParam<WallCase> {};
 TEST_P(Walls2D, StableOrDetectedUnstable) {
   const WallCase c = GetParam();
   const std::string dir = test::scratch_dir("walls2d_" + c.scene + "_" + c.boundary);
-  const int code = run("explosion_2d_" + c.scene + "_wall.ini", dir,
-                       "--set scene.spacing=0.05 --set output.frames=false --set \"boundaries.list=" +
-                           c.boundary + "\"");
+  const int code = run(
+      "explosion_2d_" + c.scene + "_wall.ini", dir,
+      "--set scene.spacing=0.05 --set output.frames=false --set \"boundaries.list=" + c.boundary +
+          "\"");
   const auto s = summary(dir);
   if (code == 0) {
     EXPECT_EQ(s.get<std::string>("status"), "completed");
     EXPECT_NEAR(s.get<double>("t_final"), 0.5, 1e-12);
-    const double peak = s.get_child("wall_pressure_probe").front().second.get<double>(
-        "peak_pressure");
+    const double peak =
+        s.get_child("wall_pressure_probe").front().second.get<double>("peak_pressure");
     EXPECT_GT(peak, 0.4);  // the reflected shock raised the pressure on the wall
     std::printf("%s wall, %s: stable, wall peak pressure %.3f\n", c.scene.c_str(),
                 c.boundary.c_str(), peak);
@@ -161,15 +165,16 @@ TEST_P(Walls2D, StableOrDetectedUnstable) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Treatments, Walls2D,
-    testing::Values(WallCase{"infinite", "modified_equations"},
-                    WallCase{"infinite", "zero_normal_velocity"},
-                    WallCase{"infinite", "elastic_impact"},
-                    WallCase{"finite", "modified_equations"},
-                    WallCase{"finite", "zero_normal_velocity"},
-                    WallCase{"finite", "elastic_impact"}),
-    [](const auto& info) { return info.param.scene + "_" + info.param.boundary; });
+INSTANTIATE_TEST_SUITE_P(Treatments, Walls2D,
+                         testing::Values(WallCase{"infinite", "modified_equations"},
+                                         WallCase{"infinite", "zero_normal_velocity"},
+                                         WallCase{"infinite", "elastic_impact"},
+                                         WallCase{"finite", "modified_equations"},
+                                         WallCase{"finite", "zero_normal_velocity"},
+                                         WallCase{"finite", "elastic_impact"}),
+                         [](const auto& info) {
+                           return info.param.scene + "_" + info.param.boundary;
+                         });
 
 }  // namespace
 }  // namespace cspm

@@ -43,11 +43,12 @@ double rho_error(const std::string& dir) {
 // comes from gets 1.24e-2); the figures are printed for the closing note.
 TEST(ShockTube, CspmWithArtificialViscosityMeetsAccuracyBound) {
   const std::string dir = test::scratch_dir("tube_cspm");
-  ASSERT_EQ(run("shock_tube_1d.ini", dir,
-                "--set approximation.type=cspm "
-                "--set stabilizers.list=artificial_viscosity"),
-            0);
+  // The deck: cspm, initial smoothing (Eq. 32, once), then artificial viscosity every step.
+  ASSERT_EQ(run("shock_tube_1d.ini", dir, "--set approximation.type=cspm"), 0);
   const auto s = summary(dir);
+  const std::string text = test::read_text(dir + "/summary.json");
+  EXPECT_NE(text.find("\"name\": \"artificial_viscosity\""), std::string::npos);
+  EXPECT_NE(text.find("\"name\": \"cspm\""), std::string::npos);
   EXPECT_EQ(s.get<std::string>("status"), "completed");
   EXPECT_GT(s.get<long>("exact_riemann.particles_in_window"), 200);
   const double e = rho_error(dir);

@@ -34,6 +34,9 @@ pt::ptree run(const std::string& deck, const std::string& name, const std::strin
 struct Case {
   std::string boundary, stabilizers;
 };
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.boundary << " + " << c.stabilizers;
+}
 
 class FixedWall : public testing::TestWithParam<Case> {};
 
