@@ -99,8 +99,9 @@ int main(int argc, char** argv) {
       "override a deck value: --set section.key=value (repeatable)")(
       "output,o", po::value(&outdir), "output folder (overrides [output] dir)")(
       "threads", po::value(&threads),
-      "OpenMP threads (default: OMP_NUM_THREADS, else all cores); results do not depend on it")(
-      "log-level", po::value(&log_level), "trace, debug, info (default), warn, error, off")(
+      "OpenMP threads (default: OMP_NUM_THREADS, else one per 5000 particles up to the number "
+      "of cores); results do not depend on it")("log-level", po::value(&log_level),
+                                                "trace, debug, info (default), warn, error, off")(
       "quiet,q", "only warnings and errors")("verbose,v", "debug output")("no-progress",
                                                                           "no progress lines");
   po::options_description hidden;
@@ -141,7 +142,6 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "cspm: --threads %d: expected a positive number\n", threads);
       return cspm::kExitBadInput;
     }
-    omp_set_num_threads(threads);
   }
 
   const std::string& cmd = positional[0];
@@ -169,6 +169,7 @@ int main(int argc, char** argv) {
     cspm::RunOptions ro;
     ro.output_dir = outdir;
     ro.progress = !vm.count("no-progress");
+    ro.threads = threads;
     const cspm::RunResult r = cspm::run_deck(deck, ro);
     std::cout << "status: " << r.status << (r.message.empty() ? "" : " (" + r.message + ")")
               << "\nsteps: " << r.steps << ", t = " << r.t_final << ", wall time " << r.wall_seconds

@@ -29,21 +29,20 @@ foreach(family IN LISTS CSPM_PLUGIN_FAMILIES)
   endif()
 endforeach()
 
-gtest_discover_tests(cspm_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+# No OMP_NUM_THREADS: runs pick their thread count from their size (ctest -j2 already fills the
+# cores); the thread-independence tests pass --threads explicitly.
+gtest_discover_tests(cspm_tests DISCOVERY_TIMEOUT 60)
 
 # Install test: cmake --install to a scratch prefix, build the out-of-tree plugin example from
 # the installed share/cspm/examples/custom_boundary against it, run its deck (tests/install/).
 add_test(NAME Install.OutOfTreePluginExample
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/scratch/install)
-set_tests_properties(Install.OutOfTreePluginExample PROPERTIES TIMEOUT 300
-  ENVIRONMENT "OMP_NUM_THREADS=2")
+set_tests_properties(Install.OutOfTreePluginExample PROPERTIES TIMEOUT 300)
 
 # Plot script test: short runs plotted by share/scripts/plot_run.py (/usr/bin/python3 with numpy,
 # matplotlib, vtk); skipped (77) when those are missing.
 add_test(NAME Scripts.PlotRun
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_plot_run.sh $<TARGET_FILE:cspm>
           ${CMAKE_CURRENT_BINARY_DIR}/scratch/plot_run)
-set_tests_properties(Scripts.PlotRun PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77
-  ENVIRONMENT "OMP_NUM_THREADS=2")
+set_tests_properties(Scripts.PlotRun PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)

@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cspm/atomic_file.hpp>
@@ -12,6 +13,7 @@
 #include <cspm/version.hpp>
 #include <cspm/vtk_output.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "json_writer.hpp"
@@ -20,8 +22,8 @@
 #include "progress.hpp"
 #include "radial_probe.hpp"
 #include "reflection_probe.hpp"
-#include "wall_probe.hpp"
 #include "verify.hpp"
+#include "wall_probe.hpp"
 
 namespace cspm {
 
@@ -188,6 +190,10 @@ class Simulation : public System<Dim> {
     Particles<Dim> last_good;
     std::optional<Instability<Dim>> instability;
     double dt = 0;
+    if (opts_.threads > 0)
+      omp_set_num_threads(opts_.threads);
+    else if (!std::getenv("OMP_NUM_THREADS"))
+      omp_set_num_threads(int(std::clamp<Index>(ps_.n_owned / 5000, 1, omp_get_num_procs())));
     spdlog::info("running {} particles in {}D to t = {} ({} threads)", ps_.n_owned, Dim, s_.t_end,
                  omp_get_max_threads());
     try {

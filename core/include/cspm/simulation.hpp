@@ -13,6 +13,9 @@ struct RunOptions {
   std::string output_dir;    // overrides [output] dir when not empty
   bool write_output = true;  // false: no files at all (benchmarks)
   bool progress = true;      // progress lines (on a terminal: one updated line)
+  /// OpenMP threads; 0: OMP_NUM_THREADS if set, else one thread per 5000 particles, at most one
+  /// per core (small runs lose more to thread synchronisation than they gain).
+  int threads = 0;
 };
 
 struct RunResult {
