@@ -3,7 +3,9 @@
 #include <omp.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <cspm/deck.hpp>
 #include <cspm/errors.hpp>
@@ -26,6 +28,10 @@ and their reflection from fixed and moving walls.
 Usage:
   cspm run DECK [--set section.key=value ...] [-o DIR] [--threads N]
   cspm check DECK [--set ...]        validate a deck (plugins, keys, values, scene) without running
+  cspm bench DECK [--repeat K] [--set ...]
+                                     run a deck K times without output; print the median wall
+                                     time, particle-steps/s, pair interactions/s, the time share
+                                     of each phase and the peak memory
   cspm plugins [NAME]                list the plugins by family, or describe one (its parameters)
   cspm --help | --version
 
@@ -84,6 +90,51 @@ int list_plugins(const std::vector<std::string>& names) {
   return cspm::kExitCompleted;
 }
 
+/// `cspm bench`: K runs without output; medians of wall time and rates, phase shares, peak RSS.
+int bench(const cspm::Deck& deck, int repeat, int threads) {
+  if (repeat < 1) throw cspm::InputError("--repeat " + std::to_string(repeat) + ": expected >= 1");
+  cspm::RunOptions ro;
+  ro.write_output = false;
+  ro.progress = false;
+  ro.threads = threads;
+  std::vector<cspm::RunResult> runs;
+  for (int k = 0; k < repeat; ++k) {
+    runs.push_back(cspm::run_deck(deck, ro));
+    if (runs.back().exit_code != cspm::kExitCompleted) {
+      std::printf("run %d: %s (%s)\n", k + 1, runs.back().status.c_str(),
+                  runs.back().message.c_str());
+      return runs.back().exit_code;
+    }
+  }
+  std::sort(runs.begin(), runs.end(),
+            [](const auto& a, const auto& b) { return a.wall_seconds < b.wall_seconds; });
+  const cspm::RunResult& m = runs[runs.size() / 2];
+  double phases = 0;
+  for (const auto& [k, v] : m.phase_seconds)
+    if (k != "integrate") phases += v;
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  std::printf("%s: %ld particles, %ld steps, %ld rate evaluations, %d run(s), threads %d\n",
+              deck.path().c_str(), m.particles, m.steps, m.rate_evaluations, repeat,
+              omp_get_max_threads());
+  std::printf("median wall time        %.4f s (min %.4f, max %.4f)\n", m.wall_seconds,
+              runs.front().wall_seconds, runs.back().wall_seconds);
+  std::printf("particle-steps / s      %.4g  (%.3f us per particle-step)\n",
+              double(m.particles) * double(m.steps) / m.wall_seconds,
+              1e6 * m.wall_seconds / (double(m.particles) * double(m.steps)));
+  std::printf("pair interactions / s   %.4g  (%.1f neighbours per particle)\n",
+              m.pair_entries / m.wall_seconds,
+              m.pair_entries / double(std::max(1L, m.rate_evaluations)) / double(m.particles));
+  for (const auto& [k, v] : m.phase_seconds)
+    if (k != "integrate")
+      std::printf("  %-14s %8.4f s  %5.1f %%\n", k.c_str(), v, 100 * v / m.wall_seconds);
+  std::printf("  %-14s %8.4f s  %5.1f %%\n", "other", m.wall_seconds - phases,
+              100 * (m.wall_seconds - phases) / m.wall_seconds);
+  std::printf("peak memory             %.1f MB (%.0f bytes per particle)\n",
+              double(ru.ru_maxrss) / 1024, 1024.0 * double(ru.ru_maxrss) / double(m.particles));
+  return cspm::kExitCompleted;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -93,7 +144,7 @@ int main(int argc, char** argv) {
   po::options_description opts(kUsage);
   std::vector<std::string> sets;
   std::string outdir, log_level = "info";
-  int threads = 0;
+  int threads = 0, repeat = 3;
   opts.add_options()("help,h", "show this help")("version", "show the version")(
       "set", po::value(&sets)->composing(),
       "override a deck value: --set section.key=value (repeatable)")(
@@ -102,8 +153,9 @@ int main(int argc, char** argv) {
       "OpenMP threads (default: OMP_NUM_THREADS, else one per 5000 particles up to the number "
       "of cores); results do not depend on it")("log-level", po::value(&log_level),
                                                 "trace, debug, info (default), warn, error, off")(
-      "quiet,q", "only warnings and errors")("verbose,v", "debug output")("no-progress",
-                                                                          "no progress lines");
+      "quiet,q", "only warnings and errors")("verbose,v", "debug output")(
+      "no-progress", "no progress lines")("repeat", po::value(&repeat),
+                                          "bench: number of runs (default 3)");
   po::options_description hidden;
   std::vector<std::string> positional;
   hidden.add_options()("args", po::value(&positional));
@@ -147,10 +199,10 @@ int main(int argc, char** argv) {
   const std::string& cmd = positional[0];
   try {
     if (cmd == "plugins") return list_plugins({positional.begin() + 1, positional.end()});
-    if (cmd != "run" && cmd != "check") {
+    if (cmd != "run" && cmd != "check" && cmd != "bench") {
       std::string msg =
-          "cspm: unknown command '" + cmd + "'. Valid commands are: (run, check, plugins)";
-      const auto near = cspm::closest_match(cmd, {"run", "check", "plugins"});
+          "cspm: unknown command '" + cmd + "'. Valid commands are: (run, check, bench, plugins)";
+      const auto near = cspm::closest_match(cmd, {"run", "check", "bench", "plugins"});
       if (!near.empty()) msg += ". Did you mean '" + near + "'?";
       std::fprintf(stderr, "%s\n", msg.c_str());
       return cspm::kExitBadInput;
@@ -166,6 +218,7 @@ int main(int argc, char** argv) {
       std::cout << positional[1] << ": OK (" << what << ")\n";
       return cspm::kExitCompleted;
     }
+    if (cmd == "bench") return bench(deck, repeat, threads);
     cspm::RunOptions ro;
     ro.output_dir = outdir;
     ro.progress = !vm.count("no-progress");

@@ -12,7 +12,8 @@ target_link_libraries(cspm_tests PRIVATE cspm_core cspm_warnings GTest::gtest_ma
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_compile_definitions(cspm_tests PRIVATE
   CSPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CSPM_BINARY_DIR="${PROJECT_BINARY_DIR}"
-  CSPM_PROGRAM="$<TARGET_FILE:cspm>" CSPM_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
+  CSPM_PROGRAM="$<TARGET_FILE:cspm>" CSPM_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures"
+  BOOST_BIND_GLOBAL_PLACEHOLDERS)  # property_tree includes the deprecated boost/bind.hpp
 add_dependencies(cspm_tests cspm)
 
 # Plugin libraries the loader tests need: a wrong ABI version, a valid library outside the

@@ -135,6 +135,7 @@ class Simulation : public System<Dim> {
     for (auto& st : model_.stabilizers) st->add_rates(ps, nb_, out, ctx_);
     timer_.add("rates", t0);
     ++rate_evaluations_;
+    pair_entries_ += double(nb_.entries());
   }
 
   void close(Particles<Dim>& ps) override {
@@ -309,11 +310,15 @@ class Simulation : public System<Dim> {
               Clock::time_point start, const Instability<Dim>* bad, VtkOutput<Dim>* vtk) {
     res.t_final = t;
     res.steps = step;
+    res.particles = long(ps_.n_owned);
+    res.rate_evaluations = rate_evaluations_;
+    res.pair_entries = pair_entries_;
     ExactComparison cmp;
     if (setup_.riemann && model_.eos->ideal_gamma())
       cmp = compare_with_riemann(ps_, *setup_.riemann, *model_.eos->ideal_gamma(), t, s_.window);
     if (cmp.valid) res.errors = cmp.errors;
     res.wall_seconds = seconds_since(start);
+    res.phase_seconds = timer_.totals();
     if (!opts_.write_output) return;
     const auto t0 = Clock::now();
     write_text_atomically((fs::path(res.output_dir) / "final.csv").string(),
@@ -437,6 +442,7 @@ class Simulation : public System<Dim> {
   StepContext<Dim> ctx_;
   PhaseTimer timer_;
   long rate_evaluations_ = 0;
+  double pair_entries_ = 0;
   double dt_min_ = INFINITY, dt_max_ = 0;
   double last_frame_time_ = 0;
   std::optional<ReflectionProbe> probe_;

@@ -51,6 +51,15 @@ TEST(Cli, CheckAcceptsGoodDeckAndRejectsBadOnes) {
   EXPECT_EQ(cspm("run " + kDeck + " --bogus", &out), 2);
 }
 
+TEST(Cli, BenchPrintsFigures) {
+  std::string out;
+  EXPECT_EQ(cspm("bench " + kDeck + " --repeat 2 -q --set simulation.t_end=0.05", &out), 0) << out;
+  for (const char* what : {"median wall time", "particle-steps / s", "pair interactions / s",
+                           "neighbours", "peak memory"})
+    EXPECT_NE(out.find(what), std::string::npos) << what << "\n" << out;
+  EXPECT_EQ(cspm("bench " + kDeck + " --repeat 0", &out), 2);
+}
+
 TEST(Cli, InternalErrorHasItsOwnCode) {
   std::string out;
   // An output folder that cannot be created (a file is in the way) is an environment failure.

@@ -27,6 +27,10 @@ struct RunResult {
   long steps = 0;
   double wall_seconds = 0;
   std::map<std::string, double> errors;  // "rho", "v", "p", "u": mean |f - f_exact| in window
+  long particles = 0;
+  long rate_evaluations = 0;
+  double pair_entries = 0;                // neighbour entries summed over rate evaluations
+  std::map<std::string, double> phase_seconds;
 };
 
 /// Loads the plugin libraries of the default folders and of the deck's [plugins] section.
