@@ -17,6 +17,7 @@
 #include <filesystem>
 
 #include "json_writer.hpp"
+#include "mirror_ghosts.hpp"
 #include "model.hpp"
 #include "monitor.hpp"
 #include "progress.hpp"
@@ -111,9 +112,9 @@ class Simulation : public System<Dim> {
   // System: rates at state ps.
   void rates(const Particles<Dim>& owned, Rates<Dim>& out) override {
     auto t0 = Clock::now();
-    const Particles<Dim>& ps = with_mirror_ghosts(owned);
+    const Particles<Dim>& ps = ghosts_.build(owned, setup_.walls, ctx_.t, model_.kernel->support());
     model_.search->build(ps.x, ps.h, model_.kernel->support(), nb_);
-    drop_pairs_across_walls(ps);
+    ghosts_.drop_pairs_across_plates(ps, setup_.walls, ctx_.t, nb_);
     nb_.compute_geometry(ps.x, ps.h);
     timer_.add("neighbours", t0);
     t0 = Clock::now();
@@ -138,113 +139,6 @@ class Simulation : public System<Dim> {
     timer_.add("rates", t0);
     ++rate_evaluations_;
     pair_entries_ += double(nb_.entries());
-  }
-
-  /// Mirror ghosts behind the one-sided walls (2D/3D): every owned particle within the kernel
-  /// support of a wall's face is mirrored through it (position x - 2 d n, velocity with its
-  /// normal relative component reversed, the same m, rho, u, p, c, h), so that a particle next
-  /// to the wall has a full kernel support. Without them its CSPM support is one-sided and
-  /// sum_j V_j grad W_ij != 0: any offset of its own value from the field of its neighbours
-  /// (a pinned normal velocity, a wall layer hotter than the gas behind it) reads as a steep
-  /// gradient, which over-compresses the wall layer (measured: p up to 2x the reflected
-  /// pressure at the wall) and then expels it. Ghosts are rows beyond n_owned: never
-  /// integrated, neighbours only. The wall treatments still act on the owned particles.
-  const Particles<Dim>& with_mirror_ghosts(const Particles<Dim>& ps) {
-    if (Dim < 2) return ps;
-    const Index n = ps.n_owned;
-    const double support = model_.kernel->support();
-    ghost_src_.clear();
-    ghost_wall_.clear();
-    for (std::size_t w = 0; w < setup_.walls.size(); ++w) {
-      const Wall<Dim>& wall = setup_.walls[w];
-      for (Index i = 0; i < n; ++i) {
-        const Vec<Dim> y = ps.x.col(i);
-        const double d = wall.distance(y, ctx_.t);
-        if ((d < 0 && !wall.two_sided) || std::abs(d) >= support * ps.h[i] ||
-            !wall.covers(y, ctx_.t, support * ps.h[i]))
-          continue;
-        ghost_src_.push_back(i);
-        ghost_wall_.push_back(w);
-      }
-    }
-    if (ghost_src_.empty()) return ps;
-    const Index g = Index(ghost_src_.size());
-    ext_ = ps;
-    ext_.resize(n + g);
-    ext_.x.leftCols(n) = ps.x.leftCols(n);
-    ext_.v.leftCols(n) = ps.v.leftCols(n);
-    for (auto [a, b] : {std::pair{&ext_.m, &ps.m},
-                        {&ext_.rho, &ps.rho},
-                        {&ext_.u, &ps.u},
-                        {&ext_.p, &ps.p},
-                        {&ext_.c, &ps.c},
-                        {&ext_.h, &ps.h}})
-      a->head(n) = b->head(n);
-    ext_.flags.head(n) = ps.flags.head(n);
-    for (auto& [name, f] : ext_.fields) f.head(n) = ps.fields.at(name).head(n);
-    for (Index k = 0; k < g; ++k) {
-      const Index i = ghost_src_[std::size_t(k)], gi = n + k;
-      const Wall<Dim>& wall = setup_.walls[ghost_wall_[std::size_t(k)]];
-      const Vec<Dim> nrm = wall.normal;
-      const double d = wall.distance(ps.x.col(i), ctx_.t);
-      const Vec<Dim> vb = wall.velocity_at(ctx_.t);
-      ext_.x.col(gi) = ps.x.col(i) - 2 * d * nrm;
-      ext_.v.col(gi) = ps.v.col(i) - 2 * (ps.v.col(i) - vb).dot(nrm) * nrm;
-      ext_.m[gi] = ps.m[i];
-      ext_.rho[gi] = ps.rho[i];
-      ext_.u[gi] = ps.u[i];
-      ext_.p[gi] = ps.p[i];
-      ext_.c[gi] = ps.c[i];
-      ext_.h[gi] = ps.h[i];
-      ext_.flags[gi] = kFlagGhost;
-      for (auto& [name, f] : ext_.fields) f[gi] = ps.fields.at(name)[i];
-    }
-    ext_.n_owned = n;
-    return ext_;
-  }
-
-  /// A two-sided (finite) wall is a solid plate inside the gas: particles on opposite faces do
-  /// not interact (no pressure, velocity or viscosity through the plate). Without this the
-  /// kernel support (2h = 2.6 spacings) reaches through the wall: the CSPM pressure gradient of
-  /// a particle on the shocked face sees the unshocked gas behind the plate and drives it into
-  /// the wall. A pair is dropped when the segment x_i -> x_j crosses the plate.
-  void drop_pairs_across_walls(const Particles<Dim>& ps) {
-    bool any = false;
-    for (const auto& w : setup_.walls) any = any || w.two_sided;
-    if (!any) return;
-    const Index rows = nb_.rows();
-    std::vector<Index> off(std::size_t(rows) + 1, 0), jj;
-    jj.reserve(nb_.j.size());
-    for (Index i = 0; i < rows; ++i) {
-      off[std::size_t(i)] = Index(jj.size());
-      const Vec<Dim> xi = ps.x.col(i);
-      for (Index e = nb_.offset[std::size_t(i)]; e < nb_.offset[std::size_t(i) + 1]; ++e) {
-        const Index j = nb_.j[std::size_t(e)];
-        const Vec<Dim> xj = ps.x.col(j);
-        bool blocked = false;
-        const Index n = ps.n_owned;
-        if (j >= n && i < n) {
-          // A mirror ghost of a plate is seen only from its source's face, through the plate.
-          const Index k = j - n;
-          const Wall<Dim>& gw = setup_.walls[ghost_wall_[std::size_t(k)]];
-          if (gw.two_sided) {
-            const bool same = (gw.distance(xi, ctx_.t) > 0) ==
-                              (gw.distance(ps.x.col(ghost_src_[std::size_t(k)]), ctx_.t) > 0);
-            if (!same || !gw.crossed(xi, ctx_.t, xj, ctx_.t)) blocked = true;
-            if (!blocked) {
-              jj.push_back(j);
-              continue;
-            }
-          }
-        }
-        for (const auto& w : setup_.walls)
-          if (w.two_sided && w.crossed(xi, ctx_.t, xj, ctx_.t)) blocked = true;
-        if (!blocked) jj.push_back(j);
-      }
-    }
-    off[std::size_t(rows)] = Index(jj.size());
-    nb_.offset = std::move(off);
-    nb_.j = std::move(jj);
   }
 
   void close(Particles<Dim>& ps) override {
@@ -548,9 +442,7 @@ class Simulation : public System<Dim> {
   Particles<Dim> ps_;
   Scalars h0_, rho0_;
   Neighbours<Dim> nb_;
-  Particles<Dim> ext_;  // owned particles + mirror ghosts (rates)
-  std::vector<Index> ghost_src_;
-  std::vector<std::size_t> ghost_wall_;
+  MirrorGhosts<Dim> ghosts_;
   StepContext<Dim> ctx_;
   PhaseTimer timer_;
   long rate_evaluations_ = 0;

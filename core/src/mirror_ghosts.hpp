@@ -1,0 +1,45 @@
+// Mirror ghost particles behind walls (2D/3D): neighbours only, never integrated, so a particle
+// next to a wall has a full kernel support; and no interaction through a finite plate.
+#pragma once
+
+#include <cspm/neighbours.hpp>
+#include <cspm/particles.hpp>
+#include <cspm/wall.hpp>
+#include <vector>
+
+namespace cspm {
+
+/// Every owned particle within the kernel support of a wall's face is mirrored through it:
+/// position x - 2 d n, velocity with its normal relative component reversed, the same m, rho, u,
+/// p, c, h. Without them a wall particle's CSPM support is one-sided and sum_j V_j grad W_ij != 0:
+/// any offset of its own value from the field of its neighbours (a pinned normal velocity, a wall
+/// layer hotter than the gas behind it) reads as a steep gradient, which over-compressed the wall
+/// layer (measured: twice the reflected pressure) and then expelled it. The ghosts are rows beyond
+/// n_owned; the wall treatments still act on the owned particles.
+template <int Dim>
+class MirrorGhosts {
+ public:
+  /// ps itself when no particle is near a wall (always in 1D), else the owned particles
+  /// followed by their ghosts.
+  const Particles<Dim>& build(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls,
+                              double t, double support);
+
+  /// A two-sided (finite) wall is a solid plate inside the gas: particles on opposite faces do
+  /// not interact. Without this the support (2h = 2.6 spacings) reaches through the plate and the
+  /// CSPM pressure gradient of a particle on the shocked face sees the unshocked gas behind it.
+  /// Drops each entry whose segment x_i -> x_j crosses a plate; a plate's ghost is seen only from
+  /// its source's face, through the plate.
+  void drop_pairs_across_plates(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls,
+                                double t, Neighbours<Dim>& nb) const;
+
+ private:
+  Particles<Dim> ext_;
+  std::vector<Index> source_;      // ghost k mirrors owned particle source_[k]
+  std::vector<std::size_t> wall_;  // through walls[wall_[k]]
+};
+
+extern template class MirrorGhosts<1>;
+extern template class MirrorGhosts<2>;
+extern template class MirrorGhosts<3>;
+
+}  // namespace cspm
