@@ -2,9 +2,12 @@
 // Paths of the source and build trees come from CMake.
 #pragma once
 
+#include <cmath>
 #include <cspm/deck.hpp>
+#include <cspm/particles.hpp>
 #include <cspm/registry.hpp>
 #include <memory>
+#include <random>
 #include <string>
 
 namespace cspm::test {
@@ -20,6 +23,35 @@ std::unique_ptr<Iface<Dim>> make(const std::string& name, const std::string& par
   const auto& reg = Registry::instance();
   const auto& e = reg.lookup(FamilyOf<Iface>::name, name, Dim, "test");
   return reg.create<Iface, Dim>(e, deck.params("p", e.params));
+}
+
+/// Lattice coordinate k_d of particle i of a lattice with per_axis points per axis.
+template <int Dim>
+int lattice_index(Index i, int per_axis, int d) {
+  for (int e = 0; e < d; ++e) i /= per_axis;
+  return int(i % per_axis);
+}
+
+/// Particles on a lattice of spacing dx in [0, (per_axis - 1) dx]^Dim, optionally jittered and
+/// with irregular densities (hence volumes); h = h_over_dx * dx, all owned.
+template <int Dim>
+Particles<Dim> lattice(int per_axis, double dx, double h_over_dx, double jitter = 0,
+                       bool irregular_rho = false, unsigned seed = 42) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> u(-jitter * dx, jitter * dx);
+  Index n = 1;
+  for (int d = 0; d < Dim; ++d) n *= per_axis;
+  Particles<Dim> ps;
+  ps.resize(n);
+  for (Index i = 0; i < n; ++i) {
+    for (int d = 0; d < Dim; ++d)
+      ps.x(d, i) = double(lattice_index<Dim>(i, per_axis, d)) * dx + (jitter > 0 ? u(gen) : 0.0);
+    ps.rho[i] = irregular_rho ? 1.0 + 0.3 * std::sin(double(i)) : 1.0;
+    ps.m[i] = ps.rho[i] * std::pow(dx, Dim);
+    ps.h[i] = h_over_dx * dx;
+    ps.c[i] = 1.0;
+  }
+  return ps;
 }
 
 /// Runs a shell command, returns its exit code; stdout+stderr go to `output`.

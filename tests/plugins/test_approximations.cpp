@@ -12,28 +12,6 @@
 namespace cspm {
 namespace {
 
-/// Particles on a jittered lattice of spacing dx in [0, L)^Dim (a free surface all around).
-template <int Dim>
-Particles<Dim> layout(int per_axis, double dx, double jitter, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<double> u(-jitter * dx, jitter * dx);
-  Index n = 1;
-  for (int d = 0; d < Dim; ++d) n *= per_axis;
-  Particles<Dim> ps;
-  ps.resize(n);
-  for (Index i = 0; i < n; ++i) {
-    Index k = i;
-    for (int d = 0; d < Dim; ++d) {
-      ps.x(d, i) = double(k % per_axis) * dx + u(gen);
-      k /= per_axis;
-    }
-    ps.rho[i] = 1.0 + 0.3 * std::sin(double(i));  // irregular volumes too
-    ps.m[i] = ps.rho[i] * std::pow(dx, Dim);
-    ps.h[i] = 1.3 * dx;
-  }
-  return ps;
-}
-
 template <int Dim>
 struct Fixture {
   Particles<Dim> ps;
@@ -42,7 +20,8 @@ struct Fixture {
   Vec<Dim> a;  // linear field coefficients
   Mat<Dim> b;
 
-  Fixture(int per_axis, double jitter) : ps(layout<Dim>(per_axis, 0.1, jitter, 42)) {
+  Fixture(int per_axis, double jitter)
+      : ps(test::lattice<Dim>(per_axis, 0.1, 1.3, jitter, true, 42)) {
     auto kernel = test::make<Kernel, Dim>("cubic_spline");
     auto search = test::make<NeighbourSearch, Dim>("all_pairs");
     search->build(ps.x, ps.h, kernel->support(), nb);

@@ -28,35 +28,6 @@ std::string param(const std::string& key, double value) {
   return s.str();
 }
 
-/// Lattice coordinate k_d of particle i of a lattice with per_axis points per axis.
-template <int Dim>
-int lattice_index(Index i, int per_axis, int d) {
-  for (int e = 0; e < d; ++e) i /= per_axis;
-  return int(i % per_axis);
-}
-
-/// Particles on a lattice of spacing dx in [0, (per_axis - 1) dx]^Dim, optionally jittered and
-/// with irregular densities (hence volumes); h = h_over_dx * dx, all owned.
-template <int Dim>
-Particles<Dim> lattice(int per_axis, double dx, double h_over_dx, double jitter = 0,
-                       bool irregular_rho = false, unsigned seed = 42) {
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<double> u(-jitter * dx, jitter * dx);
-  Index n = 1;
-  for (int d = 0; d < Dim; ++d) n *= per_axis;
-  Particles<Dim> ps;
-  ps.resize(n);
-  for (Index i = 0; i < n; ++i) {
-    for (int d = 0; d < Dim; ++d)
-      ps.x(d, i) = double(lattice_index<Dim>(i, per_axis, d)) * dx + (jitter > 0 ? u(gen) : 0.0);
-    ps.rho[i] = irregular_rho ? 1.0 + 0.3 * std::sin(double(i)) : 1.0;
-    ps.m[i] = ps.rho[i] * std::pow(dx, Dim);
-    ps.h[i] = h_over_dx * dx;
-    ps.c[i] = 1.0;
-  }
-  return ps;
-}
-
 /// Kernel, neighbour search and a step context pointing at them.
 template <int Dim>
 struct Tools {
@@ -93,7 +64,7 @@ template <int Dim>
 void check_uniform_field(int per_axis) {
   // Jittered lattice, irregular volumes: a Shepard average reproduces a constant exactly up to
   // round-off (sum c W V / sum W V = c): ~10-50 terms of O(1) give a few 1e-16.
-  auto ps = lattice<Dim>(per_axis, 0.1, 1.3, 0.3, true);
+  auto ps = test::lattice<Dim>(per_axis, 0.1, 1.3, 0.3, true);
   Vec<Dim> v0;
   for (int d = 0; d < Dim; ++d) v0[d] = 0.3 - 0.7 * d;
   for (Index i = 0; i < ps.size(); ++i) ps.v.col(i) = v0;
@@ -116,7 +87,7 @@ void check_linear_field(int per_axis, double h_factor) {
   // O(1) (a few 1e-16) and of the nearly-but-not-bitwise symmetric distances i*dx - j*dx, with a
   // wide margin, yet far below the O(1e-2) error next to a free end (also checked).
   const double dx = 0.1, h = 1.3 * dx;
-  auto ps = lattice<Dim>(per_axis, dx, h / dx);
+  auto ps = test::lattice<Dim>(per_axis, dx, h / dx);
   Vec<Dim> a;
   Mat<Dim> b;
   for (int d = 0; d < Dim; ++d) a[d] = 0.2 + d;
@@ -163,7 +134,7 @@ TEST(StabilizerVelocitySmoothing, DampsZigZagMode1D) {
   };
   for (const Case c :
        {Case{0.5, 1.0, 1.0}, Case{1.0, 1.0 / 3.0, 0.34}, Case{1.5, 1.0 / 61, 0.02}}) {
-    auto ps = lattice<1>(41, 1.0, 1.0);
+    auto ps = test::lattice<1>(41, 1.0, 1.0);
     for (Index i = 0; i < ps.size(); ++i) ps.v(0, i) = (i % 2 ? -1.0 : 1.0);
     const Scalars v0 = ps.v.row(0).transpose();
     smooth(ps, c.h_factor);
@@ -177,7 +148,7 @@ TEST(StabilizerVelocitySmoothing, DampsZigZagMode1D) {
 
 TEST(StabilizerVelocitySmoothing, ReusedBuffersRepeatTheDamping) {
   // A second call on the same object (buffers reused at the same size) damps by 1/3 again.
-  auto ps = lattice<1>(41, 1.0, 1.0);
+  auto ps = test::lattice<1>(41, 1.0, 1.0);
   for (Index i = 0; i < ps.size(); ++i) ps.v(0, i) = (i % 2 ? -1.0 : 1.0);
   Tools<1> t;
   auto st = test::make<Stabilizer, 1>("velocity_smoothing", "h_factor = 1");
@@ -196,9 +167,11 @@ TEST(StabilizerVelocitySmoothing, DampsCheckerboard2D) {
   // v_x = (-1)^(kx + ky) on a 2D lattice, h = 1.3 dx: the interior amplitude is reduced by the
   // same factor everywhere, below 1/2 for h_factor = 1.
   const int per_axis = 20;
-  auto ps = lattice<2>(per_axis, 1.0, 1.3);
+  auto ps = test::lattice<2>(per_axis, 1.0, 1.3);
   auto sign = [&](Index i) {
-    return (lattice_index<2>(i, per_axis, 0) + lattice_index<2>(i, per_axis, 1)) % 2 ? -1.0 : 1.0;
+    return (test::lattice_index<2>(i, per_axis, 0) + test::lattice_index<2>(i, per_axis, 1)) % 2
+               ? -1.0
+               : 1.0;
   };
   for (Index i = 0; i < ps.size(); ++i) ps.v(0, i) = sign(i);
   smooth(ps, 1.0);
@@ -214,7 +187,7 @@ TEST(StabilizerVelocitySmoothing, DampsCheckerboard2D) {
 }
 
 TEST(StabilizerVelocitySmoothing, IndependentOfParticleOrderAndThreads) {
-  auto ps = lattice<2>(15, 0.1, 1.3, 0.3, true);
+  auto ps = test::lattice<2>(15, 0.1, 1.3, 0.3, true);
   std::mt19937 gen(7);
   std::uniform_real_distribution<double> u(-1, 1);
   for (Index i = 0; i < ps.size(); ++i) ps.v.col(i) = Vec<2>(u(gen), u(gen));
@@ -248,7 +221,7 @@ TEST(StabilizerVelocitySmoothing, IndependentOfParticleOrderAndThreads) {
 TEST(StabilizerVelocitySmoothing, LargerHFactorDampsMore) {
   // A random field on a 2D lattice: the interior variance about the mean falls with h'.
   const int per_axis = 30;
-  auto base = lattice<2>(per_axis, 1.0, 1.3);
+  auto base = test::lattice<2>(per_axis, 1.0, 1.3);
   std::mt19937 gen(3);
   std::uniform_real_distribution<double> u(-1, 1);
   for (Index i = 0; i < base.size(); ++i) base.v.col(i) = Vec<2>(u(gen), u(gen));
@@ -280,7 +253,7 @@ TEST(StabilizerVelocitySmoothing, LargerHFactorDampsMore) {
 
 TEST(StabilizerVelocitySmoothing, ActsOnOwnedParticlesOnly) {
   // Ghosts [n_owned, size) are neighbours but keep their velocities.
-  auto ps = lattice<1>(30, 1.0, 1.0);
+  auto ps = test::lattice<1>(30, 1.0, 1.0);
   for (Index i = 0; i < ps.size(); ++i) ps.v(0, i) = (i % 2 ? -1.0 : 1.0);
   ps.n_owned = ps.size() - 5;
   smooth(ps, 1.0);
@@ -405,7 +378,7 @@ TEST(StabilizerInitialSmoothing, CircularDiscontinuity2D) {
   const double s = 1.0 / 64, R = 0.5, d = 0.5 * s;
   Discontinuity<2> circle{
       [R](const Vec<2>& y) { return y.norm() - R; }, 1.0, 2.5, 0.125, 2.0, s, s};
-  auto ps = lattice<2>(per_axis, s, 1.3);
+  auto ps = test::lattice<2>(per_axis, s, 1.3);
   for (Index i = 0; i < ps.size(); ++i) {
     ps.x.col(i) -= Vec<2>(1.0, 1.0);
     const bool inside = ps.x.col(i).norm() <= R;
@@ -444,7 +417,7 @@ TEST(StabilizerInitialSmoothing, CircularDiscontinuity2D) {
 }
 
 TEST(StabilizerInitialSmoothing, ErrorWithoutDiscontinuity) {
-  auto ps = lattice<1>(10, 0.1, 1.3);
+  auto ps = test::lattice<1>(10, 0.1, 1.3);
   auto st = test::make<Stabilizer, 1>("initial_smoothing");
   StepContext<1> ctx;  // discontinuities == nullptr
   expect_input_error([&] { st->initialize(ps, ctx); }, "the scene poses no initial discontinuity");
@@ -478,7 +451,7 @@ struct ViscosityCase {
 
 TEST(StabilizerArtificialViscosity, ZeroForRecedingPairs) {
   // Uniform expansion v = 0.5 x: v_ij . x_ij = 0.5 |x_ij|^2 > 0 for every pair.
-  ViscosityCase c(lattice<2>(10, 0.1, 1.3, 0.3, true));
+  ViscosityCase c(test::lattice<2>(10, 0.1, 1.3, 0.3, true));
   c.ps.v = 0.5 * c.ps.x;
   c.evaluate();
   EXPECT_GT(c.nb.entries(), 0);
@@ -488,7 +461,7 @@ TEST(StabilizerArtificialViscosity, ZeroForRecedingPairs) {
 
 TEST(StabilizerArtificialViscosity, HeatsApproachingPairs) {
   // Uniform compression v = -0.5 x: every particle with neighbours is heated.
-  ViscosityCase c(lattice<2>(10, 0.1, 1.3, 0.3, true));
+  ViscosityCase c(test::lattice<2>(10, 0.1, 1.3, 0.3, true));
   c.ps.v = -0.5 * c.ps.x;
   c.evaluate();
   for (Index i = 0; i < c.ps.size(); ++i) EXPECT_GT(c.out.du[i], 0.0) << i;

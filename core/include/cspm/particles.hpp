@@ -13,7 +13,6 @@ namespace cspm {
 enum ParticleFlag : std::int32_t {
   kFlagNone = 0,
   kFlagBoundary = 1,  // acted on by a boundary treatment this step
-  kFlagFallback = 2,  // CSPM matrix singular, plain SPH gradient used
   kFlagGhost = 4,     // ghost/halo copy, not integrated
 };
 
