@@ -2,6 +2,7 @@
 // The scratch space is <build>/tests/scratch, recreated per test that asks for it.
 #include "support.hpp"
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <array>
@@ -34,7 +35,11 @@ int run_command(const std::string& cmd, std::string* output) {
 
 std::string scratch_dir(const std::string& name) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::path(CSPM_BINARY_DIR) / "tests" / "scratch" / name;
+  // Under the running test's own name: ctest -j runs tests of one binary in parallel.
+  fs::path dir = fs::path(CSPM_BINARY_DIR) / "tests" / "scratch";
+  if (const auto* info = testing::UnitTest::GetInstance()->current_test_info())
+    dir = dir / info->test_suite_name() / info->name();
+  dir /= name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir.string();

@@ -10,10 +10,10 @@ template <int Dim>
 const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
                                                const std::vector<Wall<Dim>>& walls, double t,
                                                double support) {
-  if (Dim < 2) return ps;
   const Index n = ps.n_owned;
   source_.clear();
   wall_.clear();
+  if (!enabled_) return ps;
   for (std::size_t w = 0; w < walls.size(); ++w)
     for (Index i = 0; i < n; ++i) {
       const Vec<Dim> y = ps.x.col(i);
@@ -89,8 +89,22 @@ void MirrorGhosts<Dim>::drop_pairs_across_plates(const Particles<Dim>& ps,
   nb.j = std::move(jj);
 }
 
+template <int Dim>
+const Particles<Dim>& WallNeighbours<Dim>::build(const Particles<Dim>& owned, double t,
+                                                 double scale, Neighbours<Dim>& out) {
+  const Particles<Dim>& ps = ghosts_.build(owned, walls_, t, scale * support_);
+  h_ = scale * ps.h;
+  search_.build(ps.x, h_, support_, out);
+  ghosts_.drop_pairs_across_plates(ps, walls_, t, out);
+  out.compute_geometry(ps.x, h_);
+  return ps;
+}
+
 template class MirrorGhosts<1>;
 template class MirrorGhosts<2>;
 template class MirrorGhosts<3>;
+template class WallNeighbours<1>;
+template class WallNeighbours<2>;
+template class WallNeighbours<3>;
 
 }  // namespace cspm

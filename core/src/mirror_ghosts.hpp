@@ -1,9 +1,10 @@
-// Mirror ghost particles behind walls (2D/3D): neighbours only, never integrated, so a particle
-// next to a wall has a full kernel support; and no interaction through a finite plate.
+// Mirror ghost particles behind walls: neighbours only, never integrated, so a particle next to
+// a wall has a full kernel support; and no interaction through a finite plate.
 #pragma once
 
 #include <cspm/neighbours.hpp>
 #include <cspm/particles.hpp>
+#include <cspm/step_context.hpp>
 #include <cspm/wall.hpp>
 #include <vector>
 
@@ -19,8 +20,11 @@ namespace cspm {
 template <int Dim>
 class MirrorGhosts {
  public:
-  /// ps itself when no particle is near a wall (always in 1D), else the owned particles
-  /// followed by their ghosts.
+  /// enabled = false: no ghosts (the plate filter still applies); [simulation] mirror_ghosts.
+  explicit MirrorGhosts(bool enabled = true) : enabled_(enabled) {}
+
+  /// ps itself when disabled or no particle is within support x h of a wall, else the owned
+  /// particles followed by their ghosts.
   const Particles<Dim>& build(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls,
                               double t, double support);
 
@@ -33,13 +37,36 @@ class MirrorGhosts {
                                 double t, Neighbours<Dim>& nb) const;
 
  private:
+  bool enabled_;
   Particles<Dim> ext_;
   std::vector<Index> source_;      // ghost k mirrors owned particle source_[k]
   std::vector<std::size_t> wall_;  // through walls[wall_[k]]
 };
 
+/// The run's WallAwareSearch (step_context.hpp): the ghosts and the plate filter over the run's
+/// neighbour search, for a stabilizer's own neighbour set (velocity smoothing).
+template <int Dim>
+class WallNeighbours : public WallAwareSearch<Dim> {
+ public:
+  WallNeighbours(bool ghosts, NeighbourSearch<Dim>& search, double support,
+                 const std::vector<Wall<Dim>>& walls)
+      : ghosts_(ghosts), search_(search), support_(support), walls_(walls) {}
+  const Particles<Dim>& build(const Particles<Dim>& owned, double t, double scale,
+                              Neighbours<Dim>& out) override;
+
+ private:
+  MirrorGhosts<Dim> ghosts_;
+  NeighbourSearch<Dim>& search_;
+  double support_;
+  const std::vector<Wall<Dim>>& walls_;
+  Scalars h_;
+};
+
 extern template class MirrorGhosts<1>;
 extern template class MirrorGhosts<2>;
 extern template class MirrorGhosts<3>;
+extern template class WallNeighbours<1>;
+extern template class WallNeighbours<2>;
+extern template class WallNeighbours<3>;
 
 }  // namespace cspm

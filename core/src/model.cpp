@@ -26,6 +26,10 @@ ParamList simulation_params() {
            "variable: h = h0 (rho0/rho)^(1/D) (METHOD.md section 6); constant: h = h0")
       .choices({"variable", "constant"});
   p.integer("max_steps", 100000000, "Stop (as failed) after this many steps").min(1);
+  p.string("mirror_ghosts", "auto",
+           "Mirror ghost particles behind walls, seen as neighbours (see README, Walls): on, off, "
+           "auto (on in 2D and 3D, off in 1D)")
+      .choices({"auto", "on", "off"});
   return p;
 }
 
@@ -113,6 +117,8 @@ Settings read_settings(const Deck& deck) {
   s.h_factor = sim.real("h_factor");
   s.variable_h = sim.string("smoothing_length") == "variable";
   s.max_steps = sim.integer("max_steps");
+  const std::string ghosts = sim.string("mirror_ghosts");
+  s.mirror_ghosts = ghosts == "on" || (ghosts == "auto" && s.dimension > 1);
 
   const Params out = deck.params("output", output_params());
   s.output_dir = out.string("dir");

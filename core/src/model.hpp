@@ -31,6 +31,7 @@ struct Settings {
   double h_factor = 1;
   bool variable_h = true;
   long max_steps = 0;
+  bool mirror_ghosts = true;
   // [output]
   std::string output_dir;
   std::vector<double> output_times;  // sorted, in (0, t_end]; t_end always included

@@ -102,6 +102,9 @@ class Simulation : public System<Dim> {
     ctx_.discontinuities = &setup_.discontinuities;
     ctx_.kernel = model_.kernel.get();
     ctx_.search = model_.search.get();
+    ghosts_ = MirrorGhosts<Dim>(s_.mirror_ghosts);
+    wall_search_.emplace(s_.mirror_ghosts, *model_.search, model_.kernel->support(), setup_.walls);
+    ctx_.wall_search = &*wall_search_;
     close(ps_);
     if (setup_.riemann && !model_.eos->ideal_gamma())
       spdlog::warn("the exact Riemann comparison needs an ideal gas; skipped");
@@ -443,6 +446,7 @@ class Simulation : public System<Dim> {
   Scalars h0_, rho0_;
   Neighbours<Dim> nb_;
   MirrorGhosts<Dim> ghosts_;
+  std::optional<WallNeighbours<Dim>> wall_search_;
   StepContext<Dim> ctx_;
   PhaseTimer timer_;
   long rate_evaluations_ = 0;

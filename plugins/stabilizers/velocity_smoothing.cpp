@@ -19,14 +19,20 @@ class VelocitySmoothing : public Stabilizer<Dim> {
   explicit VelocitySmoothing(const Params& p) : h_factor_(p.real("h_factor")) {}
 
   void after_step(Particles<Dim>& ps, const StepContext<Dim>& ctx) override {
-    if (!ctx.kernel || !ctx.search)
+    if (!ctx.kernel || !(ctx.search || ctx.wall_search))
       throw std::invalid_argument(
           "velocity_smoothing: the step context has no kernel or neighbour search");
     const Kernel<Dim>& kernel = *ctx.kernel;
     const Index n = ps.n_owned;
-    h_ = h_factor_ * ps.h;  // all particles: ghosts are neighbours too
-    ctx.search->build(ps.x, h_, kernel.support(), nb_);
-    nb_.compute_geometry(ps.x, h_);
+    h_ = h_factor_ * ps.h;
+    // With the walls as in the rates (mirror ghosts, nothing through a plate) when the run
+    // provides them, so a wall particle's average is not one-sided; at the end of the step.
+    const Particles<Dim>& all =
+        ctx.wall_search ? ctx.wall_search->build(ps, ctx.t + ctx.dt, h_factor_, nb_) : ps;
+    if (!ctx.wall_search) {
+      ctx.search->build(ps.x, h_, kernel.support(), nb_);
+      nb_.compute_geometry(ps.x, h_);
+    }
     nb_.compute_kernel(kernel);
 
     // Self terms W'(0, h'_i) of the owned particles.
@@ -44,8 +50,8 @@ class VelocitySmoothing : public Stabilizer<Dim> {
       double den = self;
       for (Index e = nb_.offset[std::size_t(i)]; e < nb_.offset[std::size_t(i) + 1]; ++e) {
         const Index j = nb_.j[std::size_t(e)];
-        const double wv = nb_.w[std::size_t(e)] * ps.volume(j);
-        num += wv * ps.v.col(j);
+        const double wv = nb_.w[std::size_t(e)] * all.volume(j);
+        num += wv * all.v.col(j);
         den += wv;
       }
       v_new_.col(i) = num / den;
@@ -69,7 +75,7 @@ class VelocitySmoothing : public Stabilizer<Dim> {
  private:
   double h_factor_;
   Neighbours<Dim> nb_;  // the h' neighbour set (self excluded, as in the main set)
-  Scalars h_;           // h'_i of all particles
+  Scalars h_;           // h'_i of the particles
   Scalars zeros_, w0_, dw0_;
   Points<Dim> v_new_;
   long calls_ = 0;

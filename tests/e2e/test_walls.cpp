@@ -32,11 +32,17 @@ pt::ptree run(const std::string& deck, const std::string& name, const std::strin
 }
 
 struct Case {
-  std::string boundary, stabilizers;
+  std::string boundary, stabilizers, extra = "";
 };
 void PrintTo(const Case& c, std::ostream* os) {
-  *os << c.boundary << " + " << c.stabilizers;
+  *os << c.boundary << " + " << c.stabilizers << " " << c.extra;
 }
+
+// Velocity smoothing as the only stabilizer holds a wall only with the mirror ghosts (a
+// one-sided Shepard average leaves the wall layer free to ring) and only in a narrow band of h'
+// (README, Stabilizers): 0.68 h goes unstable with zero_normal_velocity, 0.70 h is 2.7 % low.
+const std::string kSmoothingAlone =
+    "--set stabilizer.velocity_smoothing.h_factor=0.69 --set simulation.mirror_ghosts=on";
 
 class FixedWall : public testing::TestWithParam<Case> {};
 
@@ -44,9 +50,9 @@ class FixedWall : public testing::TestWithParam<Case> {};
 // the reflection probe says (mean over the middle of the exact plateau, averaged in time).
 TEST_P(FixedWall, ReflectedPressureRatioWithinTwoPercent) {
   const Case c = GetParam();
-  const auto s = run(
-      "shock_tube_1d_fixed_wall.ini", "wall_" + c.boundary,
-      "--set boundaries.list=" + c.boundary + " --set \"stabilizers.list=" + c.stabilizers + "\"");
+  const auto s = run("shock_tube_1d_fixed_wall.ini", "wall_" + c.boundary,
+                     "--set boundaries.list=" + c.boundary +
+                         " --set \"stabilizers.list=" + c.stabilizers + "\" " + c.extra);
   ASSERT_EQ(s.get<std::string>("status"), "completed");  // so no particle crossed a wall
   const double exact = s.get<double>("reflection_probe.p2_over_p1_exact");
   const double measured = s.get<double>("reflection_probe.p2_over_p1_measured");
@@ -55,8 +61,10 @@ TEST_P(FixedWall, ReflectedPressureRatioWithinTwoPercent) {
   EXPECT_NEAR(measured / exact, 1.0, 0.02) << c.boundary << " + " << c.stabilizers;
   EXPECT_EQ(s.get<double>("conservation.mass.relative_drift"), 0.0);
   // Energy: CSPM's non-conservative gradients, the wall treatments and the smoothing each move
-  // total energy a little; measured drifts are 3e-5 .. 3e-3 over 1000 steps, so 1 % would
-  // flag a real leak (a particle through the wall, a wall doing work) without flaking.
+  // total energy a little; measured drifts are 3e-5 .. 3e-3 over 1000 steps with artificial
+  // viscosity, and -7.3e-3 .. -7.8e-3 with velocity smoothing alone (Eq. 31 removes kinetic
+  // energy and heats nothing), so 1 % would flag a real leak (a particle through the wall, a
+  // wall doing work) without flaking.
   EXPECT_LT(std::abs(s.get<double>("conservation.energy.relative_drift")), 0.01);
   std::printf("%s + %s: p2/p1 = %.4f (exact %.4f), energy drift %.2e\n", c.boundary.c_str(),
               c.stabilizers.c_str(), measured, exact,
@@ -71,10 +79,15 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"elastic_impact", "initial_smoothing artificial_viscosity"},
         Case{"modified_equations", "initial_smoothing artificial_viscosity velocity_smoothing"},
         Case{"zero_normal_velocity", "initial_smoothing artificial_viscosity velocity_smoothing"},
-        Case{"elastic_impact", "initial_smoothing artificial_viscosity velocity_smoothing"}),
+        Case{"elastic_impact", "initial_smoothing artificial_viscosity velocity_smoothing"},
+        Case{"modified_equations", "initial_smoothing velocity_smoothing", kSmoothingAlone},
+        Case{"zero_normal_velocity", "initial_smoothing velocity_smoothing", kSmoothingAlone},
+        Case{"elastic_impact", "initial_smoothing velocity_smoothing", kSmoothingAlone}),
     [](const auto& info) {
-      return info.param.boundary +
-             (info.param.stabilizers.find("velocity") != std::string::npos ? "_vs" : "_av");
+      const std::string& st = info.param.stabilizers;
+      return info.param.boundary + (st.find("velocity") == std::string::npos     ? "_av"
+                                    : st.find("artificial") == std::string::npos ? "_vs"
+                                                                                 : "_av_vs");
     });
 
 TEST(MovingWall, RecedingAt0p2WithinThreePercent) {

@@ -1,15 +1,29 @@
 // What stabilizers and boundary treatments see of the run besides the particles: time, step,
 // the walls, the scene's initial discontinuities, the kernel and neighbour search (e.g. for a
-// second neighbour set of their own).
+// second neighbour set of their own, with the walls applied as in the rates).
 #pragma once
 
 #include <cspm/discontinuity.hpp>
 #include <cspm/kernel.hpp>
 #include <cspm/neighbours.hpp>
+#include <cspm/particles.hpp>
 #include <cspm/wall.hpp>
 #include <vector>
 
 namespace cspm {
+
+/// The run's neighbour search with the walls applied as for the rates: the mirror ghosts (if the
+/// run uses them) and no pairs through a finite plate.
+template <int Dim>
+class WallAwareSearch {
+ public:
+  virtual ~WallAwareSearch() = default;
+  /// Rows (offset, j) and geometry (dx, r, hij) of the particles `owned` (at time t) followed
+  /// by their ghosts, all with smoothing length scale x h; returns those particles (valid until
+  /// the next call). Rows beyond owned.n_owned are ghosts.
+  virtual const Particles<Dim>& build(const Particles<Dim>& owned, double t, double scale,
+                                      Neighbours<Dim>& out) = 0;
+};
 
 template <int Dim>
 struct StepContext {
@@ -19,6 +33,7 @@ struct StepContext {
   const std::vector<Discontinuity<Dim>>* discontinuities = nullptr;  // posed by the scene
   const Kernel<Dim>* kernel = nullptr;
   NeighbourSearch<Dim>* search = nullptr;
+  WallAwareSearch<Dim>* wall_search = nullptr;  // set by the run; null in unit tests
 };
 
 }  // namespace cspm
