@@ -27,13 +27,18 @@ class ModifiedEquations : public BoundaryTreatment<Dim> {
                         const StepContext<Dim>& ctx) override {
     find_wall_contacts(ps, *ctx.walls, ctx.t, reach_, contacts_);
     for (const auto& c : contacts_) {
+      // Only where the wall lies between the particle and its mirror image: just past a finite
+      // wall's end the particle is in open gas, a hair from the wall's plane, and the one-sided
+      // difference over that distance compressed it to p = 4.56, 4.6 times the disk's pressure
+      // (the explosion's finite wall).
+      if (!(*ctx.walls)[std::size_t(c.wall)].covers(ps.x.col(c.particle), ctx.t)) continue;
       Mat<Dim>& g = out.grad_v[std::size_t(c.particle)];
       const double old_nn = c.normal.dot(g * c.normal);
       const double length = by_distance_ ? std::max(c.distance, 0.05 * c.dn) : c.dn;
       const double new_nn = (ps.v.col(c.particle) - c.wall_velocity).dot(c.normal) / length;
       g += (new_nn - old_nn) * c.normal * c.normal.transpose();
+      modified_ += 1;
     }
-    modified_ += double(contacts_.size());
   }
 
   /// (b) as a guard against leaks: only particles that approach the wall and would reach it

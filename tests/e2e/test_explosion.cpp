@@ -165,6 +165,28 @@ TEST_P(Walls2D, StableOrDetectedUnstable) {
   }
 }
 
+// The paper's finding (section 7.5) at the deck's resolution: modified equations alone go
+// unstable on the finite wall (a particle comes within a hair of the plate, where the one-sided
+// difference over that distance explodes), and hold with zero normal relative velocity imposed
+// on the particles about to reach it. At spacing 0.05 both hold, so this runs the deck as it is.
+TEST(Explosion, FiniteWallModifiedEquationsNeedZeroNormalVelocity) {
+  const std::string alone = test::scratch_dir("alone"), guarded = test::scratch_dir("guarded");
+  const std::string args = "--set output.frames=false --set boundaries.list=modified_equations";
+  EXPECT_EQ(run("explosion_2d_finite_wall.ini", alone, args), 3);
+  const auto s = summary(alone);
+  EXPECT_EQ(s.get<std::string>("status"), "unstable");
+  EXPECT_GT(s.get<double>("instability.time"), 0.3);
+  ASSERT_EQ(run("explosion_2d_finite_wall.ini", guarded,
+                args + " --set boundary.modified_equations.zero_normal_velocity=true"),
+            0);
+  const double peak =
+      summary(guarded).get_child("wall_pressure_probe").front().second.get<double>("peak_pressure");
+  EXPECT_GT(peak, 0.4);
+  EXPECT_LT(peak, 2.0);  // no spurious spike at the plate's ends (4.56 before they were excluded)
+  std::printf("alone: unstable at %.3f s; with zero normal velocity: peak %.3f\n",
+              s.get<double>("instability.time"), peak);
+}
+
 INSTANTIATE_TEST_SUITE_P(Treatments, Walls2D,
                          testing::Values(WallCase{"infinite", "modified_equations"},
                                          WallCase{"infinite", "zero_normal_velocity"},

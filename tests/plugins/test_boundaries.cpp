@@ -98,7 +98,7 @@ TEST(BoundaryZeroNormalVelocity, NormalVelocityBecomesTheWallsTangentialStays) {
   EXPECT_NEAR(ps.v(0, 0), 0.3, 1e-15);
   EXPECT_NEAR(ps.v(1, 0), 0.5, 1e-15);
   EXPECT_NEAR(ps.x(0, 1), 0.303, 1e-15);  // put back onto the wall's face
-  EXPECT_EQ(ps.v(0, 2), -1.0);           // not a boundary particle
+  EXPECT_EQ(ps.v(0, 2), -1.0);            // not a boundary particle
   EXPECT_EQ(r.treatment->statistics().at("zero_normal_velocity_particles_put_back_on_wall"), 1);
 }
 
@@ -138,6 +138,24 @@ TEST(BoundaryModifiedEquations, ReplacesTheNormalNormalGradientOnly) {
   rates.grad_v = {g, g};
   spacing->modify_gradients(ps, Neighbours<2>(), rates, r.ctx);
   EXPECT_NEAR(rates.grad_v[0](0, 0), -0.2 / 0.1, 1e-12);  // the paper's dn_i = sqrt(V_i)
+}
+
+TEST(BoundaryModifiedEquations, LeavesParticlesPastAFiniteWallsEndAlone) {
+  Wall<2> plate = wall_2d(0, 0.2);  // |y| <= 0.2
+  plate.two_sided = true;
+  Treated r("modified_equations", "", plate);
+  r.ctx.t = 0;
+  // Both 0.01 from the plate's plane: one faces the plate, one is 0.05 past its end (a
+  // boundary particle for the leak guard, which covers dn beyond the ends, but in open gas).
+  auto ps = particles({{0.01, 0.1}, {0.01, 0.25}}, {{-0.2, 0}, {-0.2, 0}});
+  Rates<2> rates;
+  rates.resize(2);
+  const Mat<2> g = Mat<2>::Identity();
+  rates.grad_v = {g, g};
+  r.treatment->modify_gradients(ps, Neighbours<2>(), rates, r.ctx);
+  EXPECT_NEAR(rates.grad_v[0](0, 0), -0.2 / 0.01, 1e-12);
+  EXPECT_EQ(rates.grad_v[1], g);
+  EXPECT_EQ(r.treatment->statistics().at("modified_equations_gradients_replaced"), 1);
 }
 
 TEST(BoundaryModifiedEquations, ZeroNormalGuardOnlyStopsParticlesAboutToCross) {
