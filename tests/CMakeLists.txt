@@ -47,3 +47,8 @@ add_test(NAME Scripts.PlotRun
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_plot_run.sh $<TARGET_FILE:cspm>
           ${CMAKE_CURRENT_BINARY_DIR}/scratch/plot_run)
 set_tests_properties(Scripts.PlotRun PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+# The ParaView script needs pvpython (python3-paraview conflicts with libvtk9-dev, so it is not
+# installed here): at least it must compile.
+add_test(NAME Scripts.ParaViewStateCompiles
+  COMMAND /usr/bin/python3 -c "import ast, sys; ast.parse(open(sys.argv[1]).read(), sys.argv[1])"
+          ${PROJECT_SOURCE_DIR}/share/scripts/paraview_state.py)
