@@ -4,3 +4,5 @@ add_executable(cspm ${CSPM_APP_SOURCES})
 target_link_libraries(cspm PRIVATE cspm_core cspm_warnings Boost::program_options)
 set_target_properties(cspm PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS cspm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# cspm study finds share/scripts/plot_study.py in the install tree, else in the source tree.
+target_compile_definitions(cspm PRIVATE CSPM_SOURCE_SHARE="${PROJECT_SOURCE_DIR}/share")

@@ -15,7 +15,10 @@
 #include <cspm/version.hpp>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
+
+#include "study_runner.hpp"
 
 namespace po = boost::program_options;
 
@@ -32,6 +35,9 @@ Usage:
                                      run a deck K times without output; print the median wall
                                      time, particle-steps/s, pair interactions/s, the time share
                                      of each phase and the peak memory
+  cspm study STUDY.ini [--jobs N] [-o DIR] [--dry-run] [--force] [--no-charts]
+                                     run a matrix of cases (README "Studies") in parallel,
+                                     skipping cached ones; write DIR/study.csv and its charts
   cspm plugins [NAME]                list the plugins by family, or describe one (its parameters)
   cspm --help | --version
 
@@ -144,7 +150,7 @@ int main(int argc, char** argv) {
   po::options_description opts(kUsage);
   std::vector<std::string> sets;
   std::string outdir, log_level = "info";
-  int threads = 0, repeat = 3;
+  int threads = 0, repeat = 3, jobs = 1, threads_per_job = 0;
   opts.add_options()("help,h", "show this help")("version", "show the version")(
       "set", po::value(&sets)->composing(),
       "override a deck value: --set section.key=value (repeatable)")(
@@ -155,7 +161,12 @@ int main(int argc, char** argv) {
                                                 "trace, debug, info (default), warn, error, off")(
       "quiet,q", "only warnings and errors")("verbose,v", "debug output")(
       "no-progress", "no progress lines")("repeat", po::value(&repeat),
-                                          "bench: number of runs (default 3)");
+                                          "bench: number of runs (default 3)")(
+      "jobs,j", po::value(&jobs), "study: cases run at once (default 1)")(
+      "threads-per-job", po::value(&threads_per_job),
+      "study: threads of each case (default: the study's threads_per_job, else 1)")(
+      "dry-run", "study: list the cases (cached or to run), run nothing")(
+      "force", "study: rerun cached cases")("no-charts", "study: do not call plot_study.py");
   po::options_description hidden;
   std::vector<std::string> positional;
   hidden.add_options()("args", po::value(&positional));
@@ -199,18 +210,31 @@ int main(int argc, char** argv) {
   const std::string& cmd = positional[0];
   try {
     if (cmd == "plugins") return list_plugins({positional.begin() + 1, positional.end()});
-    if (cmd != "run" && cmd != "check" && cmd != "bench") {
-      std::string msg =
-          "cspm: unknown command '" + cmd + "'. Valid commands are: (run, check, bench, plugins)";
-      const auto near = cspm::closest_match(cmd, {"run", "check", "bench", "plugins"});
+    if (cmd != "run" && cmd != "check" && cmd != "bench" && cmd != "study") {
+      std::string msg = "cspm: unknown command '" + cmd +
+                        "'. Valid commands are: (run, check, bench, study, plugins)";
+      const auto near = cspm::closest_match(cmd, {"run", "check", "bench", "study", "plugins"});
       if (!near.empty()) msg += ". Did you mean '" + near + "'?";
       std::fprintf(stderr, "%s\n", msg.c_str());
       return cspm::kExitBadInput;
     }
     if (positional.size() != 2) {
-      std::fprintf(stderr, "cspm %s: expected exactly one DECK file (see cspm --help)\n",
-                   cmd.c_str());
+      std::fprintf(stderr, "cspm %s: expected exactly one %s file (see cspm --help)\n", cmd.c_str(),
+                   cmd == "study" ? "STUDY" : "DECK");
       return cspm::kExitBadInput;
+    }
+    if (cmd == "study") {
+      const auto spec = cspm::study::load_spec(positional[1]);
+      if (jobs < 1 || (vm.count("threads-per-job") && threads_per_job < 1))
+        throw cspm::InputError("--jobs and --threads-per-job: expected positive numbers");
+      cspm::study::Options so{outdir.empty() ? spec.name + "_output" : outdir,
+                              std::filesystem::read_symlink("/proc/self/exe").string(),
+                              jobs,
+                              threads_per_job,
+                              vm.count("force") > 0,
+                              vm.count("dry-run") > 0,
+                              !vm.count("no-charts")};
+      return cspm::study::run_study(spec, so);
     }
     const cspm::Deck deck = cspm::Deck::load(positional[1], sets);
     if (cmd == "check") {

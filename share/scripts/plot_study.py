@@ -1,0 +1,239 @@
+#!/usr/bin/python3
+"""Charts of a cspm study (study.csv from `cspm study`): error against wall time with the Pareto
+front, error against particle count with the fitted order, p2/p1 against resolution, stability map.
+
+Usage: plot_study.py STUDY_CSV [--out DIR] [--title T] [--kinds pareto convergence reflection
+       stability] [--resolution AXIS] [--multiplier AXIS] [--scene AXIS]
+       [--error COLUMN]
+A line (pareto, convergence, reflection) or a row (stability) is one value of every axis but
+the resolution (or multiplier) axis. The convergence order is the least-squares slope of
+log(error) against log(particles) (1D: order in the spacing; 2D: halved, since N ~ h^-2).
+Writes DIR/pareto.png, convergence.png (+ convergence.csv), reflection.png, stability.png
+(+ stability.csv: the largest stable multiplier of each row and over all scenes).
+Exit codes: 0 done, 2 bad arguments or CSV, 77 matplotlib or numpy missing.
+"""
+import argparse
+import csv
+import math
+import os
+import sys
+
+try:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+except ImportError as e:  # the study goes on without charts
+    print(f"plot_study.py: {e}", file=sys.stderr)
+    sys.exit(77)
+
+
+def fail(msg):
+    print(f"plot_study.py: error: {msg}", file=sys.stderr)
+    sys.exit(2)
+
+
+def number(text):
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return None
+
+
+def read(path):
+    try:
+        with open(path, newline="") as f:
+            reader = csv.DictReader(f)
+            header = reader.fieldnames or []
+            rows = list(reader)
+    except OSError as e:
+        fail(f"cannot read {path}: {e}")
+    if "case" not in header or "status" not in header:
+        fail(f"{path} is not a study.csv (no case/status columns)")
+    axes = header[header.index("case") + 1 : header.index("status")]
+    return axes, rows
+
+
+def order_key(values):
+    """Numeric values in numeric order, others in the order first seen."""
+    if all(number(v) is not None for v in values):
+        return sorted(values, key=float)
+    return list(dict.fromkeys(values))
+
+
+def group(rows, axes, skip):
+    others = [a for a in axes if a not in skip]
+    lines = {}
+    for r in rows:
+        lines.setdefault(" ".join(r[a] for a in others) or "all", []).append(r)
+    return lines
+
+
+def fit_order(xs, ys, dimension):
+    if len(xs) < 2:
+        return None
+    slope = np.polyfit(np.log(xs), np.log(ys), 1)[0]
+    return -slope * dimension
+
+
+def points(rows, xcol, ycol):
+    pts = [(number(r[xcol]), number(r[ycol])) for r in rows if r["status"] == "completed"]
+    return sorted((x, y) for x, y in pts if x and y and x > 0 and y > 0)
+
+
+def pareto(args, axes, rows):
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    allpts = []
+    for name, rs in group(rows, axes, {args.resolution}).items():
+        pts = sorted(
+            (number(r["particles"]), number(r["wall_seconds"]), number(r[args.error]))
+            for r in rs
+            if r["status"] == "completed" and number(r[args.error]) and number(r["wall_seconds"])
+        )
+        if not pts:
+            continue
+        ax.loglog([p[1] for p in pts], [p[2] for p in pts], "o-", label=name)
+        allpts += [(p[1], p[2], name) for p in pts]
+    front, best = [], math.inf
+    for t, e, name in sorted(allpts):
+        if e < best:
+            front.append((t, e))
+            best = e
+    if front:
+        ax.step([p[0] for p in front], [p[1] for p in front], "k--", where="post", lw=1)
+        ax.plot([p[0] for p in front], [p[1] for p in front], "o", mfc="none", mec="k",
+                ms=12, label="Pareto front")
+    ax.set_xlabel("wall time per case [s] (one thread)")
+    ax.set_ylabel(args.error)
+    ax.set_title(f"{args.title}: error against cost")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, args, "pareto.png")
+
+
+def convergence(args, axes, rows):
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    table = []
+    for name, rs in group(rows, axes, {args.resolution}).items():
+        pts = points(rs, "particles", args.error)
+        if not pts:
+            continue
+        dim = int(number(rs[0]["dimension"]) or 1)
+        xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+        q = fit_order(xs, ys, dim)
+        label = name + (f" (order {q:.2f})" if q is not None else "")
+        ax.loglog(xs, ys, "o-", label=label)
+        table.append((name, "" if q is None else f"{q:.3f}", len(pts)))
+    ax.set_xlabel("particles")
+    ax.set_ylabel(args.error)
+    ax.set_title(f"{args.title}: convergence (order fitted by least squares, log-log)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, args, "convergence.png")
+    with open(os.path.join(args.out, "convergence.csv"), "w") as f:
+        f.write("line,order,points\n")
+        for name, q, n in table:
+            f.write(f"{name},{q},{n}\n")
+
+
+def reflection(args, axes, rows):
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    exact = sorted({r["p2_p1_exact"] for r in rows if number(r["p2_p1_exact"])})
+    for name, rs in group(rows, axes, {args.resolution}).items():
+        pts = points(rs, "particles", "p2_p1")
+        if pts:
+            ax.semilogx([p[0] for p in pts], [p[1] for p in pts], "o-", label=name)
+    for e in exact:
+        ax.axhline(float(e), color="k", ls="--", lw=1, label=f"exact {float(e):.4f}")
+    ax.set_xlabel("particles")
+    ax.set_ylabel("p2 / p1")
+    ax.set_title(f"{args.title}: reflected shock strength")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, args, "reflection.png")
+
+
+def stability(args, axes, rows):
+    mult = args.multiplier
+    if mult not in axes:
+        fail(f"--multiplier {mult}: not an axis of the study ({', '.join(axes)})")
+    cols = order_key([r[mult] for r in rows])
+    skip = {mult}
+    lines = group(rows, axes, skip)
+    names = list(lines)
+    fig, ax = plt.subplots(figsize=(1.6 + 1.25 * len(cols), 1.2 + 0.42 * len(names)))
+    colour = {"completed": 1.0, "unstable": 0.0}
+    grid = np.full((len(names), len(cols)), 0.5)
+    largest = []
+    for i, name in enumerate(names):
+        by = {r[mult]: r for r in lines[name]}
+        ok = None
+        for j, c in enumerate(cols):
+            r = by.get(c)
+            if r is None:
+                grid[i, j] = np.nan
+                continue
+            grid[i, j] = colour.get(r["status"], 0.5)
+            if r["status"] == "unstable":
+                text = f"t={float(r['unstable_time']):.3g}\n{r['unstable_check']}"
+            else:
+                text = "ok" if r["status"] == "completed" else r["status"]
+            ax.text(j, i, text, ha="center", va="center", fontsize=7)
+        for c in cols:  # the largest value below which every value is stable
+            if by.get(c, {}).get("status") != "completed":
+                break
+            ok = c
+        largest.append((name, lines[name][0], ok))
+    cmap = matplotlib.colors.ListedColormap(["#e8a0a0", "#d8d8d8", "#a8d8a8"])
+    ax.imshow(grid, cmap=cmap, vmin=0, vmax=1, aspect="auto")
+    ax.set_xticks(range(len(cols)), [f"{mult} {c}" for c in cols], fontsize=8)
+    ax.set_yticks(range(len(names)), names, fontsize=8)
+    ax.set_title(f"{args.title}: stable (green) / unstable (red: when, which check)")
+    save(fig, args, "stability.png")
+    with open(os.path.join(args.out, "stability.csv"), "w") as f:
+        f.write(f"row,largest_stable_{mult}\n")
+        for name, _, ok in largest:
+            f.write(f"{name},{ok or ''}\n")
+        if args.scene and args.scene in axes:
+            rest = [a for a in axes if a not in (mult, args.scene)]
+            over = {}
+            for name, first, ok in largest:
+                key = " ".join(first[a] for a in rest) or "all"
+                val = float(ok) if ok is not None and number(ok) is not None else 0.0
+                over[key] = min(over.get(key, math.inf), val)
+            for key, val in over.items():
+                f.write(f"{key} (every {args.scene}),{val:g}\n")
+
+
+def save(fig, args, name):
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.out, name), dpi=110)
+    plt.close(fig)
+    print(f"wrote {os.path.join(args.out, name)}")
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("csv")
+    p.add_argument("--out")
+    p.add_argument("--title", default="study")
+    p.add_argument("--kinds", nargs="+", default=["pareto", "convergence"],
+                   choices=["pareto", "convergence", "reflection", "stability"])
+    p.add_argument("--resolution", default="particles")
+    p.add_argument("--multiplier", default="cfl")
+    p.add_argument("--scene")
+    p.add_argument("--error", default="l1_rho")
+    args = p.parse_args()
+    args.out = args.out or os.path.dirname(os.path.abspath(args.csv))
+    axes, rows = read(args.csv)
+    for kind in args.kinds:
+        if kind != "stability" and args.resolution not in axes:
+            fail(f"--resolution {args.resolution}: not an axis of the study ({', '.join(axes)})")
+        if rows and args.error not in rows[0]:
+            fail(f"--error {args.error}: not a column of {args.csv}")
+        globals()[kind](args, axes, rows)
+
+
+if __name__ == "__main__":
+    main()
