@@ -47,3 +47,10 @@ add_test(NAME Scripts.PlotRun
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_plot_run.sh $<TARGET_FILE:cspm>
           ${CMAKE_CURRENT_BINARY_DIR}/scratch/plot_run)
 set_tests_properties(Scripts.PlotRun PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# Study charts test: a tiny `cspm study` charted by share/scripts/plot_study.py (numpy, matplotlib);
+# skipped (77) when those are missing.
+add_test(NAME Scripts.PlotStudy
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_plot_study.sh $<TARGET_FILE:cspm>
+          ${CMAKE_CURRENT_BINARY_DIR}/scratch/plot_study)
+set_tests_properties(Scripts.PlotStudy PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)

@@ -6,7 +6,7 @@
     <dimension>1</dimension>
     <t_end>0.2</t_end>
     <dt>0.0005</dt>
-    <h_factor>1</h_factor>
+    <h_factor>1.3</h_factor>
   </simulation>
   <scene>
     <type>shock_tube</type>
@@ -27,6 +27,7 @@
   </eos>
   <integrator><type>ssp_rk3</type></integrator>
   <stabilizers><list>initial_smoothing artificial_viscosity</list></stabilizers>
+  <stabilizer.initial_smoothing><width>0.5</width></stabilizer.initial_smoothing>
   <stabilizer.artificial_viscosity>
     <alpha>1</alpha>
     <beta>1</beta>

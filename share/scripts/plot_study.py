@@ -56,10 +56,11 @@ def read(path):
 
 
 def order_key(values):
-    """Numeric values in numeric order, others in the order first seen."""
+    """The distinct values: numeric ones in numeric order, others in the order first seen."""
+    values = list(dict.fromkeys(values))
     if all(number(v) is not None for v in values):
         return sorted(values, key=float)
-    return list(dict.fromkeys(values))
+    return values
 
 
 def group(rows, axes, skip):
@@ -162,7 +163,7 @@ def stability(args, axes, rows):
     skip = {mult}
     lines = group(rows, axes, skip)
     names = list(lines)
-    fig, ax = plt.subplots(figsize=(1.6 + 1.25 * len(cols), 1.2 + 0.42 * len(names)))
+    fig, ax = plt.subplots(figsize=(max(7.0, 2.2 + 1.25 * len(cols)), 1.4 + 0.42 * len(names)))
     colour = {"completed": 1.0, "unstable": 0.0}
     grid = np.full((len(names), len(cols)), 0.5)
     largest = []
@@ -189,7 +190,7 @@ def stability(args, axes, rows):
     ax.imshow(grid, cmap=cmap, vmin=0, vmax=1, aspect="auto")
     ax.set_xticks(range(len(cols)), [f"{mult} {c}" for c in cols], fontsize=8)
     ax.set_yticks(range(len(names)), names, fontsize=8)
-    ax.set_title(f"{args.title}: stable (green) / unstable (red: when, which check)")
+    ax.set_title(f"{args.title}: stable (green) / unstable (red: when, which check)", fontsize=10)
     save(fig, args, "stability.png")
     with open(os.path.join(args.out, "stability.csv"), "w") as f:
         f.write(f"row,largest_stable_{mult}\n")

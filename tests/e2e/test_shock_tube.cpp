@@ -183,7 +183,8 @@ namespace {
 TEST(ShockTube, CflTimeStepAndAutomaticWindow) {
   const std::string dir = test::scratch_dir("tube_cfl");
   ASSERT_EQ(run("shock_tube_1d.ini", dir,
-                "--set simulation.dt= --set simulation.cfl=0.25 --set verify.window= "
+                "--set simulation.dt= --set simulation.cfl=0.25 --set simulation.h_factor=1 "
+                "--set verify.window= "
                 "--set output.times= --set output.frames=false"),
             0);
   const auto s = summary(dir);
