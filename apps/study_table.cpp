@@ -127,6 +127,9 @@ Row read_summary(const std::string& summary_path) {
   if (const auto* bad = child(s, "instability")) {
     r["unstable_time"] = num(value(*bad, "time"));
     r["unstable_check"] = check_of(value(*bad, "reason"));
+  } else if (value(s, "message").rfind("max_steps", 0) == 0) {  // the step collapsed
+    r["unstable_time"] = num(value(s, "t_final"));
+    r["unstable_check"] = "max_steps";
   }
   for (const char* k : {"t_final", "dt_min", "dt_max"}) r[k] = num(value(s, k));
   for (const char* k : {"steps", "particles", "dimension"}) r[k] = value(s, k);

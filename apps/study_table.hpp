@@ -19,7 +19,7 @@ const std::vector<std::string>& result_columns();
 Row read_summary(const std::string& summary_path);
 
 /// The short name of the stability check behind an instability reason (nan, rho, p, speed,
-/// wall, dt, breakdown).
+/// wall, dt, breakdown); a failed run that reached [simulation] max_steps is "max_steps".
 std::string check_of(const std::string& reason);
 
 /// Writes study.csv (atomically): case, the axes, then result_columns(); rows in case order.

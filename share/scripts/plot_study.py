@@ -176,7 +176,7 @@ def stability(args, axes, rows):
                 grid[i, j] = np.nan
                 continue
             grid[i, j] = colour.get(r["status"], 0.5)
-            if r["status"] == "unstable":
+            if r["unstable_check"]:
                 text = f"t={float(r['unstable_time']):.3g}\n{r['unstable_check']}"
             else:
                 text = "ok" if r["status"] == "completed" else r["status"]
@@ -190,7 +190,8 @@ def stability(args, axes, rows):
     ax.imshow(grid, cmap=cmap, vmin=0, vmax=1, aspect="auto")
     ax.set_xticks(range(len(cols)), [f"{mult} {c}" for c in cols], fontsize=8)
     ax.set_yticks(range(len(names)), names, fontsize=8)
-    ax.set_title(f"{args.title}: stable (green) / unstable (red: when, which check)", fontsize=10)
+    ax.set_title(f"{args.title}: stable (green) / unstable (red: when, which check) / failed (grey)",
+                 fontsize=10)
     save(fig, args, "stability.png")
     with open(os.path.join(args.out, "stability.csv"), "w") as f:
         f.write(f"row,largest_stable_{mult}\n")
