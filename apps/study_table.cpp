@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cspm/atomic_file.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 namespace pt = boost::property_tree;
@@ -20,12 +21,22 @@ const pt::ptree* child(const pt::ptree& t, const std::string& key) {
   return it == t.not_found() ? nullptr : &it->second;
 }
 
-/// A number re-printed with 6 significant digits ("" stays "").
-std::string num(const std::string& text, const char* format = "%.6g") {
-  if (text.empty()) return "";
+/// The number in `text`; NaN when there is none (empty, or null: a probe that found nothing).
+double real(const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  return text.empty() || *end != '\0' ? std::nan("") : v;
+}
+
+/// A number re-printed with 6 significant digits ("" when there is none).
+std::string num(double v, const char* format = "%.6g") {
+  if (!std::isfinite(v)) return "";
   char buf[64];
-  std::snprintf(buf, sizeof buf, format, std::stod(text));
+  std::snprintf(buf, sizeof buf, format, v);
   return buf;
+}
+std::string num(const std::string& text, const char* format = "%.6g") {
+  return num(real(text), format);
 }
 
 std::string value(const pt::ptree& t, const std::string& key) {
@@ -55,18 +66,23 @@ void read_probes(const pt::ptree& s, Row& r) {
   if (const auto* rad = child(s, "radial_probe"))
     if (const auto* times = child(*rad, "times"); times && !times->empty()) {
       const pt::ptree& last = times->back().second;
-      const double ref = std::stod(value(last, "shock_radius_reference"));
-      double worst = 0;
-      for (const char* ray : {"shock_radius_x", "shock_radius_y", "shock_radius_diagonal"})
-        worst = std::max(worst, std::abs(std::stod(value(last, ray)) - ref) / ref);
+      const double ref = real(value(last, "shock_radius_reference"));
+      double worst = 0;  // NaN (an empty cell) if a ray found no shock
+      for (const char* ray : {"shock_radius_x", "shock_radius_y", "shock_radius_diagonal"}) {
+        const double e = std::abs(real(value(last, ray)) - ref) / ref;
+        worst = std::isnan(e) || e > worst ? e : worst;
+        if (std::isnan(worst)) break;
+      }
       r["probe_time"] = num(value(last, "t"));
-      r["shock_radius_error"] = num(std::to_string(worst));
+      r["shock_radius_error"] = num(worst);
       r["radial_p_error"] = num(value(last, "pressure_mean_relative_error_x"));
     }
   if (const auto* wp = child(s, "wall_pressure_probe")) {
-    double peak = 0;
-    for (const auto& [k, w] : *wp) peak = std::max(peak, std::stod(value(w, "peak_pressure")));
-    if (!wp->empty()) r["wall_peak_p"] = num(std::to_string(peak));
+    double peak = std::nan("");  // the largest over the probed walls that have one
+    for (const auto& [k, w] : *wp)
+      if (const double p = real(value(w, "peak_pressure")); std::isfinite(p))
+        peak = std::isnan(peak) ? p : std::max(peak, p);
+    r["wall_peak_p"] = num(peak);
   }
 }
 

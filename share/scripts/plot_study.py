@@ -205,7 +205,7 @@ def stability(args, axes, rows):
                 val = float(ok) if ok is not None and number(ok) is not None else 0.0
                 over[key] = min(over.get(key, math.inf), val)
             for key, val in over.items():
-                f.write(f"{key} (every {args.scene}),{val:g}\n")
+                f.write(f"{key} (every {args.scene}),{val:g}\n" if val > 0 else f"{key} (every {args.scene}),\n")
 
 
 def save(fig, args, name):
