@@ -40,7 +40,7 @@ axes = method n courant
 
 [axis.method]
 cspm-av = stabilizers.list=initial_smoothing artificial_viscosity
-none = stabilizers.list=none | integrator.type=euler
+none = stabilizers.list=none | integrator.type=euler | simulation.h_factor=1
 
 [axis.n]
 200 = scene.particles=160 40
