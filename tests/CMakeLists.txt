@@ -52,3 +52,10 @@ set_tests_properties(Scripts.PlotRun PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 add_test(NAME Scripts.ParaViewStateCompiles
   COMMAND /usr/bin/python3 -c "import ast, sys; ast.parse(open(sys.argv[1]).read(), sys.argv[1])"
           ${PROJECT_SOURCE_DIR}/share/scripts/paraview_state.py)
+
+# Study charts test: a tiny `cspm study` charted by share/scripts/plot_study.py (numpy, matplotlib);
+# skipped (77) when those are missing.
+add_test(NAME Scripts.PlotStudy
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_plot_study.sh $<TARGET_FILE:cspm>
+          ${CMAKE_CURRENT_BINARY_DIR}/scratch/plot_study)
+set_tests_properties(Scripts.PlotStudy PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
