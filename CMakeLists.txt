@@ -1,5 +1,5 @@
 # cspm: stabilized Corrective Smoothed Particle Method for shock waves and wall reflection.
-# Top-level build: core library, run-time plugins, the cspm program, tests.
+# Top-level build: core library, run-time plugins, the cspm program, tests, micro-benchmarks.
 cmake_minimum_required(VERSION 3.25)
 project(cspm VERSION 0.1.0 LANGUAGES CXX)
 
@@ -17,6 +17,7 @@ if(DEFINED ENV{CI})
 endif()
 set(CSPM_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address;undefined' or 'thread'")
 option(CSPM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CSPM_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks (cspm_microbench)" ON)
 
 include(GNUInstallDirs)
 # The build tree mirrors the install tree, so the core finds its plugins the same way in both:
@@ -51,6 +52,9 @@ add_subdirectory(apps)
 if(CSPM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(CSPM_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
 endif()
 
 install(DIRECTORY share/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cspm PATTERN "build*" EXCLUDE)

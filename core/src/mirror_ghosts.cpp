@@ -2,6 +2,7 @@
 // from the stage's state, so the ghosts always mirror the current positions and velocities.
 #include "mirror_ghosts.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace cspm {
@@ -24,10 +25,15 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
       source_.push_back(i);
       wall_.push_back(w);
     }
+  if (source_ != last_source_ || wall_ != last_wall_) {
+    last_source_ = source_;
+    last_wall_ = wall_;
+    ++layout_;
+  }
   if (source_.empty()) return ps;
   const Index g = Index(source_.size());
   ext_.fields = ps.fields;
-  ext_.resize(n + g);
+  if (ext_.size() != n + g) ext_.resize(n + g);  // every entry is written below
   ext_.x.leftCols(n) = ps.x.leftCols(n);
   ext_.v.leftCols(n) = ps.v.leftCols(n);
   for (auto [a, b] : {std::pair{&ext_.m, &ps.m},
@@ -56,37 +62,66 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
 }
 
 template <int Dim>
+bool MirrorGhosts<Dim>::keep(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls,
+                             double t, Index i, Index j) const {
+  const Index n = ps.n_owned;
+  const Vec<Dim> xi = ps.x.col(i), xj = ps.x.col(j);
+  if (j >= n && walls[wall_[std::size_t(j - n)]].two_sided) {
+    const Wall<Dim>& gw = walls[wall_[std::size_t(j - n)]];
+    const bool same_face =
+        (gw.distance(xi, t) > 0) == (gw.distance(ps.x.col(source_[std::size_t(j - n)]), t) > 0);
+    return same_face && gw.crossed(xi, t, xj, t);
+  }
+  for (const auto& w : walls)
+    if (w.two_sided && w.crossed(xi, t, xj, t)) return false;
+  return true;
+}
+
+template <int Dim>
 void MirrorGhosts<Dim>::drop_pairs_across_plates(const Particles<Dim>& ps,
                                                  const std::vector<Wall<Dim>>& walls, double t,
-                                                 Neighbours<Dim>& nb) const {
+                                                 double support, Neighbours<Dim>& nb) {
   bool any = false;
   for (const auto& w : walls) any = any || w.two_sided;
-  if (!any) return;
-  const Index rows = nb.rows(), n = ps.n_owned;
-  std::vector<Index> off(std::size_t(rows) + 1, 0), jj;
-  jj.reserve(nb.j.size());
+  if (!any || ps.size() == 0) return;
+  // Only a row i within 2R of a plate (R = support x max h, the longest pair) can hold an
+  // entry through it or a plate's ghost (itself within R of the plate): the others are kept.
+  const double reach = 2 * support * ps.h.maxCoeff();
+  const Index rows = nb.rows();
+  kept_.resize(std::size_t(rows));
+  Index dropped = 0;
+#pragma omp parallel for schedule(static) reduction(+ : dropped)
   for (Index i = 0; i < rows; ++i) {
-    off[std::size_t(i)] = Index(jj.size());
-    const Vec<Dim> xi = ps.x.col(i);
-    for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
-      const Index j = nb.j[std::size_t(e)];
-      const Vec<Dim> xj = ps.x.col(j);
-      if (j >= n && i < n && walls[wall_[std::size_t(j - n)]].two_sided) {
-        const Wall<Dim>& gw = walls[wall_[std::size_t(j - n)]];
-        const bool same_face =
-            (gw.distance(xi, t) > 0) == (gw.distance(ps.x.col(source_[std::size_t(j - n)]), t) > 0);
-        if (same_face && gw.crossed(xi, t, xj, t)) jj.push_back(j);
-        continue;
-      }
-      bool blocked = false;
-      for (const auto& w : walls)
-        if (w.two_sided && w.crossed(xi, t, xj, t)) blocked = true;
-      if (!blocked) jj.push_back(j);
+    const Index b = nb.offset[std::size_t(i)], e = nb.offset[std::size_t(i) + 1];
+    bool near = false;
+    for (const auto& w : walls)
+      near = near || (w.two_sided && std::abs(w.distance(ps.x.col(i), t)) < reach &&
+                      w.covers(ps.x.col(i), t, reach));
+    Index k = e - b;
+    if (near) {
+      k = 0;
+      for (Index x = b; x < e; ++x) k += keep(ps, walls, t, i, nb.j[std::size_t(x)]);
+    }
+    kept_[std::size_t(i)] = k;
+    dropped += (e - b) - k;
+  }
+  if (dropped == 0) return;
+  // Compact in place (entries only move left).
+  Index out = 0;
+  for (Index i = 0; i < rows; ++i) {
+    const Index b = nb.offset[std::size_t(i)], e = nb.offset[std::size_t(i) + 1];
+    nb.offset[std::size_t(i)] = out;
+    if (kept_[std::size_t(i)] == e - b) {
+      if (out != b) std::copy(nb.j.begin() + b, nb.j.begin() + e, nb.j.begin() + out);
+      out += e - b;
+    } else {
+      for (Index x = b; x < e; ++x)
+        if (keep(ps, walls, t, i, nb.j[std::size_t(x)]))
+          nb.j[std::size_t(out++)] = nb.j[std::size_t(x)];
     }
   }
-  off[std::size_t(rows)] = Index(jj.size());
-  nb.offset = std::move(off);
-  nb.j = std::move(jj);
+  nb.offset[std::size_t(rows)] = out;
+  nb.j.resize(std::size_t(out));
 }
 
 template class MirrorGhosts<1>;

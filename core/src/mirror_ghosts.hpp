@@ -23,16 +23,27 @@ class MirrorGhosts {
   /// followed by their ghosts.
   const Particles<Dim>& build(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls,
                               double t, double support);
+  /// Changes whenever the list of ghosts (sources and walls) does: the point set's identity.
+  long layout() const { return layout_; }
 
   /// A two-sided (finite) wall is a solid plate inside the gas: particles on opposite faces do
   /// not interact. Without this the support (2h = 2.6 spacings) reaches through the plate and the
   /// CSPM pressure gradient of a particle on the shocked face sees the unshocked gas behind it.
   /// Drops each entry whose segment x_i -> x_j crosses a plate; a plate's ghost is seen only from
   /// its source's face, through the plate.
+  /// In place, without allocation once sized; `support` bounds the pair distance (support x h).
   void drop_pairs_across_plates(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls,
-                                double t, Neighbours<Dim>& nb) const;
+                                double t, double support, Neighbours<Dim>& nb);
 
  private:
+  /// Whether the entry (i, j) of an owned row i survives the plate filter.
+  bool keep(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t, Index i,
+            Index j) const;
+
+  std::vector<Index> kept_;         // entries kept per row
+  std::vector<Index> last_source_;  // the ghost list of the previous build
+  std::vector<std::size_t> last_wall_;
+  long layout_ = 0;
   Particles<Dim> ext_;
   std::vector<Index> source_;      // ghost k mirrors owned particle source_[k]
   std::vector<std::size_t> wall_;  // through walls[wall_[k]]

@@ -26,6 +26,11 @@ ParamList simulation_params() {
            "variable: h = h0 (rho0/rho)^(1/D) (METHOD.md section 6); constant: h = h0")
       .choices({"variable", "constant"});
   p.integer("max_steps", 100000000, "Stop (as failed) after this many steps").min(1);
+  p.real("neighbour_skin", 0.15,
+         "Verlet skin: neighbour candidates within (1 + skin) x support x h, searched again only "
+         "when particles moved enough; 0: a full search at every rate evaluation")
+      .min(0)
+      .max(1);
   return p;
 }
 
@@ -113,6 +118,7 @@ Settings read_settings(const Deck& deck) {
   s.h_factor = sim.real("h_factor");
   s.variable_h = sim.string("smoothing_length") == "variable";
   s.max_steps = sim.integer("max_steps");
+  s.neighbour_skin = sim.real("neighbour_skin");
 
   const Params out = deck.params("output", output_params());
   s.output_dir = out.string("dir");

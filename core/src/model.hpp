@@ -31,6 +31,7 @@ struct Settings {
   double h_factor = 1;
   bool variable_h = true;
   long max_steps = 0;
+  double neighbour_skin = 0;  // Verlet skin, relative to support x h (0: search every evaluation)
   // [output]
   std::string output_dir;
   std::vector<double> output_times;  // sorted, in (0, t_end]; t_end always included

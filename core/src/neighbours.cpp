@@ -1,38 +1,71 @@
-// Pair geometry and kernel values cached per neighbour entry, computed once per step and shared
-// by the approximation and the stabilizers (grad_i W_ij = dW/dr (x_i - x_j) / r).
+// Pair geometry and kernel values cached per neighbour entry, computed once per rate evaluation
+// and shared by the approximation and the stabilizers (grad_i W_ij = dW/dr (x_i - x_j) / r).
+#include <cmath>
 #include <cspm/neighbours.hpp>
+#include <vector>
 
 namespace cspm {
 
-template <int Dim>
-void Neighbours<Dim>::compute_geometry(const Points<Dim>& x, const Scalars& h) {
-  const Index n = entries();
-  dx.resize(Dim, n);
-  r.resize(std::size_t(n));
-  hij.resize(std::size_t(n));
-  const Index rows_n = rows();
-#pragma omp parallel for schedule(static)
-  for (Index i = 0; i < rows_n; ++i) {
-    for (Index e = offset[std::size_t(i)]; e < offset[std::size_t(i) + 1]; ++e) {
-      const Index k = j[std::size_t(e)];
-      dx.col(e) = x.col(i) - x.col(k);
-      r[std::size_t(e)] = dx.col(e).norm();
-      hij[std::size_t(e)] = 0.5 * (h[i] + h[k]);
+namespace {
+
+/// One row at a time: r_ij, h_ij into per-thread scratch, one kernel call, then grad W (and dx)
+/// or W straight into the entry arrays.
+template <int Dim, bool Grads>
+void pair_pass(Neighbours<Dim>& nb, const Points<Dim>& x, const Scalars& h,
+               const Kernel<Dim>& kernel) {
+  const Index rows = nb.rows();
+  const double* xs = x.data();
+  const double* hs = h.data();
+  const Index* off = nb.offset.data();
+  const Index* js = nb.j.data();
+  double* dxs = Grads ? nb.dx.data() : nullptr;
+  double* gws = Grads ? nb.gradw.data() : nullptr;
+  double* ws = Grads ? nullptr : nb.w.data();
+#pragma omp parallel
+  {
+    thread_local std::vector<double> scratch;  // grown to the longest row once per thread
+#pragma omp for schedule(static)
+    for (Index i = 0; i < rows; ++i) {
+      const Index b = off[i], len = off[i + 1] - b;
+      if (scratch.size() < std::size_t(4 * len)) scratch.resize(std::size_t(4 * len));
+      double *r = scratch.data(), *hh = r + len, *wk = hh + len, *dw = wk + len;
+      const double* xi = xs + Dim * i;
+      const double hi = hs[i];
+      for (Index k = 0; k < len; ++k) {
+        const Index j = js[b + k];
+        double r2 = 0;
+        for (int d = 0; d < Dim; ++d) {
+          const double dd = xi[d] - xs[Dim * j + d];
+          if constexpr (Grads) dxs[Dim * (b + k) + d] = dd;
+          r2 += dd * dd;
+        }
+        r[k] = std::sqrt(r2);
+        hh[k] = 0.5 * (hi + hs[j]);
+      }
+      kernel.evaluate(r, hh, Grads ? wk : ws + b, dw, len);
+      if constexpr (Grads) {
+        for (Index k = 0; k < len; ++k) {
+          const double f = r[k] > 0 ? dw[k] / r[k] : 0.0;
+          for (int d = 0; d < Dim; ++d) gws[Dim * (b + k) + d] = dxs[Dim * (b + k) + d] * f;
+        }
+      }
     }
   }
 }
 
+}  // namespace
+
 template <int Dim>
-void Neighbours<Dim>::compute_kernel(const Kernel<Dim>& kernel) {
+void Neighbours<Dim>::compute_pairs(const Points<Dim>& x, const Scalars& h,
+                                    const Kernel<Dim>& kernel, PairData what) {
   const Index n = entries();
-  w.resize(std::size_t(n));
-  dwdr.resize(std::size_t(n));
-  kernel.evaluate(r.data(), hij.data(), w.data(), dwdr.data(), n);
-  gradw.resize(Dim, n);
-#pragma omp parallel for schedule(static)
-  for (Index e = 0; e < n; ++e) {
-    const double re = r[std::size_t(e)];
-    gradw.col(e) = re > 0 ? Vec<Dim>(dx.col(e) * (dwdr[std::size_t(e)] / re)) : Vec<Dim>::Zero();
+  if (what == PairData::gradients) {
+    if (dx.cols() != n) dx.resize(Dim, n);
+    if (gradw.cols() != n) gradw.resize(Dim, n);
+    pair_pass<Dim, true>(*this, x, h, kernel);
+  } else {
+    w.resize(std::size_t(n));
+    pair_pass<Dim, false>(*this, x, h, kernel);
   }
 }
 

@@ -10,6 +10,7 @@
 #include <cspm/errors.hpp>
 #include <cspm/loader.hpp>
 #include <cspm/simulation.hpp>
+#include <cspm/verlet_list.hpp>
 #include <cspm/version.hpp>
 #include <cspm/vtk_output.hpp>
 #include <cstdio>
@@ -102,6 +103,7 @@ class Simulation : public System<Dim> {
     ctx_.discontinuities = &setup_.discontinuities;
     ctx_.kernel = model_.kernel.get();
     ctx_.search = model_.search.get();
+    ctx_.neighbour_skin = s_.neighbour_skin;
     close(ps_);
     if (setup_.riemann && !model_.eos->ideal_gamma())
       spdlog::warn("the exact Riemann comparison needs an ideal gas; skipped");
@@ -113,15 +115,16 @@ class Simulation : public System<Dim> {
   void rates(const Particles<Dim>& owned, Rates<Dim>& out) override {
     auto t0 = Clock::now();
     const Particles<Dim>& ps = ghosts_.build(owned, setup_.walls, ctx_.t, model_.kernel->support());
-    model_.search->build(ps.x, ps.h, model_.kernel->support(), nb_);
-    ghosts_.drop_pairs_across_plates(ps, setup_.walls, ctx_.t, nb_);
-    nb_.compute_geometry(ps.x, ps.h);
+    const double support = model_.kernel->support();
+    verlet_.update(*model_.search, ps.x, ps.h, support, s_.neighbour_skin, ps.n_owned,
+                   ghosts_.layout(), nb_);
+    ghosts_.drop_pairs_across_plates(ps, setup_.walls, ctx_.t, support, nb_);
     timer_.add("neighbours", t0);
     t0 = Clock::now();
-    nb_.compute_kernel(*model_.kernel);
+    nb_.compute_pairs(ps.x, ps.h, *model_.kernel, PairData::gradients);
     timer_.add("kernel", t0);
     t0 = Clock::now();
-    out.resize(ps.size());
+    out.resize(ps.n_owned);
     model_.approximation->gradients(ps, nb_, out);
     timer_.add("approximation", t0);
     t0 = Clock::now();
@@ -145,7 +148,10 @@ class Simulation : public System<Dim> {
     const Index n = ps.n_owned;
     model_.eos->update(ps, 0, n);
     if (s_.variable_h)
-      for (Index i = 0; i < n; ++i) ps.h[i] = h0_[i] * std::pow(rho0_[i] / ps.rho[i], 1.0 / Dim);
+      for (Index i = 0; i < n; ++i) {
+        const double ratio = rho0_[i] / ps.rho[i];  // h = h0 ratio^(1/Dim)
+        ps.h[i] = h0_[i] * (Dim == 1 ? ratio : Dim == 2 ? std::sqrt(ratio) : std::cbrt(ratio));
+      }
   }
 
   double time_step() const {
@@ -229,10 +235,14 @@ class Simulation : public System<Dim> {
                                          " -> " + std::to_string(t + dt) + ")"};
           break;
         }
-        // Stabilizers first, so the wall conditions have the last word.
-        for (auto& st : model_.stabilizers) st->after_step(ps_, ctx_);
-        for (auto& b : model_.boundaries) b->after_step(ps_, ctx_);
         timer_.add("integrate", t0);
+        // Stabilizers first, so the wall conditions have the last word.
+        t0 = Clock::now();
+        for (auto& st : model_.stabilizers) st->after_step(ps_, ctx_);
+        timer_.add("smoothing", t0);
+        t0 = Clock::now();
+        for (auto& b : model_.boundaries) b->after_step(ps_, ctx_);
+        timer_.add("boundaries", t0);
         t = hits ? target : t + dt;
         ++step;
         t0 = Clock::now();
@@ -427,6 +437,8 @@ class Simulation : public System<Dim> {
     std::map<std::string, double> stats = model_.approximation->statistics();
     for (const auto& st : model_.stabilizers) stats.merge(st->statistics());
     for (const auto& b : model_.boundaries) stats.merge(b->statistics());
+    stats["neighbour_searches"] = double(verlet_.builds());
+    stats["neighbour_list_updates"] = double(verlet_.updates());
     j.object("statistics", stats);
     j.object("phase_seconds", timer_.totals());
     j.object("deck_values", deck_.flat());
@@ -442,6 +454,7 @@ class Simulation : public System<Dim> {
   Particles<Dim> ps_;
   Scalars h0_, rho0_;
   Neighbours<Dim> nb_;
+  VerletList<Dim> verlet_;
   MirrorGhosts<Dim> ghosts_;
   StepContext<Dim> ctx_;
   PhaseTimer timer_;

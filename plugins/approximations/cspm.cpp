@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cspm/approximation.hpp>
 #include <cspm/plugin.hpp>
+#include <vector>
 
 namespace cspm {
 namespace {
@@ -14,28 +15,36 @@ class Cspm : public Approximation<Dim> {
   explicit Cspm(const Params& p) : min_rcond_(p.real("min_rcond")) {}
 
   void gradients(const Particles<Dim>& ps, const Neighbours<Dim>& nb, Rates<Dim>& out) override {
-    const Index n = ps.n_owned;
+    const Index n = ps.n_owned, all = ps.size();
+    volume_.resize(std::size_t(all));
     long fallbacks = 0;
-#pragma omp parallel for schedule(static) reduction(+ : fallbacks)
-    for (Index i = 0; i < n; ++i) {
-      // M(k, l) = sum_j (x_j - x_i)_l g_k V_j ; b = sum_j (f_j - f_i) g V_j  (dx = x_i - x_j)
-      Mat<Dim> m = Mat<Dim>::Zero(), bv = Mat<Dim>::Zero();
-      Vec<Dim> bp = Vec<Dim>::Zero();
-      for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
-        const Index j = nb.j[std::size_t(e)];
-        const Vec<Dim> gv = nb.gradw.col(e) * ps.volume(j);
-        m -= gv * nb.dx.col(e).transpose();
-        bp += (ps.p[j] - ps.p[i]) * gv;
-        bv += gv * (ps.v.col(j) - ps.v.col(i)).transpose();
-      }
-      Mat<Dim> inv;
-      if (invert(m, inv)) {
-        out.grad_p.col(i) = inv * bp;
-        out.grad_v[std::size_t(i)] = inv * bv;
-      } else {
-        ++fallbacks;
-        out.grad_p.col(i) = bp;
-        out.grad_v[std::size_t(i)] = bv;
+#pragma omp parallel
+    {
+#pragma omp for schedule(static)
+      for (Index j = 0; j < all; ++j) volume_[std::size_t(j)] = ps.volume(j);
+#pragma omp for schedule(static) reduction(+ : fallbacks)
+      for (Index i = 0; i < n; ++i) {
+        // M(k, l) = sum_j (x_j - x_i)_l g_k V_j ; b = sum_j (f_j - f_i) g V_j  (dx = x_i - x_j)
+        Mat<Dim> m = Mat<Dim>::Zero(), bv = Mat<Dim>::Zero();
+        Vec<Dim> bp = Vec<Dim>::Zero();
+        const double pi = ps.p[i];
+        const Vec<Dim> vi = ps.v.col(i);
+        for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
+          const Index j = nb.j[std::size_t(e)];
+          const Vec<Dim> gv = nb.gradw.col(e) * volume_[std::size_t(j)];
+          m.noalias() -= gv * nb.dx.col(e).transpose();
+          bp += (ps.p[j] - pi) * gv;
+          bv.noalias() += gv * (ps.v.col(j) - vi).transpose();
+        }
+        Mat<Dim> inv;
+        if (invert(m, inv)) {
+          out.grad_p.col(i) = inv * bp;
+          out.grad_v[std::size_t(i)] = inv * bv;
+        } else {
+          ++fallbacks;
+          out.grad_p.col(i) = bp;
+          out.grad_v[std::size_t(i)] = bv;
+        }
       }
     }
     fallbacks_ += fallbacks;
@@ -61,6 +70,7 @@ class Cspm : public Approximation<Dim> {
   }
 
   double min_rcond_;
+  std::vector<double> volume_;  // V_j = m_j / rho_j of all points, once per evaluation
   long fallbacks_ = 0, max_fallbacks_ = 0, calls_ = 0;
 };
 

@@ -1,5 +1,5 @@
 // Neighbour search "all_pairs": the O(N^2) reference that tests every pair (any dimension).
-// Rows as in neighbours.hpp: every j != i with |x_i - x_j| < support * (h_i + h_j) / 2.
+// Rows as in neighbours.hpp: every j != i with |x_i - x_j| < support * (h_i + h_j) / 2, ascending.
 #include <cspm/neighbours.hpp>
 #include <cspm/registry.hpp>
 
@@ -12,16 +12,16 @@ class AllPairs : public cspm::NeighbourSearch<Dim> {
  public:
   explicit AllPairs(const cspm::Params&) {}
 
-  void build(const cspm::Points<Dim>& x, const cspm::Scalars& h, double support,
+  void build(const cspm::Points<Dim>& x, const cspm::Scalars& h, double support, cspm::Index rows,
              cspm::Neighbours<Dim>& out) override {
     using cspm::Index;
     const Index n = x.cols();
     const double* xs = x.data();
     const double* hs = h.data();
-    out.offset.resize(std::size_t(n) + 1);
+    out.offset.resize(std::size_t(rows) + 1);
     out.j.clear();  // keeps its capacity
     out.offset[0] = 0;
-    for (Index i = 0; i < n; ++i) {
+    for (Index i = 0; i < rows; ++i) {
       const double* xi = xs + Dim * i;
       for (Index k = 0; k < n; ++k) {
         if (k != i &&

@@ -24,8 +24,8 @@ class ArtificialViscosity : public Stabilizer<Dim> {
         const Vec<Dim> vij = ps.v.col(i) - ps.v.col(j);
         const double vx = vij.dot(nb.dx.col(e));
         if (vx >= 0) continue;
-        const double h = nb.hij[std::size_t(e)], r = nb.r[std::size_t(e)];
-        const double phi = h * vx / (r * r + eta2_ * h * h);
+        const double h = 0.5 * (ps.h[i] + ps.h[j]);
+        const double phi = h * vx / (nb.dx.col(e).squaredNorm() + eta2_ * h * h);
         const double cbar = 0.5 * (ps.c[i] + ps.c[j]), rhobar = 0.5 * (ps.rho[i] + ps.rho[j]);
         const double pi_ij = (-alpha_ * cbar * phi + beta_ * phi * phi) / rhobar;
         const auto g = nb.gradw.col(e);

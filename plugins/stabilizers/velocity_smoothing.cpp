@@ -3,13 +3,16 @@
 #include <algorithm>
 #include <cspm/plugin.hpp>
 #include <cspm/stabilizer.hpp>
+#include <cspm/verlet_list.hpp>
 #include <stdexcept>
+#include <vector>
 
 namespace cspm {
 namespace {
 
 /// Second, independent Shepard average of the velocity with its own smoothing length h'_i and
-/// its own neighbour set (pairs use h'_ij = (h'_i + h'_j) / 2, like the main set). The new
+/// its own neighbour set (pairs use h'_ij = (h'_i + h'_j) / 2, like the main set; a Verlet list
+/// with the run's skin). The new
 /// velocities are gathered into a buffer and copied back, so the result depends neither on the
 /// particle order nor on the thread count. Buffers are members: no allocation per step after
 /// the first at the same particle count.
@@ -25,9 +28,8 @@ class VelocitySmoothing : public Stabilizer<Dim> {
     const Kernel<Dim>& kernel = *ctx.kernel;
     const Index n = ps.n_owned;
     h_ = h_factor_ * ps.h;  // all particles: ghosts are neighbours too
-    ctx.search->build(ps.x, h_, kernel.support(), nb_);
-    nb_.compute_geometry(ps.x, h_);
-    nb_.compute_kernel(kernel);
+    verlet_.update(*ctx.search, ps.x, h_, kernel.support(), ctx.neighbour_skin, n, 0, nb_);
+    nb_.compute_pairs(ps.x, h_, kernel, PairData::values);
 
     // Self terms W'(0, h'_i) of the owned particles.
     if (zeros_.size() != n) zeros_.setZero(n);
@@ -35,21 +37,27 @@ class VelocitySmoothing : public Stabilizer<Dim> {
     dw0_.resize(n);
     kernel.evaluate(zeros_.data(), h_.data(), w0_.data(), dw0_.data(), n);
 
-    v_new_.resize(Dim, n);
+    if (v_new_.cols() != n) v_new_.resize(Dim, n);
+    volume_.resize(std::size_t(ps.size()));
     double max_change = 0;
-#pragma omp parallel for schedule(static) reduction(max : max_change)
-    for (Index i = 0; i < n; ++i) {
-      const double self = w0_[i] * ps.volume(i);
-      Vec<Dim> num = self * ps.v.col(i);
-      double den = self;
-      for (Index e = nb_.offset[std::size_t(i)]; e < nb_.offset[std::size_t(i) + 1]; ++e) {
-        const Index j = nb_.j[std::size_t(e)];
-        const double wv = nb_.w[std::size_t(e)] * ps.volume(j);
-        num += wv * ps.v.col(j);
-        den += wv;
+#pragma omp parallel
+    {
+#pragma omp for schedule(static)
+      for (Index j = 0; j < ps.size(); ++j) volume_[std::size_t(j)] = ps.volume(j);
+#pragma omp for schedule(static) reduction(max : max_change)
+      for (Index i = 0; i < n; ++i) {
+        const double self = w0_[i] * volume_[std::size_t(i)];
+        Vec<Dim> num = self * ps.v.col(i);
+        double den = self;
+        for (Index e = nb_.offset[std::size_t(i)]; e < nb_.offset[std::size_t(i) + 1]; ++e) {
+          const Index j = nb_.j[std::size_t(e)];
+          const double wv = nb_.w[std::size_t(e)] * volume_[std::size_t(j)];
+          num += wv * ps.v.col(j);
+          den += wv;
+        }
+        v_new_.col(i) = num / den;
+        max_change = std::max(max_change, (v_new_.col(i) - ps.v.col(i)).norm());
       }
-      v_new_.col(i) = num / den;
-      max_change = std::max(max_change, (v_new_.col(i) - ps.v.col(i)).norm());
     }
     ps.v.leftCols(n) = v_new_;
 
@@ -68,10 +76,12 @@ class VelocitySmoothing : public Stabilizer<Dim> {
 
  private:
   double h_factor_;
-  Neighbours<Dim> nb_;  // the h' neighbour set (self excluded, as in the main set)
-  Scalars h_;           // h'_i of all particles
+  VerletList<Dim> verlet_;  // candidates of the h' set, searched again only when needed
+  Neighbours<Dim> nb_;      // the h' neighbour set (self excluded, as in the main set)
+  Scalars h_;               // h'_i of all particles
   Scalars zeros_, w0_, dw0_;
   Points<Dim> v_new_;
+  std::vector<double> volume_;  // V_j = m_j / rho_j
   long calls_ = 0;
   double particle_updates_ = 0, neighbours_ = 0;  // sums over calls (self excluded)
   double max_change_ = 0;                         // largest |v_new - v| over the run

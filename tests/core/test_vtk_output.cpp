@@ -15,7 +15,6 @@
 #include <algorithm>
 #include <boost/property_tree/ptree.hpp>
 #include <boost/property_tree/xml_parser.hpp>
-#include <chrono>
 #include <cmath>
 #include <cspm/vtk_output.hpp>
 #include <cstdio>
@@ -472,28 +471,6 @@ TEST(VtkOutput, FieldNameClashIsRejected) {
   VtkOutput<1> out(dir);
   EXPECT_THROW(out.write_frame(ps, 0.0), std::runtime_error);
   expect_no_temporaries(dir);
-}
-
-// Timing, run by hand: cspm_tests --gtest_also_run_disabled_tests --gtest_filter='*WriteSpeed*'
-// The first frame also allocates the reused buffers; later frames of the same size do not.
-TEST(VtkOutput, DISABLED_WriteSpeedMillion2D) {
-  const std::string dir = test::scratch_dir("vtk_output_speed");
-  const auto ps = make_particles<2>(1000000);
-  VtkOutput<2> out(dir);
-  std::vector<double> seconds;
-  for (int k = 0; k < 4; ++k) {
-    const auto start = std::chrono::steady_clock::now();
-    out.write_frame(ps, 0.1 * k);
-    seconds.push_back(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  }
-  const double first = seconds.front();
-  seconds.erase(seconds.begin());
-  std::sort(seconds.begin(), seconds.end());
-  std::printf("10^6 2D particles, appended, %.0f MB: first frame %.3f s, then median %.3f s\n",
-              double(fs::file_size(dir + "/particles_00000.vtu")) / 1e6, first, seconds[1]);
-  EXPECT_LT(first, 1.0);
-  EXPECT_LT(seconds[1], 0.5);
 }
 
 }  // namespace

@@ -24,9 +24,8 @@ struct Fixture {
       : ps(test::lattice<Dim>(per_axis, 0.1, 1.3, jitter, true, 42)) {
     auto kernel = test::make<Kernel, Dim>("cubic_spline");
     auto search = test::make<NeighbourSearch, Dim>("all_pairs");
-    search->build(ps.x, ps.h, kernel->support(), nb);
-    nb.compute_geometry(ps.x, ps.h);
-    nb.compute_kernel(*kernel);
+    search->build(ps.x, ps.h, kernel->support(), ps.size(), nb);
+    nb.compute_pairs(ps.x, ps.h, *kernel, PairData::gradients);
     for (int d = 0; d < Dim; ++d) a[d] = 0.7 + d;
     b = Mat<Dim>::Identity() * 0.5;
     b(0, Dim - 1) += 0.25;
@@ -106,9 +105,8 @@ TEST(Approximation, CspmCountsFallbackForIsolatedParticle) {
   ps.p << 1, 2, 3;
   Neighbours<2> nb;
   auto kernel = test::make<Kernel, 2>("cubic_spline");
-  test::make<NeighbourSearch, 2>("all_pairs")->build(ps.x, ps.h, kernel->support(), nb);
-  nb.compute_geometry(ps.x, ps.h);
-  nb.compute_kernel(*kernel);
+  test::make<NeighbourSearch, 2>("all_pairs")->build(ps.x, ps.h, kernel->support(), ps.size(), nb);
+  nb.compute_pairs(ps.x, ps.h, *kernel, PairData::gradients);
   auto approx = test::make<Approximation, 2>("cspm");
   Rates<2> r;
   r.resize(3);

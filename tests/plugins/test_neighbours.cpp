@@ -3,10 +3,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
-#include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cspm/neighbours.hpp>
-#include <cstdio>
 #include <limits>
 #include <random>
 #include <string>
@@ -74,14 +73,20 @@ std::unique_ptr<NeighbourSearch<Dim>> search(const std::string& name) {
   return cspm::test::make<NeighbourSearch, Dim>(name);
 }
 
+/// Same rows; as sets (sorted) unless `exact`, since cell_list lists a row in scan order.
 template <int Dim>
-void expect_same_rows(const Neighbours<Dim>& a, const Neighbours<Dim>& b) {
+void expect_same_rows(const Neighbours<Dim>& a, const Neighbours<Dim>& b, bool exact = false) {
   ASSERT_EQ(a.offset.size(), b.offset.size());
   ASSERT_EQ(a.j.size(), b.j.size());
   for (std::size_t i = 0; i + 1 < a.offset.size(); ++i) {
     ASSERT_EQ(a.offset[i + 1], b.offset[i + 1]) << "row " << i;
-    for (Index e = a.offset[i]; e < a.offset[i + 1]; ++e)
-      ASSERT_EQ(a.j[std::size_t(e)], b.j[std::size_t(e)]) << "row " << i << " entry " << e;
+    std::vector<Index> ra(a.j.begin() + a.offset[i], a.j.begin() + a.offset[i + 1]),
+        rb(b.j.begin() + b.offset[i], b.j.begin() + b.offset[i + 1]);
+    if (!exact) {
+      std::sort(ra.begin(), ra.end());
+      std::sort(rb.begin(), rb.end());
+    }
+    ASSERT_EQ(ra, rb) << "row " << i;
   }
 }
 
@@ -92,7 +97,7 @@ void check_all_pairs_definition() {
   for (unsigned seed : {1u, 2u, 3u}) {
     const auto l = random_layout<Dim>(400, seed, 3);
     Neighbours<Dim> nb;
-    ap->build(l.x, l.h, kSupport, nb);
+    ap->build(l.x, l.h, kSupport, l.x.cols(), nb);
     std::vector<Index> offset, j;
     definition_rows(l, offset, j);
     // Squared distances against r: equal except within an ulp of the cut (none in practice).
@@ -134,12 +139,20 @@ void check_cell_list(Index n) {
                    std::to_string(seed) + ", outliers " + std::to_string(outliers));
       const auto l = random_layout<Dim>(n, seed, outliers);
       Neighbours<Dim> ref, got;
-      ap->build(l.x, l.h, kSupport, ref);
-      cl->build(l.x, l.h, kSupport, got);
+      ap->build(l.x, l.h, kSupport, l.x.cols(), ref);
+      cl->build(l.x, l.h, kSupport, l.x.cols(), got);
       expect_same_rows(ref, got);
-      // A second call with the same search object and output gives the same rows.
-      cl->build(l.x, l.h, kSupport, got);
-      expect_same_rows(ref, got);
+      // A second call with the same search object and output gives the very same rows.
+      Neighbours<Dim> again = got;
+      cl->build(l.x, l.h, kSupport, l.x.cols(), again);
+      expect_same_rows(got, again, true);
+      // Rows of the first particles only, their neighbours among all.
+      const Index rows = n / 3;
+      cl->build(l.x, l.h, kSupport, rows, again);
+      ASSERT_EQ(again.rows(), rows);
+      ASSERT_EQ(again.entries(), ref.offset[std::size_t(rows)]);
+      for (Index e = 0; e < again.entries(); ++e)
+        ASSERT_EQ(again.j[std::size_t(e)], got.j[std::size_t(e)]);
     }
   }
 }
@@ -164,8 +177,8 @@ void check_edge_cases() {
   auto cl = search<Dim>("cell_list");
   auto same = [&](const Layout<Dim>& l, double support) {
     Neighbours<Dim> ref, got;
-    ap->build(l.x, l.h, support, ref);
-    cl->build(l.x, l.h, support, got);
+    ap->build(l.x, l.h, support, l.x.cols(), ref);
+    cl->build(l.x, l.h, support, l.x.cols(), got);
     expect_same_rows(ref, got);
     return got;
   };
@@ -214,8 +227,8 @@ TEST(NeighbourCellList, ReusedAcrossSizesAndThreads) {
   for (Index n : {2000, 500, 2000, 10}) {  // shrinking and growing with the same buffers
     const auto l = random_layout<2>(n, unsigned(n), 2);
     Neighbours<2> ref;
-    ap->build(l.x, l.h, kSupport, ref);
-    cl->build(l.x, l.h, kSupport, got);
+    ap->build(l.x, l.h, kSupport, l.x.cols(), ref);
+    cl->build(l.x, l.h, kSupport, l.x.cols(), got);
     expect_same_rows(ref, got);
   }
   // Results do not depend on the number of threads.
@@ -223,11 +236,11 @@ TEST(NeighbourCellList, ReusedAcrossSizesAndThreads) {
   const int threads = omp_get_max_threads();
   Neighbours<2> one, many;
   omp_set_num_threads(1);
-  cl->build(l.x, l.h, kSupport, one);
+  cl->build(l.x, l.h, kSupport, l.x.cols(), one);
   omp_set_num_threads(std::max(threads, 3));
-  cl->build(l.x, l.h, kSupport, many);
+  cl->build(l.x, l.h, kSupport, l.x.cols(), many);
   omp_set_num_threads(threads);
-  expect_same_rows(one, many);
+  expect_same_rows(one, many, true);
 }
 
 TEST(NeighbourCellList, RejectsNonFinitePositions) {
@@ -236,35 +249,10 @@ TEST(NeighbourCellList, RejectsNonFinitePositions) {
   l.x(1, 42) = std::numeric_limits<double>::quiet_NaN();
   Neighbours<2> nb;
   try {
-    cl->build(l.x, l.h, kSupport, nb);
+    cl->build(l.x, l.h, kSupport, l.x.cols(), nb);
     FAIL() << "expected an exception";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("particle 42"), std::string::npos) << e.what();
-  }
-}
-
-// Timing, run by hand: cspm_tests --gtest_also_run_disabled_tests
-//   --gtest_filter='NeighbourTiming.*'
-TEST(NeighbourTiming, DISABLED_CellListVersusAllPairs2D) {
-  auto ap = search<2>("all_pairs");
-  auto cl = search<2>("cell_list");
-  for (Index n : {10000, 100000}) {
-    const auto l = random_layout<2>(n, 1, 0);
-    Neighbours<2> a, b;
-    using clock = std::chrono::steady_clock;
-    cl->build(l.x, l.h, kSupport, b);  // first call allocates
-    auto t0 = clock::now();
-    const int reps = 5;
-    for (int r = 0; r < reps; ++r) cl->build(l.x, l.h, kSupport, b);
-    const double t_cell = std::chrono::duration<double>(clock::now() - t0).count() / reps;
-    t0 = clock::now();
-    ap->build(l.x, l.h, kSupport, a);
-    const double t_all = std::chrono::duration<double>(clock::now() - t0).count();
-    expect_same_rows(a, b);
-    std::printf(
-        "2D n = %ld, %.1f neighbours/particle, threads %d: cell_list %.4f s, "
-        "all_pairs %.3f s\n",
-        long(n), double(b.entries()) / double(n), omp_get_max_threads(), t_cell, t_all);
   }
 }
 

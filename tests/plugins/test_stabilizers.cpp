@@ -441,9 +441,8 @@ struct ViscosityCase {
 
   void evaluate(const std::string& params = "") {
     Tools<2> t;
-    t.search->build(ps.x, ps.h, t.kernel->support(), nb);
-    nb.compute_geometry(ps.x, ps.h);
-    nb.compute_kernel(*t.kernel);
+    t.search->build(ps.x, ps.h, t.kernel->support(), ps.size(), nb);
+    nb.compute_pairs(ps.x, ps.h, *t.kernel, PairData::gradients);
     out.resize(ps.size());
     test::make<Stabilizer, 2>("artificial_viscosity", params)->add_rates(ps, nb, out, t.ctx);
   }

@@ -19,6 +19,7 @@ struct StepContext {
   const std::vector<Discontinuity<Dim>>* discontinuities = nullptr;  // posed by the scene
   const Kernel<Dim>* kernel = nullptr;
   NeighbourSearch<Dim>* search = nullptr;
+  double neighbour_skin = 0;  // Verlet skin for a neighbour set of their own (verlet_list.hpp)
 };
 
 }  // namespace cspm

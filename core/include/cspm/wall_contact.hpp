@@ -3,10 +3,9 @@
 // spacing dn_i = V_i^(1/D) to it, and its projection falls on the wall (within dn_i of an end).
 #pragma once
 
+#include <cmath>
 #include <cspm/particles.hpp>
 #include <cspm/wall.hpp>
-
-#include <cmath>
 #include <vector>
 
 namespace cspm {
@@ -15,16 +14,18 @@ template <int Dim>
 struct WallContact {
   Index particle = -1;
   int wall = -1;
-  double distance = 0;                  // from the wall, on the gas side (< 0: behind it)
-  double dn = 0;                        // local spacing V_i^(1/D)
-  Vec<Dim> normal = Vec<Dim>::Zero();   // unit normal into the particle's side of the wall
+  double distance = 0;                 // from the wall, on the gas side (< 0: behind it)
+  double dn = 0;                       // local spacing V_i^(1/D)
+  Vec<Dim> normal = Vec<Dim>::Zero();  // unit normal into the particle's side of the wall
   Vec<Dim> wall_velocity = Vec<Dim>::Zero();
 };
 
 /// Local particle spacing dn_i = V_i^(1/D) (1D: m_i / rho_i, METHOD.md Eq. 8-12 and 15-19).
 template <int Dim>
 double local_spacing(const Particles<Dim>& ps, Index i) {
-  return std::pow(ps.volume(i), 1.0 / Dim);
+  if constexpr (Dim == 1) return ps.volume(i);
+  if constexpr (Dim == 2) return std::sqrt(ps.volume(i));
+  return std::cbrt(ps.volume(i));
 }
 
 /// Contacts of owned particles with the walls at time t: every particle closer than reach x dn_i
@@ -37,10 +38,10 @@ void find_wall_contacts(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& 
   out.clear();
   for (Index i = 0; i < ps.n_owned; ++i) {
     const Vec<Dim> y = ps.x.col(i);
+    const double dn = local_spacing(ps, i);
     for (std::size_t w = 0; w < walls.size(); ++w) {
       const Wall<Dim>& wall = walls[w];
       double d = wall.distance(y, t);
-      const double dn = local_spacing(ps, i);
       Vec<Dim> n = wall.normal;
       if (wall.two_sided && d < 0) {
         d = -d;

@@ -1,0 +1,29 @@
+// Micro-benchmark of velocity smoothing (Eq. 31): its own h' = 0.6 h neighbour set, the kernel
+// values and the Shepard average, as after every step.
+#include <benchmark/benchmark.h>
+
+#include <cspm/stabilizer.hpp>
+
+#include "fixture.hpp"
+
+namespace cspm::bench {
+namespace {
+
+void VelocitySmoothing(benchmark::State& state) {
+  Scene s(int(state.range(0)));
+  auto smoothing = make<Stabilizer>("velocity_smoothing");
+  StepContext<2> ctx;
+  ctx.kernel = s.kernel.get();
+  ctx.search = s.search.get();
+  const Points<2> v0 = s.ps.v;
+  for (auto _ : state) {
+    s.ps.v = v0;
+    smoothing->after_step(s.ps, ctx);
+    benchmark::DoNotOptimize(s.ps.v.data());
+  }
+  state.SetItemsProcessed(state.iterations() * s.ps.size());
+}
+BENCHMARK(VelocitySmoothing)->CSPM_BENCH_SIZES;
+
+}  // namespace
+}  // namespace cspm::bench

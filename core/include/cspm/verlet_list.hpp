@@ -1,0 +1,42 @@
+// Verlet neighbour list: candidate rows from a NeighbourSearch at the support enlarged by a skin,
+// reused while no point has moved (or h grown) enough to bring a new pair within support * h_ij.
+#pragma once
+
+#include <cspm/neighbours.hpp>
+#include <vector>
+
+namespace cspm {
+
+/// Each update filters the candidates into the exact rows of neighbours.hpp (the same rows as
+/// a fresh search, in the candidates' order; the caller then computes the pair data). The
+/// candidates stay valid while 2 max|x - x0| <= support min h0 (1 + skin - max h/h0), x0, h0 their
+/// build's state; a change of the point set (`layout`) or skin = 0 rebuilds at every update.
+template <int Dim>
+class VerletList {
+ public:
+  /// Rows (offset, j) of points [0, rows) among all x.cols() points into out.
+  void update(NeighbourSearch<Dim>& search, const Points<Dim>& x, const Scalars& h, double support,
+              double skin, Index rows, long layout, Neighbours<Dim>& out);
+
+  long builds() const { return builds_; }
+  long updates() const { return updates_; }
+
+ private:
+  bool valid(const Points<Dim>& x, const Scalars& h, double support, double skin, Index rows,
+             long layout) const;
+
+  Neighbours<Dim> candidates_;  // rows within support (1 + skin) h_ij at the last build
+  Points<Dim> x0_;              // positions and smoothing lengths at the last build
+  Scalars h0_;
+  double h0_min_ = 0;
+  long layout_ = -1;
+  std::vector<std::vector<Index>> buffers_;  // per-thread rows before concatenation
+  std::vector<Index> base_;                  // where each thread's rows start in out.j
+  long builds_ = 0, updates_ = 0;
+};
+
+extern template class VerletList<1>;
+extern template class VerletList<2>;
+extern template class VerletList<3>;
+
+}  // namespace cspm

@@ -1,0 +1,97 @@
+// Verlet list (verlet_list.hpp): validity check, candidate build, and the per-update filter of
+// the candidates into exact rows (one pass into per-thread buffers, then concatenated).
+#include <omp.h>
+
+#include <algorithm>
+#include <cspm/verlet_list.hpp>
+#include <vector>
+
+namespace cspm {
+
+template <int Dim>
+bool VerletList<Dim>::valid(const Points<Dim>& x, const Scalars& h, double support, double skin,
+                            Index rows, long layout) const {
+  if (!(skin > 0) || layout != layout_ || x.cols() != x0_.cols() || candidates_.rows() != rows ||
+      !(h0_min_ > 0))
+    return false;
+  const Index n = x.cols();
+  double moved2 = 0, grown = 0;
+#pragma omp parallel for schedule(static) reduction(max : moved2, grown)
+  for (Index i = 0; i < n; ++i) {
+    moved2 = std::max(moved2, (x.col(i) - x0_.col(i)).squaredNorm());
+    grown = std::max(grown, h[i] / h0_[i]);
+  }
+  // 0.999: a margin for the rounding of the squared-distance criterion.
+  const double allowed = 0.999 * support * h0_min_ * (1 + skin - grown);
+  return allowed > 0 && 4 * moved2 <= allowed * allowed;
+}
+
+template <int Dim>
+void VerletList<Dim>::update(NeighbourSearch<Dim>& search, const Points<Dim>& x, const Scalars& h,
+                             double support, double skin, Index rows, long layout,
+                             Neighbours<Dim>& out) {
+  ++updates_;
+  if (!valid(x, h, support, skin, rows, layout)) {
+    search.build(x, h, support * (1 + skin), rows, candidates_);
+    x0_ = x;
+    h0_ = h;
+    h0_min_ = h.size() ? h.minCoeff() : 0.0;
+    layout_ = layout;
+    ++builds_;
+  }
+  const double half = 0.5 * support;
+  const double* xs = x.data();
+  const double* hs = h.data();
+  const Index* co = candidates_.offset.data();
+  const Index* cj = candidates_.j.data();
+  // Whether candidate j of row i (xi, hi) is a neighbour: the criterion of neighbours.hpp.
+  auto keep = [=](const double* xi, double hi, Index j) {
+    double r2 = 0;
+    for (int d = 0; d < Dim; ++d) {
+      const double dd = xi[d] - xs[Dim * j + d];
+      r2 += dd * dd;
+    }
+    const double reach = half * (hi + hs[j]);
+    return r2 < reach * reach;
+  };
+  // One pass into per-thread buffers (contiguous row ranges), then their concatenation.
+  out.offset.resize(std::size_t(rows) + 1);
+  out.offset[0] = 0;
+  Index* off = out.offset.data();
+  const int threads = omp_get_max_threads();
+  if (buffers_.size() < std::size_t(threads)) buffers_.resize(std::size_t(threads));
+  base_.assign(std::size_t(threads) + 1, 0);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const Index first = rows * t / nt, last = rows * (t + 1) / nt;
+    std::vector<Index>& buf = buffers_[std::size_t(t)];
+    buf.resize(std::size_t(co[last] - co[first]));  // at most every candidate
+    Index k = 0;
+    for (Index i = first; i < last; ++i) {
+      const double* xi = xs + Dim * i;
+      const double hi = hs[i];
+      for (Index e = co[i]; e < co[i + 1]; ++e) {
+        buf[std::size_t(k)] = cj[e];  // kept only if it passes: k advances then
+        k += keep(xi, hi, cj[e]);
+      }
+      off[i + 1] = k;
+    }
+    base_[std::size_t(t) + 1] = k;
+#pragma omp barrier
+#pragma omp single
+    {
+      for (int m = 0; m < nt; ++m) base_[std::size_t(m) + 1] += base_[std::size_t(m)];
+      out.j.resize(std::size_t(base_[std::size_t(nt)]));
+    }
+    const Index base = base_[std::size_t(t)];
+    for (Index i = first; i < last; ++i) off[i + 1] += base;
+    std::copy(buf.begin(), buf.begin() + k, out.j.begin() + base);
+  }
+}
+
+template class VerletList<1>;
+template class VerletList<2>;
+template class VerletList<3>;
+
+}  // namespace cspm
