@@ -151,8 +151,9 @@ int main(int argc, char** argv) {
       "output,o", po::value(&outdir), "output folder (overrides [output] dir)")(
       "threads", po::value(&threads),
       "OpenMP threads (default: OMP_NUM_THREADS, else one per 5000 particles up to the number "
-      "of cores); results do not depend on it")("log-level", po::value(&log_level),
-                                                "trace, debug, info (default), warn, error, off")(
+      "of cores; on a shared machine also set OMP_WAIT_POLICY=passive, see "
+      "docs/performance.md); results do not depend on it")(
+      "log-level", po::value(&log_level), "trace, debug, info (default), warn, error, off")(
       "quiet,q", "only warnings and errors")("verbose,v", "debug output")(
       "no-progress", "no progress lines")("repeat", po::value(&repeat),
                                           "bench: number of runs (default 3)");

@@ -1,5 +1,5 @@
-// Micro-benchmark of velocity smoothing (Eq. 31): its own h' = 0.6 h neighbour set, the kernel
-// values and the Shepard average, as after every step.
+// Micro-benchmark of velocity smoothing (Eq. 31) as after a step that moved no particle past the
+// skin: the filter of its own h' = 0.6 h Verlet list, the kernel values and the Shepard average.
 #include <benchmark/benchmark.h>
 
 #include <cspm/stabilizer.hpp>
@@ -15,6 +15,7 @@ void VelocitySmoothing(benchmark::State& state) {
   StepContext<2> ctx;
   ctx.kernel = s.kernel.get();
   ctx.search = s.search.get();
+  ctx.neighbour_skin = 0.15;  // the run's default: the candidates are searched once, then reused
   const Points<2> v0 = s.ps.v;
   for (auto _ : state) {
     s.ps.v = v0;

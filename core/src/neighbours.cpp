@@ -1,5 +1,7 @@
 // Pair geometry and kernel values cached per neighbour entry, computed once per rate evaluation
 // and shared by the approximation and the stabilizers (grad_i W_ij = dW/dr (x_i - x_j) / r).
+#include <omp.h>
+
 #include <cmath>
 #include <cspm/neighbours.hpp>
 #include <vector>
@@ -8,8 +10,11 @@ namespace cspm {
 
 namespace {
 
-/// One row at a time: r_ij, h_ij into per-thread scratch, one kernel call, then grad W (and dx)
-/// or W straight into the entry arrays.
+/// Entries are taken in blocks of whole rows of about kBlock entries (each thread its own
+/// contiguous rows): r_ij, h_ij into per-thread scratch, one kernel call per block, then grad W
+/// (and dx) or W straight into the entry arrays. Elementwise, so blocks never change a result.
+constexpr Index kBlock = 256;
+
 template <int Dim, bool Grads>
 void pair_pass(Neighbours<Dim>& nb, const Points<Dim>& x, const Scalars& h,
                const Kernel<Dim>& kernel) {
@@ -23,24 +28,29 @@ void pair_pass(Neighbours<Dim>& nb, const Points<Dim>& x, const Scalars& h,
   double* ws = Grads ? nullptr : nb.w.data();
 #pragma omp parallel
   {
-    thread_local std::vector<double> scratch;  // grown to the longest row once per thread
-#pragma omp for schedule(static)
-    for (Index i = 0; i < rows; ++i) {
-      const Index b = off[i], len = off[i + 1] - b;
+    thread_local std::vector<double> scratch;  // grown to the largest block once per thread
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const Index last = rows * (t + 1) / nt;
+    for (Index first = rows * t / nt; first < last;) {
+      Index end = first + 1;
+      while (end < last && off[end + 1] - off[first] <= kBlock) ++end;
+      const Index b = off[first], len = off[end] - b;
       if (scratch.size() < std::size_t(4 * len)) scratch.resize(std::size_t(4 * len));
       double *r = scratch.data(), *hh = r + len, *wk = hh + len, *dw = wk + len;
-      const double* xi = xs + Dim * i;
-      const double hi = hs[i];
-      for (Index k = 0; k < len; ++k) {
-        const Index j = js[b + k];
-        double r2 = 0;
-        for (int d = 0; d < Dim; ++d) {
-          const double dd = xi[d] - xs[Dim * j + d];
-          if constexpr (Grads) dxs[Dim * (b + k) + d] = dd;
-          r2 += dd * dd;
+      for (Index i = first; i < end; ++i) {
+        const double* xi = xs + Dim * i;
+        const double hi = hs[i];
+        for (Index e = off[i]; e < off[i + 1]; ++e) {
+          const Index j = js[e], k = e - b;
+          double r2 = 0;
+          for (int d = 0; d < Dim; ++d) {
+            const double dd = xi[d] - xs[Dim * j + d];
+            if constexpr (Grads) dxs[Dim * e + d] = dd;
+            r2 += dd * dd;
+          }
+          r[k] = std::sqrt(r2);
+          hh[k] = 0.5 * (hi + hs[j]);
         }
-        r[k] = std::sqrt(r2);
-        hh[k] = 0.5 * (hi + hs[j]);
       }
       kernel.evaluate(r, hh, Grads ? wk : ws + b, dw, len);
       if constexpr (Grads) {
@@ -49,6 +59,7 @@ void pair_pass(Neighbours<Dim>& nb, const Points<Dim>& x, const Scalars& h,
           for (int d = 0; d < Dim; ++d) gws[Dim * (b + k) + d] = dxs[Dim * (b + k) + d] * f;
         }
       }
+      first = end;
     }
   }
 }

@@ -11,19 +11,20 @@ namespace cspm {
 template <int Dim>
 bool VerletList<Dim>::valid(const Points<Dim>& x, const Scalars& h, double support, double skin,
                             Index rows, long layout) const {
-  if (!(skin > 0) || layout != layout_ || x.cols() != x0_.cols() || candidates_.rows() != rows ||
-      !(h0_min_ > 0))
+  if (!(skin > 0) || layout != layout_ || x.cols() != x0_.cols() || candidates_.rows() != rows)
     return false;
+  // A pair (i, j) outside the candidates had r0 >= support (1 + skin) h0_ij, and r >= r0 - d_i -
+  // d_j: it stays out while every point moved d_i <= support/2 ((1 + skin) h0_i - h_i). 0.999: a
+  // margin for the rounding of the squared-distance criterion.
   const Index n = x.cols();
-  double moved2 = 0, grown = 0;
-#pragma omp parallel for schedule(static) reduction(max : moved2, grown)
+  const double half = 0.5 * 0.999 * support;
+  long violations = 0;
+#pragma omp parallel for schedule(static) reduction(+ : violations)
   for (Index i = 0; i < n; ++i) {
-    moved2 = std::max(moved2, (x.col(i) - x0_.col(i)).squaredNorm());
-    grown = std::max(grown, h[i] / h0_[i]);
+    const double allowed = half * ((1 + skin) * h0_[i] - h[i]);
+    violations += !(allowed > 0 && (x.col(i) - x0_.col(i)).squaredNorm() <= allowed * allowed);
   }
-  // 0.999: a margin for the rounding of the squared-distance criterion.
-  const double allowed = 0.999 * support * h0_min_ * (1 + skin - grown);
-  return allowed > 0 && 4 * moved2 <= allowed * allowed;
+  return violations == 0;
 }
 
 template <int Dim>
@@ -35,7 +36,6 @@ void VerletList<Dim>::update(NeighbourSearch<Dim>& search, const Points<Dim>& x,
     search.build(x, h, support * (1 + skin), rows, candidates_);
     x0_ = x;
     h0_ = h;
-    h0_min_ = h.size() ? h.minCoeff() : 0.0;
     layout_ = layout;
     ++builds_;
   }

@@ -128,6 +128,21 @@ TEST(Explosion, FiniteWallRunIsMirrorSymmetricAboutTheXAxis) {
   EXPECT_LT(mirror_error(read_csv(dir + "/final.csv"), 1, -1), 1e-12);
 }
 
+// The race check of docs/performance.md: the 2D engine (ghosts, plate filter, Verlet list, CSPM,
+// velocity smoothing) with 1 and 2 threads gives byte-identical final states.
+TEST(Explosion, OneAndTwoThreadsGiveIdenticalResults2D) {
+  const std::string a = test::scratch_dir("explosion_t1"), b = test::scratch_dir("explosion_t2");
+  const std::string args =
+      "--set scene.spacing=0.05 --set simulation.t_end=0.05 --set output.times= "
+      "--set output.frames=false --set stabilizers.list=initial_smoothing,velocity_smoothing ";
+  ASSERT_EQ(run("explosion_2d_finite_wall.ini", a, args + "--threads 1"), 0);
+  ASSERT_EQ(run("explosion_2d_finite_wall.ini", b, args + "--threads 2"), 0);
+  EXPECT_EQ(summary(b).get<int>("threads"), 2);
+  const std::string fa = test::read_text(a + "/final.csv"), fb = test::read_text(b + "/final.csv");
+  EXPECT_GT(fa.size(), 1000u);
+  EXPECT_TRUE(fa == fb) << "final.csv differs between 1 and 2 threads";
+}
+
 struct WallCase {
   std::string scene, boundary;
 };

@@ -9,8 +9,8 @@ namespace cspm {
 
 /// Each update filters the candidates into the exact rows of neighbours.hpp (the same rows as
 /// a fresh search, in the candidates' order; the caller then computes the pair data). The
-/// candidates stay valid while 2 max|x - x0| <= support min h0 (1 + skin - max h/h0), x0, h0 their
-/// build's state; a change of the point set (`layout`) or skin = 0 rebuilds at every update.
+/// candidates stay valid while every point moved |x - x0| <= support/2 ((1 + skin) h0 - h), x0,
+/// h0 at their build; a change of the point set (`layout`) or skin = 0 rebuilds at every update.
 template <int Dim>
 class VerletList {
  public:
@@ -28,7 +28,6 @@ class VerletList {
   Neighbours<Dim> candidates_;  // rows within support (1 + skin) h_ij at the last build
   Points<Dim> x0_;              // positions and smoothing lengths at the last build
   Scalars h0_;
-  double h0_min_ = 0;
   long layout_ = -1;
   std::vector<std::vector<Index>> buffers_;  // per-thread rows before concatenation
   std::vector<Index> base_;                  // where each thread's rows start in out.j
