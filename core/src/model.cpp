@@ -30,6 +30,11 @@ ParamList simulation_params() {
            "Mirror ghost particles behind walls, seen as neighbours (see README, Walls): on, off, "
            "auto (on in 2D and 3D, off in 1D)")
       .choices({"auto", "on", "off"});
+  p.real("neighbour_skin", 0.15,
+         "Verlet skin: neighbour candidates within (1 + skin) x support x h, searched again only "
+         "when particles moved enough; 0: a full search at every rate evaluation")
+      .min(0)
+      .max(1);
   return p;
 }
 
@@ -119,6 +124,7 @@ Settings read_settings(const Deck& deck) {
   s.max_steps = sim.integer("max_steps");
   const std::string ghosts = sim.string("mirror_ghosts");
   s.mirror_ghosts = ghosts == "on" || (ghosts == "auto" && s.dimension > 1);
+  s.neighbour_skin = sim.real("neighbour_skin");
 
   const Params out = deck.params("output", output_params());
   s.output_dir = out.string("dir");

@@ -18,9 +18,9 @@ template <int Dim>
 class WallAwareSearch {
  public:
   virtual ~WallAwareSearch() = default;
-  /// Rows (offset, j) and geometry (dx, r, hij) of the particles `owned` (at time t) followed
-  /// by their ghosts, all with smoothing length scale x h; returns those particles (valid until
-  /// the next call). Rows beyond owned.n_owned are ghosts.
+  /// Rows (offset, j) of the particles `owned` (at time t) among themselves and their ghosts,
+  /// all with smoothing length scale x h (the caller computes the pair data); returns those
+  /// particles, ghosts beyond owned.n_owned (valid until the next call).
   virtual const Particles<Dim>& build(const Particles<Dim>& owned, double t, double scale,
                                       Neighbours<Dim>& out) = 0;
 };
@@ -34,6 +34,7 @@ struct StepContext {
   const Kernel<Dim>* kernel = nullptr;
   NeighbourSearch<Dim>* search = nullptr;
   WallAwareSearch<Dim>* wall_search = nullptr;  // set by the run; null in unit tests
+  double neighbour_skin = 0;  // Verlet skin for a neighbour set of their own (verlet_list.hpp)
 };
 
 }  // namespace cspm

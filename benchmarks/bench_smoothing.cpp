@@ -1,0 +1,30 @@
+// Micro-benchmark of velocity smoothing (Eq. 31) as after a step that moved no particle past the
+// skin: the filter of its own h' = 0.6 h Verlet list, the kernel values and the Shepard average.
+#include <benchmark/benchmark.h>
+
+#include <cspm/stabilizer.hpp>
+
+#include "fixture.hpp"
+
+namespace cspm::bench {
+namespace {
+
+void VelocitySmoothing(benchmark::State& state) {
+  Scene s(int(state.range(0)));
+  auto smoothing = make<Stabilizer>("velocity_smoothing");
+  StepContext<2> ctx;
+  ctx.kernel = s.kernel.get();
+  ctx.search = s.search.get();
+  ctx.neighbour_skin = 0.15;  // the run's default: the candidates are searched once, then reused
+  const Points<2> v0 = s.ps.v;
+  for (auto _ : state) {
+    s.ps.v = v0;
+    smoothing->after_step(s.ps, ctx);
+    benchmark::DoNotOptimize(s.ps.v.data());
+  }
+  state.SetItemsProcessed(state.iterations() * s.ps.size());
+}
+BENCHMARK(VelocitySmoothing)->CSPM_BENCH_SIZES;
+
+}  // namespace
+}  // namespace cspm::bench
