@@ -26,6 +26,7 @@
 #include "reflection_probe.hpp"
 #include "verify.hpp"
 #include "wall_probe.hpp"
+#include "wall_work.hpp"
 
 namespace cspm {
 
@@ -264,6 +265,7 @@ class Simulation : public System<Dim> {
         start_walls(p_initial, t);
         if (probe_) probe_->observe(ps_, setup_.walls, t);
         wall_probe_->observe(ps_, setup_.walls, t);
+        wall_work_.observe(ps_, setup_.walls, t - dt, dt);
         if (hits && radial_) radial_->record(ps_, t);
         if (hits) {
           write_frame(t);
@@ -402,6 +404,14 @@ class Simulation : public System<Dim> {
     j.begin_object("energy");
     j.value("initial", initial.energy).value("final", final_t.energy);
     j.value("relative_drift", (final_t.energy - initial.energy) / initial.energy);
+    if (wall_work_.any_moved()) {
+      j.value("wall_work", wall_work_.total());
+      j.value("wall_work_method",
+              "sum over steps of p_i dn_i^(D-1) v_B.(-n) dt over the "
+              "particles within one spacing of a moving wall");
+      j.value("relative_drift_net_of_wall_work",
+              (final_t.energy + wall_work_.total() - initial.energy) / initial.energy);
+    }
     j.end_object();
     j.end_object();
     if (bad) {
@@ -470,6 +480,7 @@ class Simulation : public System<Dim> {
   std::optional<ReflectionProbe> probe_;
   std::optional<RadialProbe> radial_;
   std::optional<WallPressureProbe<Dim>> wall_probe_;
+  WallWork<Dim> wall_work_;
 };
 
 template <class F>

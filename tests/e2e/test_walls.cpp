@@ -17,9 +17,11 @@ namespace {
 
 namespace pt = boost::property_tree;
 
+/// Runs the deck into test::scratch_dir(name) (its path goes to *dir if given).
 pt::ptree run(const std::string& deck, const std::string& name, const std::string& args,
-              int expected_exit = 0) {
+              int expected_exit = 0, std::string* out_dir = nullptr) {
   const std::string dir = test::scratch_dir(name);
+  if (out_dir) *out_dir = dir;
   std::string out;
   const int code =
       test::run_command(std::string(CSPM_PROGRAM) + " run " + CSPM_SOURCE_DIR "/share/decks/" +
@@ -100,6 +102,11 @@ TEST(MovingWall, RecedingAt0p2WithinThreePercent) {
   // few steps early).
   const double start = s.get_child("walls").back().second.get<double>("start_time");
   EXPECT_NEAR(start, s.get<double>("reflection_probe.t_arrival_exact"), 0.015);
+  // Energy: the gas works on the receding wall (1.6 % of the total by t = 0.6 s); net of that
+  // work the drift is 0.2 %. The work is estimated from the pressure of the particle next to
+  // the wall, half a spacing off the face, hence a bound of 0.5 % rather than round-off.
+  EXPECT_GT(s.get<double>("conservation.energy.wall_work"), 0.01);
+  EXPECT_LT(std::abs(s.get<double>("conservation.energy.relative_drift_net_of_wall_work")), 0.005);
 }
 
 TEST(MovingWall, RecedingAt0p7HasNoReflectedShock) {
@@ -110,9 +117,10 @@ TEST(MovingWall, RecedingAt0p7HasNoReflectedShock) {
 }
 
 TEST(MovingWall, WallsFileHasTheWallAtEveryFrame) {
-  run("shock_tube_1d_moving_wall_0p7.ini", "wall_0p7_vtu", "--set simulation.t_end=0.5");
+  std::string dir;
+  run("shock_tube_1d_moving_wall_0p7.ini", "wall_0p7_vtu", "--set simulation.t_end=0.5", 0, &dir);
   vtkNew<vtkXMLUnstructuredGridReader> reader;
-  const std::string file = std::string(CSPM_BINARY_DIR) + "/tests/scratch/wall_0p7_vtu/walls.vtu";
+  const std::string file = dir + "/walls.vtu";
   reader->SetFileName(file.c_str());
   reader->Update();
   // Two walls at the 5 frame times (t = 0, 0.3, 0.4, 0.45, 0.5), one vertex each in 1D.
@@ -120,8 +128,8 @@ TEST(MovingWall, WallsFileHasTheWallAtEveryFrame) {
 }
 
 TEST(Unstable, NoStabilizerIsDetectedBeforePointOneSecond) {
-  const std::string dir = std::string(CSPM_BINARY_DIR) + "/tests/scratch/no_stabilizer";
-  const auto s = run("shock_tube_1d_no_stabilizer.ini", "no_stabilizer", "", 3);
+  std::string dir;
+  const auto s = run("shock_tube_1d_no_stabilizer.ini", "no_stabilizer", "", 3, &dir);
   EXPECT_EQ(s.get<std::string>("status"), "unstable");
   EXPECT_LT(s.get<double>("instability.time"), 0.1);
   EXPECT_FALSE(s.get<std::string>("instability.reason").empty());
