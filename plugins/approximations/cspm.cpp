@@ -61,6 +61,12 @@ class Cspm : public Approximation<Dim> {
  private:
   /// Inverse of M if its reciprocal condition number (infinity norm) is at least min_rcond.
   bool invert(const Mat<Dim>& m, Mat<Dim>& inv) const {
+    if constexpr (Dim == 1) {  // the same figures as below without Eigen's general path
+      const double m00 = m(0, 0);
+      if (!std::isfinite(m00) || m00 == 0.0) return false;
+      inv(0, 0) = 1.0 / m00;
+      return 1.0 / (std::abs(m00) * std::abs(inv(0, 0))) >= min_rcond_;
+    }
     const double det = m.determinant();
     if (!std::isfinite(det) || det == 0.0) return false;
     inv = m.inverse();

@@ -43,11 +43,28 @@ class CellList : public cspm::NeighbourSearch<Dim> {
       out.j.clear();
       return;
     }
+    if constexpr (Dim == 1) {
+      // 1D: particles sorted by x (an insertion sort from the last order: they barely move
+      // between searches), each row a sweep over the sorted neighbours within support (h_i +
+      // max h) / 2. Cells of size support x max h would hold 4x too many candidates where h
+      // varies 4x (the equal-mass tube).
+      sort_1d(x, h, n);
+      fill_rows(rows, out,
+                [&](Index i, auto&& emit) { sweep_1d(pos_[std::size_t(i)], support, hmax, emit); });
+      return;
+    }
     // The margin keeps two points closer than `reach` in adjacent cells despite the rounding of
     // (x - lo) / cell (relative error ~1e-16 times the cell count per axis).
     inv_cell_ = 1.0 / (reach * (1.0 + 1e-6));
     bin(x, h, n, lo);
+    fill_rows(rows, out, [&](Index i, auto&& emit) { scan(pos_[std::size_t(i)], support, emit); });
+  }
 
+ private:
+  /// Rows [0, rows) into out: row(i, emit) calls emit(j) per neighbour; one pass into per-thread
+  /// buffers (contiguous row ranges), then their concatenation.
+  template <class Row>
+  void fill_rows(Index rows, cspm::Neighbours<Dim>& out, Row&& row) {
     const int threads = omp_get_max_threads();
     if (buffers_.size() < std::size_t(threads)) buffers_.resize(std::size_t(threads));
     base_.assign(std::size_t(threads) + 1, 0);
@@ -59,7 +76,7 @@ class CellList : public cspm::NeighbourSearch<Dim> {
       std::vector<Index>& buf = buffers_[std::size_t(t)];
       buf.clear();
       for (Index i = first; i < last; ++i) {
-        scan(pos_[std::size_t(i)], support, [&](Index j) { buf.push_back(j); });
+        row(i, [&](Index j) { buf.push_back(j); });
         offset[i + 1] = Index(buf.size());
       }
       base_[std::size_t(t) + 1] = Index(buf.size());
@@ -75,7 +92,59 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     }
   }
 
- private:
+  /// 1D: id_ = the particles by ascending (x, index), pos_ its inverse, xs_ and hs_ in that
+  /// order. Insertion sort from the previous order (O(N) when particles moved little), or a
+  /// full sort for a new size or a shuffled layout. The result depends on the positions only.
+  void sort_1d(const cspm::Points<Dim>& x, const cspm::Scalars& h, Index n) {
+    const double* xs = x.data();
+    auto less = [xs](Index a, Index b) { return xs[a] < xs[b] || (xs[a] == xs[b] && a < b); };
+    bool sorted = false;
+    if (id_.size() == std::size_t(n)) {
+      long moves = 0;
+      const long limit = 8 * long(n) + 64;
+      for (Index k = 1; k < n && moves <= limit; ++k) {
+        const Index v = id_[std::size_t(k)];
+        Index m = k;
+        for (; m > 0 && less(v, id_[std::size_t(m - 1)]) && moves <= limit; --m, ++moves)
+          id_[std::size_t(m)] = id_[std::size_t(m - 1)];
+        id_[std::size_t(m)] = v;
+      }
+      sorted = moves <= limit;
+    } else {
+      id_.resize(std::size_t(n));
+    }
+    if (!sorted) {
+      for (Index k = 0; k < n; ++k) id_[std::size_t(k)] = k;
+      std::sort(id_.begin(), id_.end(), less);
+    }
+    pos_.resize(std::size_t(n));
+    xs_.resize(std::size_t(n));
+    hs_.resize(std::size_t(n));
+    for (Index k = 0; k < n; ++k) {
+      const Index i = id_[std::size_t(k)];
+      pos_[std::size_t(i)] = k;
+      xs_[std::size_t(k)] = xs[i];
+      hs_[std::size_t(k)] = h[i];
+    }
+  }
+
+  /// 1D: emit(j) for every neighbour j of the particle at sorted position k, by ascending x. No
+  /// pair is farther apart than support (h_k + hmax) / 2 (with a margin for rounding).
+  template <class Emit>
+  void sweep_1d(Index k, double support, double hmax, Emit&& emit) const {
+    const double* xs = xs_.data();
+    const double* hs = hs_.data();
+    const Index n = Index(xs_.size());
+    const double xk = xs[k], hk = hs[k];
+    const double bound = 0.5 * support * (hk + hmax) * (1.0 + 1e-12);
+    Index lo = k, hi = k;
+    while (lo > 0 && xk - xs[lo - 1] <= bound) --lo;
+    while (hi + 1 < n && xs[hi + 1] - xk <= bound) ++hi;
+    for (Index m = lo; m <= hi; ++m)
+      if (m != k && cspm::neighbours::within_support<Dim>(xs + k, xs + m, hk, hs[m], support))
+        emit(id_[std::size_t(m)]);
+  }
+
   /// Lower corner of the box of x into lo; returns max h. Non-finite input is an error (a NaN
   /// would make the cell index undefined).
   static double bounding_box(const cspm::Points<Dim>& x, const cspm::Scalars& h, double* lo) {
