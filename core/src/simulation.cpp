@@ -128,7 +128,7 @@ class Simulation : public System<Dim> {
     nb_.compute_pairs(ps.x, ps.h, *model_.kernel, PairData::gradients);
     timer_.add("kernel", t0);
     t0 = Clock::now();
-    out.resize(ps.n_owned);
+    out.size_for_overwrite(ps.n_owned);  // every value is written below before it is read
     model_.approximation->gradients(ps, nb_, out);
     timer_.add("approximation", t0);
     t0 = Clock::now();

@@ -23,6 +23,17 @@ struct Rates {
     du.setZero(n);
     dv.setZero(Dim, n);
   }
+
+  /// Sizes every array to n without zeroing, for a caller that writes every value before reading
+  /// it (the time loop: the approximation fills grad_v and grad_p, the rates loop the rest).
+  void size_for_overwrite(Index n) {
+    if (grad_v.size() != std::size_t(n)) grad_v.resize(std::size_t(n));
+    if (grad_p.cols() != n) grad_p.resize(Dim, n);
+    if (div_v.size() != n) div_v.resize(n);
+    if (drho.size() != n) drho.resize(n);
+    if (du.size() != n) du.resize(n);
+    if (dv.cols() != n) dv.resize(Dim, n);
+  }
 };
 
 }  // namespace cspm
