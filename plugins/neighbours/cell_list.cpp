@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pair_criterion.hpp"
@@ -45,12 +46,11 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     }
     if constexpr (Dim == 1) {
       // 1D: particles sorted by x (an insertion sort from the last order: they barely move
-      // between searches), each row a sweep over the sorted neighbours within support (h_i +
-      // max h) / 2. Cells of size support x max h would hold 4x too many candidates where h
-      // varies 4x (the equal-mass tube).
+      // between searches); each pair found once, from its right end, scanning left as far as
+      // support (h_k + max h left of k) / 2. Cells of support x max h would hold 4x too many
+      // candidates where h varies 4x (the equal-mass tube). Rows by ascending x.
       sort_1d(x, h, n);
-      fill_rows(rows, out,
-                [&](Index i, auto&& emit) { sweep_1d(pos_[std::size_t(i)], support, hmax, emit); });
+      pairs_1d(support, rows, out);
       return;
     }
     // The margin keeps two points closer than `reach` in adjacent cells despite the rounding of
@@ -128,21 +128,40 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     }
   }
 
-  /// 1D: emit(j) for every neighbour j of the particle at sorted position k, by ascending x. No
-  /// pair is farther apart than support (h_k + hmax) / 2 (with a margin for rounding).
-  template <class Emit>
-  void sweep_1d(Index k, double support, double hmax, Emit&& emit) const {
+  /// 1D rows from the sorted order: every pair (m < k in sorted position) from k's scan to the
+  /// left, bounded by the largest h left of k; then each row gets its left neighbours (in k's
+  /// scan) before its right ones (in later scans), both by ascending x. One thread: this is a
+  /// few operations per pair.
+  void pairs_1d(double support, Index rows, cspm::Neighbours<Dim>& out) {
+    const Index n = Index(xs_.size());
     const double* xs = xs_.data();
     const double* hs = hs_.data();
-    const Index n = Index(xs_.size());
-    const double xk = xs[k], hk = hs[k];
-    const double bound = 0.5 * support * (hk + hmax) * (1.0 + 1e-12);
-    Index lo = k, hi = k;
-    while (lo > 0 && xk - xs[lo - 1] <= bound) --lo;
-    while (hi + 1 < n && xs[hi + 1] - xk <= bound) ++hi;
-    for (Index m = lo; m <= hi; ++m)
-      if (m != k && cspm::neighbours::within_support<Dim>(xs + k, xs + m, hk, hs[m], support))
-        emit(id_[std::size_t(m)]);
+    pairs_.clear();
+    count_.assign(std::size_t(n), 0);
+    double hleft = 0;  // max h over sorted positions < k
+    for (Index k = 0; k < n; ++k) {
+      const double xk = xs[k], hk = hs[k];
+      const double bound = 0.5 * support * (hk + hleft) * (1.0 + 1e-12);
+      Index lo = k;
+      while (lo > 0 && xk - xs[lo - 1] <= bound) --lo;
+      for (Index m = lo; m < k; ++m)
+        if (cspm::neighbours::within_support<Dim>(xs + k, xs + m, hk, hs[m], support)) {
+          pairs_.push_back({m, k});
+          ++count_[std::size_t(m)];
+          ++count_[std::size_t(k)];
+        }
+      hleft = std::max(hleft, hk);
+    }
+    Index* off = out.offset.data();
+    for (Index i = 0; i < rows; ++i)
+      off[i + 1] = off[i] + count_[std::size_t(pos_[std::size_t(i)])];
+    out.j.resize(std::size_t(off[rows]));
+    cursor_.assign(off, off + rows);
+    for (const auto& [m, k] : pairs_) {
+      const Index a = id_[std::size_t(k)], b = id_[std::size_t(m)];
+      if (a < rows) out.j[std::size_t(cursor_[std::size_t(a)]++)] = b;
+      if (b < rows) out.j[std::size_t(cursor_[std::size_t(b)]++)] = a;
+    }
   }
 
   /// Lower corner of the box of x into lo; returns max h. Non-finite input is an error (a NaN
@@ -257,8 +276,10 @@ class CellList : public cspm::NeighbourSearch<Dim> {
   std::vector<std::int64_t> scoord_;    // cell coordinates of sorted position k
   std::vector<double> xs_;              // positions in sorted order
   std::vector<double> hs_;              // smoothing lengths in sorted order
-  std::vector<std::vector<Index>> buffers_;  // per-thread rows before concatenation
-  std::vector<Index> base_;                  // where each thread's rows start in out.j
+  std::vector<std::vector<Index>> buffers_;     // per-thread rows before concatenation
+  std::vector<Index> base_;                     // where each thread's rows start in out.j
+  std::vector<std::pair<Index, Index>> pairs_;  // 1D: pairs (m < k) in sorted positions
+  std::vector<Index> count_;                    // 1D: neighbours per sorted position
 };
 
 }  // namespace
