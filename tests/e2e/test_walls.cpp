@@ -112,7 +112,10 @@ TEST(MovingWall, RecedingAt0p7HasNoReflectedShock) {
 TEST(MovingWall, WallsFileHasTheWallAtEveryFrame) {
   run("shock_tube_1d_moving_wall_0p7.ini", "wall_0p7_vtu", "--set simulation.t_end=0.5");
   vtkNew<vtkXMLUnstructuredGridReader> reader;
-  const std::string file = std::string(CSPM_BINARY_DIR) + "/tests/scratch/wall_0p7_vtu/walls.vtu";
+  // run() wrote under the test's own scratch folder (test::scratch_dir).
+  const std::string file =
+      std::string(CSPM_BINARY_DIR) +
+      "/tests/scratch/MovingWall/WallsFileHasTheWallAtEveryFrame/wall_0p7_vtu/walls.vtu";
   reader->SetFileName(file.c_str());
   reader->Update();
   // Two walls at the 5 frame times (t = 0, 0.3, 0.4, 0.45, 0.5), one vertex each in 1D.
@@ -120,7 +123,9 @@ TEST(MovingWall, WallsFileHasTheWallAtEveryFrame) {
 }
 
 TEST(Unstable, NoStabilizerIsDetectedBeforePointOneSecond) {
-  const std::string dir = std::string(CSPM_BINARY_DIR) + "/tests/scratch/no_stabilizer";
+  const std::string dir =
+      std::string(CSPM_BINARY_DIR) +
+      "/tests/scratch/Unstable/NoStabilizerIsDetectedBeforePointOneSecond/no_stabilizer";
   const auto s = run("shock_tube_1d_no_stabilizer.ini", "no_stabilizer", "", 3);
   EXPECT_EQ(s.get<std::string>("status"), "unstable");
   EXPECT_LT(s.get<double>("instability.time"), 0.1);
