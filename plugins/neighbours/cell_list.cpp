@@ -1,5 +1,6 @@
 // Neighbour search "cell_list": particles sorted by cell (counting sort into a hashed table of
-// cells of size >= support * max h); each particle scans its 3^Dim adjacent cells, O(N).
+// cells of size >= support * max h); each particle scans its 3^Dim adjacent cells, O(N). In 1D:
+// particles sorted by x, each pair found from its right end by a bounded scan to the left.
 #include <omp.h>
 
 #include <algorithm>
