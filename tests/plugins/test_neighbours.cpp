@@ -220,6 +220,31 @@ TEST(NeighbourCellList, EdgeCases) {
   check_edge_cases<3>();
 }
 
+// 1D: the search keeps its sorted order between calls (an insertion sort); particles that move
+// and swap places, with h growing 4x along x as in the equal-mass tube, still give all_pairs' rows.
+TEST(NeighbourCellList, FollowsMovingParticles1D) {
+  auto ap = search<1>("all_pairs");
+  auto cl = search<1>("cell_list");
+  const Index n = 800;
+  Layout<1> l;
+  l.x.resize(1, n);
+  l.h.resize(n);
+  for (Index i = 0; i < n; ++i) {
+    l.x(0, i) = i < 640 ? 0.001 * double(i) : 0.64 + 0.004 * double(i - 640);
+    l.h[i] = i < 640 ? 0.0013 : 0.0052;
+  }
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> kick(-0.003, 0.003);
+  for (int call = 0; call < 6; ++call) {
+    SCOPED_TRACE("call " + std::to_string(call));
+    Neighbours<1> ref, got;
+    ap->build(l.x, l.h, kSupport, n, ref);
+    cl->build(l.x, l.h, kSupport, n, got);
+    expect_same_rows(ref, got);
+    for (Index i = 0; i < n; ++i) l.x(0, i) += kick(rng);  // a few spacings: many swaps
+  }
+}
+
 TEST(NeighbourCellList, ReusedAcrossSizesAndThreads) {
   auto ap = search<2>("all_pairs");
   auto cl = search<2>("cell_list");
