@@ -1,5 +1,6 @@
 // Neighbour search "cell_list": particles sorted by cell (counting sort into a hashed table of
-// cells of size >= support * max h); each particle scans its 3^Dim adjacent cells, O(N).
+// cells of size >= support * max h); each particle scans its 3^Dim adjacent cells, O(N). In 1D:
+// particles sorted by x, each pair found from its right end by a bounded scan to the left.
 #include <omp.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pair_criterion.hpp"
@@ -43,11 +45,27 @@ class CellList : public cspm::NeighbourSearch<Dim> {
       out.j.clear();
       return;
     }
+    if constexpr (Dim == 1) {
+      // 1D: particles sorted by x (an insertion sort from the last order: they barely move
+      // between searches); each pair found once, from its right end, scanning left as far as
+      // support (h_k + max h left of k) / 2. Cells of support x max h would hold 4x too many
+      // candidates where h varies 4x (the equal-mass tube). Rows by ascending x.
+      sort_1d(x, h, n);
+      pairs_1d(support, rows, out);
+      return;
+    }
     // The margin keeps two points closer than `reach` in adjacent cells despite the rounding of
     // (x - lo) / cell (relative error ~1e-16 times the cell count per axis).
     inv_cell_ = 1.0 / (reach * (1.0 + 1e-6));
     bin(x, h, n, lo);
+    fill_rows(rows, out, [&](Index i, auto&& emit) { scan(pos_[std::size_t(i)], support, emit); });
+  }
 
+ private:
+  /// Rows [0, rows) into out: row(i, emit) calls emit(j) per neighbour; one pass into per-thread
+  /// buffers (contiguous row ranges), then their concatenation.
+  template <class Row>
+  void fill_rows(Index rows, cspm::Neighbours<Dim>& out, Row&& row) {
     const int threads = omp_get_max_threads();
     if (buffers_.size() < std::size_t(threads)) buffers_.resize(std::size_t(threads));
     base_.assign(std::size_t(threads) + 1, 0);
@@ -59,7 +77,7 @@ class CellList : public cspm::NeighbourSearch<Dim> {
       std::vector<Index>& buf = buffers_[std::size_t(t)];
       buf.clear();
       for (Index i = first; i < last; ++i) {
-        scan(pos_[std::size_t(i)], support, [&](Index j) { buf.push_back(j); });
+        row(i, [&](Index j) { buf.push_back(j); });
         offset[i + 1] = Index(buf.size());
       }
       base_[std::size_t(t) + 1] = Index(buf.size());
@@ -75,7 +93,78 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     }
   }
 
- private:
+  /// 1D: id_ = the particles by ascending (x, index), pos_ its inverse, xs_ and hs_ in that
+  /// order. Insertion sort from the previous order (O(N) when particles moved little), or a
+  /// full sort for a new size or a shuffled layout. The result depends on the positions only.
+  void sort_1d(const cspm::Points<Dim>& x, const cspm::Scalars& h, Index n) {
+    const double* xs = x.data();
+    auto less = [xs](Index a, Index b) { return xs[a] < xs[b] || (xs[a] == xs[b] && a < b); };
+    bool sorted = false;
+    if (id_.size() == std::size_t(n)) {
+      long moves = 0;
+      const long limit = 8 * long(n) + 64;
+      for (Index k = 1; k < n && moves <= limit; ++k) {
+        const Index v = id_[std::size_t(k)];
+        Index m = k;
+        for (; m > 0 && less(v, id_[std::size_t(m - 1)]) && moves <= limit; --m, ++moves)
+          id_[std::size_t(m)] = id_[std::size_t(m - 1)];
+        id_[std::size_t(m)] = v;
+      }
+      sorted = moves <= limit;
+    } else {
+      id_.resize(std::size_t(n));
+    }
+    if (!sorted) {
+      for (Index k = 0; k < n; ++k) id_[std::size_t(k)] = k;
+      std::sort(id_.begin(), id_.end(), less);
+    }
+    pos_.resize(std::size_t(n));
+    xs_.resize(std::size_t(n));
+    hs_.resize(std::size_t(n));
+    for (Index k = 0; k < n; ++k) {
+      const Index i = id_[std::size_t(k)];
+      pos_[std::size_t(i)] = k;
+      xs_[std::size_t(k)] = xs[i];
+      hs_[std::size_t(k)] = h[i];
+    }
+  }
+
+  /// 1D rows from the sorted order: every pair (m < k in sorted position) from k's scan to the
+  /// left, bounded by the largest h left of k; then each row gets its left neighbours (in k's
+  /// scan) before its right ones (in later scans), both by ascending x. One thread: this is a
+  /// few operations per pair.
+  void pairs_1d(double support, Index rows, cspm::Neighbours<Dim>& out) {
+    const Index n = Index(xs_.size());
+    const double* xs = xs_.data();
+    const double* hs = hs_.data();
+    pairs_.clear();
+    count_.assign(std::size_t(n), 0);
+    double hleft = 0;  // max h over sorted positions < k
+    for (Index k = 0; k < n; ++k) {
+      const double xk = xs[k], hk = hs[k];
+      const double bound = 0.5 * support * (hk + hleft) * (1.0 + 1e-12);
+      Index lo = k;
+      while (lo > 0 && xk - xs[lo - 1] <= bound) --lo;
+      for (Index m = lo; m < k; ++m)
+        if (cspm::neighbours::within_support<Dim>(xs + k, xs + m, hk, hs[m], support)) {
+          pairs_.push_back({m, k});
+          ++count_[std::size_t(m)];
+          ++count_[std::size_t(k)];
+        }
+      hleft = std::max(hleft, hk);
+    }
+    Index* off = out.offset.data();
+    for (Index i = 0; i < rows; ++i)
+      off[i + 1] = off[i] + count_[std::size_t(pos_[std::size_t(i)])];
+    out.j.resize(std::size_t(off[rows]));
+    cursor_.assign(off, off + rows);
+    for (const auto& [m, k] : pairs_) {
+      const Index a = id_[std::size_t(k)], b = id_[std::size_t(m)];
+      if (a < rows) out.j[std::size_t(cursor_[std::size_t(a)]++)] = b;
+      if (b < rows) out.j[std::size_t(cursor_[std::size_t(b)]++)] = a;
+    }
+  }
+
   /// Lower corner of the box of x into lo; returns max h. Non-finite input is an error (a NaN
   /// would make the cell index undefined).
   static double bounding_box(const cspm::Points<Dim>& x, const cspm::Scalars& h, double* lo) {
@@ -188,8 +277,10 @@ class CellList : public cspm::NeighbourSearch<Dim> {
   std::vector<std::int64_t> scoord_;    // cell coordinates of sorted position k
   std::vector<double> xs_;              // positions in sorted order
   std::vector<double> hs_;              // smoothing lengths in sorted order
-  std::vector<std::vector<Index>> buffers_;  // per-thread rows before concatenation
-  std::vector<Index> base_;                  // where each thread's rows start in out.j
+  std::vector<std::vector<Index>> buffers_;     // per-thread rows before concatenation
+  std::vector<Index> base_;                     // where each thread's rows start in out.j
+  std::vector<std::pair<Index, Index>> pairs_;  // 1D: pairs (m < k) in sorted positions
+  std::vector<Index> count_;                    // 1D: neighbours per sorted position
 };
 
 }  // namespace
