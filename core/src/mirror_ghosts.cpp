@@ -128,8 +128,8 @@ template <int Dim>
 const Particles<Dim>& WallNeighbours<Dim>::build(const Particles<Dim>& owned, double t,
                                                  double scale, Neighbours<Dim>& out) {
   const Particles<Dim>& ps = ghosts_.build(owned, walls_, t, scale * support_);
-  h_ = scale * ps.h;
-  verlet_.update(search_, ps.x, h_, support_, skin_, ps.n_owned, ghosts_.layout(), out);
+  const Scalars& h = scale == 1 ? ps.h : (h_ = scale * ps.h);
+  verlet_.update(search_, ps.x, h, support_, skin_, ps.n_owned, ghosts_.layout(), out);
   ghosts_.drop_pairs_across_plates(ps, walls_, t, scale * support_, out);
   return ps;
 }

@@ -55,9 +55,10 @@ class MirrorGhosts {
   std::vector<std::size_t> wall_;  // through walls[wall_[k]]
 };
 
-/// The run's WallAwareSearch (step_context.hpp): the ghosts and the plate filter over the run's
-/// neighbour search, with a Verlet list of its own, for a stabilizer's own neighbour set
-/// (velocity smoothing). One smoothing-length scale per instance (the Verlet list keeps it).
+/// The run's neighbours with the walls applied: the ghosts and the plate filter over the run's
+/// neighbour search, with a Verlet list of its own. The rates use one (scale 1); a stabilizer's
+/// own neighbour set (velocity smoothing) another, as the WallAwareSearch of step_context.hpp.
+/// One smoothing-length scale per instance (the Verlet list keeps it).
 template <int Dim>
 class WallNeighbours : public WallAwareSearch<Dim> {
  public:
@@ -66,6 +67,7 @@ class WallNeighbours : public WallAwareSearch<Dim> {
       : ghosts_(ghosts), search_(search), support_(support), skin_(skin), walls_(walls) {}
   const Particles<Dim>& build(const Particles<Dim>& owned, double t, double scale,
                               Neighbours<Dim>& out) override;
+  const VerletList<Dim>& verlet() const { return verlet_; }
 
  private:
   MirrorGhosts<Dim> ghosts_;

@@ -10,7 +10,6 @@
 #include <cspm/errors.hpp>
 #include <cspm/loader.hpp>
 #include <cspm/simulation.hpp>
-#include <cspm/verlet_list.hpp>
 #include <cspm/version.hpp>
 #include <cspm/vtk_output.hpp>
 #include <cstdio>
@@ -104,7 +103,8 @@ class Simulation : public System<Dim> {
     ctx_.discontinuities = &setup_.discontinuities;
     ctx_.kernel = model_.kernel.get();
     ctx_.search = model_.search.get();
-    ghosts_ = MirrorGhosts<Dim>(s_.mirror_ghosts);
+    rate_search_.emplace(s_.mirror_ghosts, *model_.search, model_.kernel->support(),
+                         s_.neighbour_skin, setup_.walls);
     wall_search_.emplace(s_.mirror_ghosts, *model_.search, model_.kernel->support(),
                          s_.neighbour_skin, setup_.walls);
     ctx_.wall_search = &*wall_search_;
@@ -119,11 +119,7 @@ class Simulation : public System<Dim> {
   // System: rates at state ps.
   void rates(const Particles<Dim>& owned, Rates<Dim>& out) override {
     auto t0 = Clock::now();
-    const Particles<Dim>& ps = ghosts_.build(owned, setup_.walls, ctx_.t, model_.kernel->support());
-    const double support = model_.kernel->support();
-    verlet_.update(*model_.search, ps.x, ps.h, support, s_.neighbour_skin, ps.n_owned,
-                   ghosts_.layout(), nb_);
-    ghosts_.drop_pairs_across_plates(ps, setup_.walls, ctx_.t, support, nb_);
+    const Particles<Dim>& ps = rate_search_->build(owned, ctx_.t, 1.0, nb_);
     timer_.add("neighbours", t0);
     t0 = Clock::now();
     nb_.compute_pairs(ps.x, ps.h, *model_.kernel, PairData::gradients);
@@ -451,8 +447,8 @@ class Simulation : public System<Dim> {
     std::map<std::string, double> stats = model_.approximation->statistics();
     for (const auto& st : model_.stabilizers) stats.merge(st->statistics());
     for (const auto& b : model_.boundaries) stats.merge(b->statistics());
-    stats["neighbour_searches"] = double(verlet_.builds());
-    stats["neighbour_list_updates"] = double(verlet_.updates());
+    stats["neighbour_searches"] = double(rate_search_->verlet().builds());
+    stats["neighbour_list_updates"] = double(rate_search_->verlet().updates());
     j.object("statistics", stats);
     j.object("phase_seconds", timer_.totals());
     j.object("deck_values", deck_.flat());
@@ -468,9 +464,8 @@ class Simulation : public System<Dim> {
   Particles<Dim> ps_;
   Scalars h0_, rho0_;
   Neighbours<Dim> nb_;
-  VerletList<Dim> verlet_;
-  MirrorGhosts<Dim> ghosts_;
-  std::optional<WallNeighbours<Dim>> wall_search_;
+  std::optional<WallNeighbours<Dim>> rate_search_;  // the rates' neighbours, ghosts and plates
+  std::optional<WallNeighbours<Dim>> wall_search_;  // the same for a stabilizer's own set
   StepContext<Dim> ctx_;
   PhaseTimer timer_;
   long rate_evaluations_ = 0;
