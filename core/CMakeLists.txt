@@ -18,6 +18,9 @@ target_link_libraries(cspm_core
   PRIVATE cspm_warnings Boost::filesystem ${CMAKE_DL_LIBS}
           VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_link_options(cspm_core PRIVATE -Wl,--no-undefined)
+# The grad W loop of the pair pass vectorises only if its r > 0 test may run unconditionally.
+# -fno-trapping-math changes no value (only FP exception flags may differ).
+set_source_files_properties(src/neighbours.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 
 install(TARGETS cspm_core EXPORT cspmTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -14,3 +14,6 @@ foreach(family IN LISTS CSPM_PLUGIN_FAMILIES)
     INSTALL_RPATH "$ORIGIN/../..")
   install(TARGETS cspm_${family} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/${CSPM_PLUGIN_SUBDIR})
 endforeach()
+# The kernel loops are branch-free only if their comparisons may run unconditionally: with
+# -fno-trapping-math GCC vectorises them. No value changes (only FP exception flags may differ).
+target_compile_options(cspm_kernels PRIVATE -fno-trapping-math)

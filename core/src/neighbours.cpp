@@ -55,7 +55,8 @@ void pair_pass(Neighbours<Dim>& nb, const Points<Dim>& x, const Scalars& h,
       kernel.evaluate(r, hh, Grads ? wk : ws + b, dw, len);
       if constexpr (Grads) {
         for (Index k = 0; k < len; ++k) {
-          const double f = r[k] > 0 ? dw[k] / r[k] : 0.0;
+          const bool pos = r[k] > 0;  // selects only, no conditional division: vectorises
+          const double q = dw[k] / (pos ? r[k] : 1.0), f = pos ? q : 0.0;
           for (int d = 0; d < Dim; ++d) gws[Dim * (b + k) + d] = dxs[Dim * (b + k) + d] * f;
         }
       }
