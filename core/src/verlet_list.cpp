@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cspm/thread_rows.hpp>
 #include <cspm/verlet_list.hpp>
 #include <vector>
 
@@ -77,16 +78,7 @@ void VerletList<Dim>::update(NeighbourSearch<Dim>& search, const Points<Dim>& x,
       }
       off[i + 1] = k;
     }
-    base_[std::size_t(t) + 1] = k;
-#pragma omp barrier
-#pragma omp single
-    {
-      for (int m = 0; m < nt; ++m) base_[std::size_t(m) + 1] += base_[std::size_t(m)];
-      out.j.resize(std::size_t(base_[std::size_t(nt)]));
-    }
-    const Index base = base_[std::size_t(t)];
-    for (Index i = first; i < last; ++i) off[i + 1] += base;
-    std::copy(buf.begin(), buf.begin() + k, out.j.begin() + base);
+    join_thread_rows(t, nt, first, last, buf.data(), k, base_, out);
   }
 }
 

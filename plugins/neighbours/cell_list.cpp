@@ -8,6 +8,7 @@
 #include <cspm/errors.hpp>
 #include <cspm/neighbours.hpp>
 #include <cspm/registry.hpp>
+#include <cspm/thread_rows.hpp>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -80,16 +81,7 @@ class CellList : public cspm::NeighbourSearch<Dim> {
         row(i, [&](Index j) { buf.push_back(j); });
         offset[i + 1] = Index(buf.size());
       }
-      base_[std::size_t(t) + 1] = Index(buf.size());
-#pragma omp barrier
-#pragma omp single
-      {
-        for (int k = 0; k < nt; ++k) base_[std::size_t(k) + 1] += base_[std::size_t(k)];
-        out.j.resize(std::size_t(base_[std::size_t(nt)]));
-      }
-      const Index base = base_[std::size_t(t)];
-      for (Index i = first; i < last; ++i) offset[i + 1] += base;
-      std::copy(buf.begin(), buf.end(), out.j.begin() + base);
+      cspm::join_thread_rows(t, nt, first, last, buf.data(), Index(buf.size()), base_, out);
     }
   }
 
