@@ -105,12 +105,8 @@ def pareto(args, axes, rows):
         ax.step([p[0] for p in front], [p[1] for p in front], "k--", where="post", lw=1)
         ax.plot([p[0] for p in front], [p[1] for p in front], "o", mfc="none", mec="k",
                 ms=12, label="Pareto front")
-    ax.set_xlabel("wall time per case [s] (one thread)")
-    ax.set_ylabel(args.error)
-    ax.set_title(f"{args.title}: error against cost")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    save(fig, args, "pareto.png")
+    finish(fig, ax, args, "wall time per case [s] (one thread)", args.error,
+           f"{args.title}: error against cost", "pareto.png")
 
 
 def convergence(args, axes, rows):
@@ -126,12 +122,8 @@ def convergence(args, axes, rows):
         label = name + (f" (order {q:.2f})" if q is not None else "")
         ax.loglog(xs, ys, "o-", label=label)
         table.append((name, "" if q is None else f"{q:.3f}", len(pts)))
-    ax.set_xlabel("particles")
-    ax.set_ylabel(args.error)
-    ax.set_title(f"{args.title}: convergence (order fitted by least squares, log-log)")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    save(fig, args, "convergence.png")
+    finish(fig, ax, args, "particles", args.error,
+           f"{args.title}: convergence (order fitted by least squares, log-log)", "convergence.png")
     with open(os.path.join(args.out, "convergence.csv"), "w") as f:
         f.write("line,order,points\n")
         for name, q, n in table:
@@ -147,12 +139,8 @@ def reflection(args, axes, rows):
             ax.semilogx([p[0] for p in pts], [p[1] for p in pts], "o-", label=name)
     for e in exact:
         ax.axhline(float(e), color="k", ls="--", lw=1, label=f"exact {float(e):.4f}")
-    ax.set_xlabel("particles")
-    ax.set_ylabel("p2 / p1")
-    ax.set_title(f"{args.title}: reflected shock strength")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    save(fig, args, "reflection.png")
+    finish(fig, ax, args, "particles", "p2 / p1", f"{args.title}: reflected shock strength",
+           "reflection.png")
 
 
 def stability(args, axes, rows):
@@ -206,6 +194,16 @@ def stability(args, axes, rows):
                 over[key] = min(over.get(key, math.inf), val)
             for key, val in over.items():
                 f.write(f"{key} (every {args.scene}),{val:g}\n" if val > 0 else f"{key} (every {args.scene}),\n")
+
+
+def finish(fig, ax, args, xlabel, ylabel, title, name):
+    """Labels, grid and legend of a line chart, then saves it."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, args, name)
 
 
 def save(fig, args, name):
