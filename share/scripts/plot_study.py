@@ -226,6 +226,7 @@ def main():
     p.add_argument("--error", default="l1_rho")
     args = p.parse_args()
     args.out = args.out or os.path.dirname(os.path.abspath(args.csv))
+    os.makedirs(args.out, exist_ok=True)
     axes, rows = read(args.csv)
     for kind in args.kinds:
         if kind != "stability" and args.resolution not in axes:
