@@ -1,0 +1,30 @@
+// Joining neighbour rows built in parallel: each thread fills a contiguous range of rows into
+// its own buffer, then the buffers are concatenated into Neighbours (offset, j) in row order.
+#pragma once
+
+#include <algorithm>
+#include <cspm/neighbours.hpp>
+#include <vector>
+
+namespace cspm {
+
+/// Call from every thread t of the nt of a parallel region (it holds a barrier), after thread t
+/// has written rows [first, last): their entries in buf[0, count) and out.offset[i + 1] relative
+/// to its buffer. Makes the offsets absolute and copies the entries into out.j. `base` (nt + 1
+/// entries, base[0] = 0) is shared by the threads.
+template <int Dim>
+void join_thread_rows(int t, int nt, Index first, Index last, const Index* buf, Index count,
+                      std::vector<Index>& base, Neighbours<Dim>& out) {
+  base[std::size_t(t) + 1] = count;
+#pragma omp barrier
+#pragma omp single
+  {
+    for (int m = 0; m < nt; ++m) base[std::size_t(m) + 1] += base[std::size_t(m)];
+    out.j.resize(std::size_t(base[std::size_t(nt)]));
+  }  // implicit barrier: every thread sees the sizes
+  const Index b = base[std::size_t(t)];
+  for (Index i = first; i < last; ++i) out.offset[std::size_t(i) + 1] += b;
+  std::copy(buf, buf + count, out.j.begin() + b);
+}
+
+}  // namespace cspm
