@@ -22,7 +22,7 @@ void PairGradients(benchmark::State& state) {
   Scene s(int(state.range(0)));
   for (auto _ : state) {
     s.nb.compute_pairs(s.ps.x, s.ps.h, *s.kernel, PairData::gradients);
-    benchmark::DoNotOptimize(s.nb.gradw.data());
+    benchmark::DoNotOptimize(s.nb.dwdr_r.data());
   }
   state.SetItemsProcessed(state.iterations() * s.ps.size());
 }

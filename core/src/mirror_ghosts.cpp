@@ -15,16 +15,22 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
   source_.clear();
   wall_.clear();
   if (!enabled_) return ps;
-  for (std::size_t w = 0; w < walls.size(); ++w)
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    const Wall<Dim>& wall = walls[w];
+    mirrored_.resize(std::size_t(n));
+#pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) {
       const Vec<Dim> y = ps.x.col(i);
-      const double d = walls[w].distance(y, t);
-      if ((d < 0 && !walls[w].two_sided) || std::abs(d) >= support * ps.h[i] ||
-          !walls[w].covers(y, t, support * ps.h[i]))
-        continue;
-      source_.push_back(i);
-      wall_.push_back(w);
+      const double d = wall.distance(y, t), reach = support * ps.h[i];
+      mirrored_[std::size_t(i)] =
+          (d >= 0 || wall.two_sided) && std::abs(d) < reach && wall.covers(y, t, reach);
     }
+    for (Index i = 0; i < n; ++i)
+      if (mirrored_[std::size_t(i)]) {
+        source_.push_back(i);
+        wall_.push_back(w);
+      }
+  }
   if (source_ != last_source_ || wall_ != last_wall_) {
     last_source_ = source_;
     last_wall_ = wall_;
@@ -32,19 +38,29 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
   }
   if (source_.empty()) return ps;
   const Index g = Index(source_.size());
-  ext_.fields = ps.fields;
-  if (ext_.size() != n + g) ext_.resize(n + g);  // every entry is written below
-  ext_.x.leftCols(n) = ps.x.leftCols(n);
-  ext_.v.leftCols(n) = ps.v.leftCols(n);
-  for (auto [a, b] : {std::pair{&ext_.m, &ps.m},
-                      {&ext_.rho, &ps.rho},
-                      {&ext_.u, &ps.u},
-                      {&ext_.p, &ps.p},
-                      {&ext_.c, &ps.c},
-                      {&ext_.h, &ps.h}})
-    a->head(n) = b->head(n);
-  ext_.flags.head(n) = ps.flags.head(n);
-  for (auto& [name, f] : ext_.fields) f.head(n) = ps.fields.at(name).head(n);
+  // The owned particles first (in parallel chunks), then the ghosts. ext_ has the fields of ps.
+  bool sized = ext_.size() == n + g && ext_.fields.size() == ps.fields.size();
+  for (const auto& [name, f] : ps.fields) sized = sized && ext_.fields.count(name);
+  if (!sized) {
+    ext_.fields = ps.fields;
+    ext_.resize(n + g);  // every entry is written below
+  }
+  constexpr Index kChunk = 4096;
+#pragma omp parallel for schedule(static)
+  for (Index b = 0; b < n; b += kChunk) {
+    const Index len = std::min(kChunk, n - b);
+    ext_.x.middleCols(b, len) = ps.x.middleCols(b, len);
+    ext_.v.middleCols(b, len) = ps.v.middleCols(b, len);
+    for (auto [to, from] : {std::pair{&ext_.m, &ps.m},
+                            {&ext_.rho, &ps.rho},
+                            {&ext_.u, &ps.u},
+                            {&ext_.p, &ps.p},
+                            {&ext_.c, &ps.c},
+                            {&ext_.h, &ps.h}})
+      to->segment(b, len) = from->segment(b, len);
+    ext_.flags.segment(b, len) = ps.flags.segment(b, len);
+    for (auto& [name, f] : ext_.fields) f.segment(b, len) = ps.fields.at(name).segment(b, len);
+  }
   for (Index k = 0; k < g; ++k) {
     const Index i = source_[std::size_t(k)], gi = n + k;
     const Wall<Dim>& wall = walls[wall_[std::size_t(k)]];
@@ -62,66 +78,36 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
 }
 
 template <int Dim>
-bool MirrorGhosts<Dim>::keep(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls,
-                             double t, Index i, Index j) const {
-  const Index n = ps.n_owned;
-  const Vec<Dim> xi = ps.x.col(i), xj = ps.x.col(j);
-  if (j >= n && walls[wall_[std::size_t(j - n)]].two_sided) {
-    const Wall<Dim>& gw = walls[wall_[std::size_t(j - n)]];
-    const bool same_face =
-        (gw.distance(xi, t) > 0) == (gw.distance(ps.x.col(source_[std::size_t(j - n)]), t) > 0);
-    return same_face && gw.crossed(xi, t, xj, t);
-  }
-  for (const auto& w : walls)
-    if (w.two_sided && w.crossed(xi, t, xj, t)) return false;
-  return true;
+MirrorGhosts<Dim>::PlateFilter::PlateFilter(const MirrorGhosts& g, const Particles<Dim>& ps,
+                                            const std::vector<Wall<Dim>>& walls, double t,
+                                            double support)
+    : g_(g), ps_(ps), walls_(walls), t_(t) {
+  for (const auto& w : walls) any_ = any_ || w.two_sided;
+  if (any_ && ps.size() > 0) reach_ = 2 * support * ps.h.maxCoeff();
 }
 
 template <int Dim>
-void MirrorGhosts<Dim>::drop_pairs_across_plates(const Particles<Dim>& ps,
-                                                 const std::vector<Wall<Dim>>& walls, double t,
-                                                 double support, Neighbours<Dim>& nb) {
-  bool any = false;
-  for (const auto& w : walls) any = any || w.two_sided;
-  if (!any || ps.size() == 0) return;
-  // Only a row i within 2R of a plate (R = support x max h, the longest pair) can hold an
-  // entry through it or a plate's ghost (itself within R of the plate): the others are kept.
-  const double reach = 2 * support * ps.h.maxCoeff();
-  const Index rows = nb.rows();
-  kept_.resize(std::size_t(rows));
-  Index dropped = 0;
-#pragma omp parallel for schedule(static) reduction(+ : dropped)
-  for (Index i = 0; i < rows; ++i) {
-    const Index b = nb.offset[std::size_t(i)], e = nb.offset[std::size_t(i) + 1];
-    bool near = false;
-    for (const auto& w : walls)
-      near = near || (w.two_sided && std::abs(w.distance(ps.x.col(i), t)) < reach &&
-                      w.covers(ps.x.col(i), t, reach));
-    Index k = e - b;
-    if (near) {
-      k = 0;
-      for (Index x = b; x < e; ++x) k += keep(ps, walls, t, i, nb.j[std::size_t(x)]);
-    }
-    kept_[std::size_t(i)] = k;
-    dropped += (e - b) - k;
+bool MirrorGhosts<Dim>::PlateFilter::applies(Index i) const {
+  for (const auto& w : walls_)
+    if (w.two_sided && std::abs(w.distance(ps_.x.col(i), t_)) < reach_ &&
+        w.covers(ps_.x.col(i), t_, reach_))
+      return true;
+  return false;
+}
+
+template <int Dim>
+bool MirrorGhosts<Dim>::PlateFilter::keep(Index i, Index j) const {
+  const Index n = ps_.n_owned;
+  const Vec<Dim> xi = ps_.x.col(i), xj = ps_.x.col(j);
+  if (j >= n && walls_[g_.wall_[std::size_t(j - n)]].two_sided) {
+    const Wall<Dim>& gw = walls_[g_.wall_[std::size_t(j - n)]];
+    const Vec<Dim> source = ps_.x.col(g_.source_[std::size_t(j - n)]);
+    const bool same_face = (gw.distance(xi, t_) > 0) == (gw.distance(source, t_) > 0);
+    return same_face && gw.crossed(xi, t_, xj, t_);
   }
-  if (dropped == 0) return;
-  // Compact in place (entries only move left).
-  Index out = 0;
-  for (Index i = 0; i < rows; ++i) {
-    const Index b = nb.offset[std::size_t(i)], e = nb.offset[std::size_t(i) + 1];
-    nb.offset[std::size_t(i)] = out;
-    if (kept_[std::size_t(i)] == e - b) {
-      if (out != b) std::copy(nb.j.begin() + b, nb.j.begin() + e, nb.j.begin() + out);
-      out += e - b;
-    } else {
-      for (Index x = b; x < e; ++x)
-        if (keep(ps, walls, t, i, nb.j[std::size_t(x)]))
-          nb.j[std::size_t(out++)] = nb.j[std::size_t(x)];
-    }
-  }
-  nb.offset[std::size_t(rows)] = out;
-  nb.j.resize(std::size_t(out));
+  for (const auto& w : walls_)
+    if (w.two_sided && w.crossed(xi, t_, xj, t_)) return false;
+  return true;
 }
 
 template <int Dim>
@@ -129,8 +115,9 @@ const Particles<Dim>& WallNeighbours<Dim>::build(const Particles<Dim>& owned, do
                                                  double scale, Neighbours<Dim>& out) {
   const Particles<Dim>& ps = ghosts_.build(owned, walls_, t, scale * support_);
   const Scalars& h = scale == 1 ? ps.h : (h_ = scale * ps.h);
-  verlet_.update(search_, ps.x, h, support_, skin_, ps.n_owned, ghosts_.layout(), out);
-  ghosts_.drop_pairs_across_plates(ps, walls_, t, scale * support_, out);
+  const typename MirrorGhosts<Dim>::PlateFilter plates(ghosts_, ps, walls_, t, scale * support_);
+  verlet_.update(search_, ps.x, h, support_, skin_, ps.n_owned, ghosts_.layout(), out,
+                 plates.any() ? &plates : nullptr);
   return ps;
 }
 

@@ -34,25 +34,37 @@ class MirrorGhosts {
   /// A two-sided (finite) wall is a solid plate inside the gas: particles on opposite faces do
   /// not interact. Without this the support (2h = 2.6 spacings) reaches through the plate and the
   /// CSPM pressure gradient of a particle on the shocked face sees the unshocked gas behind it.
-  /// Drops each entry whose segment x_i -> x_j crosses a plate; a plate's ghost is seen only from
-  /// its source's face, through the plate.
-  /// In place, without allocation once sized; `support` bounds the pair distance (support x h).
-  void drop_pairs_across_plates(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls,
-                                double t, double support, Neighbours<Dim>& nb);
+  /// The filter drops each pair whose segment x_i -> x_j crosses a plate; a plate's ghost is seen
+  /// only from its source's face, through the plate. `support` bounds the pair distance
+  /// (support x h). Valid while ps, walls and this build are.
+  class PlateFilter : public PairFilter {
+   public:
+    PlateFilter(const MirrorGhosts& g, const Particles<Dim>& ps,
+                const std::vector<Wall<Dim>>& walls, double t, double support);
+    /// Whether any wall is a plate (else the filter drops nothing).
+    bool any() const { return any_; }
+    /// Only a row i within 2R of a plate (R = support x max h, the longest pair) can hold a pair
+    /// through it or a plate's ghost (itself within R of the plate).
+    bool applies(Index i) const override;
+    bool keep(Index i, Index j) const override;
+
+   private:
+    const MirrorGhosts& g_;
+    const Particles<Dim>& ps_;
+    const std::vector<Wall<Dim>>& walls_;
+    double t_, reach_ = 0;
+    bool any_ = false;
+  };
 
  private:
   bool enabled_;
-  /// Whether the entry (i, j) of an owned row i survives the plate filter.
-  bool keep(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t, Index i,
-            Index j) const;
-
-  std::vector<Index> kept_;         // entries kept per row
   std::vector<Index> last_source_;  // the ghost list of the previous build
   std::vector<std::size_t> last_wall_;
   long layout_ = 0;
   Particles<Dim> ext_;
-  std::vector<Index> source_;      // ghost k mirrors owned particle source_[k]
-  std::vector<std::size_t> wall_;  // through walls[wall_[k]]
+  std::vector<unsigned char> mirrored_;  // per owned particle: mirrored through the wall at hand
+  std::vector<Index> source_;            // ghost k mirrors owned particle source_[k]
+  std::vector<std::size_t> wall_;        // through walls[wall_[k]]
 };
 
 /// The run's neighbours with the walls applied: the ghosts and the plate filter over the run's

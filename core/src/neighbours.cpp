@@ -4,15 +4,24 @@
 
 #include <cmath>
 #include <cspm/neighbours.hpp>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace cspm {
 
+void check_neighbour_points(Index points, const char* who) {
+  if (points > kMaxNeighbourPoints)
+    throw std::length_error(std::string(who) + ": " + std::to_string(points) +
+                            " points, more than the " + std::to_string(kMaxNeighbourPoints) +
+                            " that neighbour rows can index");
+}
+
 namespace {
 
 /// Entries are taken in blocks of whole rows of about kBlock entries (each thread its own
-/// contiguous rows): r_ij, h_ij into per-thread scratch, one kernel call per block, then grad W
-/// (and dx) or W straight into the entry arrays. Elementwise, so blocks never change a result.
+/// contiguous rows): r_ij, h_ij into per-thread scratch, one kernel call per block, then
+/// dW/dr / r or W straight into the entry arrays. Elementwise, so blocks never change a result.
 constexpr Index kBlock = 256;
 
 template <int Dim, bool Grads>
@@ -22,9 +31,8 @@ void pair_pass(Neighbours<Dim>& nb, const Points<Dim>& x, const Scalars& h,
   const double* xs = x.data();
   const double* hs = h.data();
   const Index* off = nb.offset.data();
-  const Index* js = nb.j.data();
-  double* dxs = Grads ? nb.dx.data() : nullptr;
-  double* gws = Grads ? nb.gradw.data() : nullptr;
+  const NeighbourIndex* js = nb.j.data();
+  double* fs = Grads ? nb.dwdr_r.data() : nullptr;
   double* ws = Grads ? nullptr : nb.w.data();
 #pragma omp parallel
   {
@@ -45,7 +53,6 @@ void pair_pass(Neighbours<Dim>& nb, const Points<Dim>& x, const Scalars& h,
           double r2 = 0;
           for (int d = 0; d < Dim; ++d) {
             const double dd = xi[d] - xs[Dim * j + d];
-            if constexpr (Grads) dxs[Dim * e + d] = dd;
             r2 += dd * dd;
           }
           r[k] = std::sqrt(r2);
@@ -56,8 +63,8 @@ void pair_pass(Neighbours<Dim>& nb, const Points<Dim>& x, const Scalars& h,
       if constexpr (Grads) {
         for (Index k = 0; k < len; ++k) {
           const bool pos = r[k] > 0;  // selects only, no conditional division: vectorises
-          const double q = dw[k] / (pos ? r[k] : 1.0), f = pos ? q : 0.0;
-          for (int d = 0; d < Dim; ++d) gws[Dim * (b + k) + d] = dxs[Dim * (b + k) + d] * f;
+          const double q = dw[k] / (pos ? r[k] : 1.0);
+          fs[b + k] = pos ? q : 0.0;
         }
       }
       first = end;
@@ -70,13 +77,13 @@ void pair_pass(Neighbours<Dim>& nb, const Points<Dim>& x, const Scalars& h,
 template <int Dim>
 void Neighbours<Dim>::compute_pairs(const Points<Dim>& x, const Scalars& h,
                                     const Kernel<Dim>& kernel, PairData what) {
-  const Index n = entries();
+  const std::size_t n = j.size();
+  this->x = &x;
   if (what == PairData::gradients) {
-    if (dx.cols() != n) dx.resize(Dim, n);
-    if (gradw.cols() != n) gradw.resize(Dim, n);
+    dwdr_r.resize(n);  // std::vector keeps its capacity: no page faults as n varies
     pair_pass<Dim, true>(*this, x, h, kernel);
   } else {
-    w.resize(std::size_t(n));
+    w.resize(n);
     pair_pass<Dim, false>(*this, x, h, kernel);
   }
 }

@@ -31,7 +31,7 @@ bool VerletList<Dim>::valid(const Points<Dim>& x, const Scalars& h, double suppo
 template <int Dim>
 void VerletList<Dim>::update(NeighbourSearch<Dim>& search, const Points<Dim>& x, const Scalars& h,
                              double support, double skin, Index rows, long layout,
-                             Neighbours<Dim>& out) {
+                             Neighbours<Dim>& out, const PairFilter* filter) {
   ++updates_;
   if (!valid(x, h, support, skin, rows, layout)) {
     search.build(x, h, support * (1 + skin), rows, candidates_);
@@ -44,7 +44,7 @@ void VerletList<Dim>::update(NeighbourSearch<Dim>& search, const Points<Dim>& x,
   const double* xs = x.data();
   const double* hs = h.data();
   const Index* co = candidates_.offset.data();
-  const Index* cj = candidates_.j.data();
+  const NeighbourIndex* cj = candidates_.j.data();
   // Whether candidate j of row i (xi, hi) is a neighbour: the criterion of neighbours.hpp.
   auto keep = [=](const double* xi, double hi, Index j) {
     double r2 = 0;
@@ -66,15 +66,16 @@ void VerletList<Dim>::update(NeighbourSearch<Dim>& search, const Points<Dim>& x,
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     const Index first = rows * t / nt, last = rows * (t + 1) / nt;
-    std::vector<Index>& buf = buffers_[std::size_t(t)];
+    std::vector<NeighbourIndex>& buf = buffers_[std::size_t(t)];
     buf.resize(std::size_t(co[last] - co[first]));  // at most every candidate
     Index k = 0;
     for (Index i = first; i < last; ++i) {
       const double* xi = xs + Dim * i;
       const double hi = hs[i];
+      const bool filtered = filter && filter->applies(i);
       for (Index e = co[i]; e < co[i + 1]; ++e) {
         buf[std::size_t(k)] = cj[e];  // kept only if it passes: k advances then
-        k += keep(xi, hi, cj[e]);
+        k += keep(xi, hi, cj[e]) && (!filtered || filter->keep(i, cj[e]));
       }
       off[i + 1] = k;
     }

@@ -31,8 +31,9 @@ class Cspm : public Approximation<Dim> {
         const Vec<Dim> vi = ps.v.col(i);
         for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
           const Index j = nb.j[std::size_t(e)];
-          const Vec<Dim> gv = nb.gradw.col(e) * volume_[std::size_t(j)];
-          m.noalias() -= gv * nb.dx.col(e).transpose();
+          const Vec<Dim> dx = nb.dx(i, e),
+                         gv = dx * nb.dwdr_r[std::size_t(e)] * volume_[std::size_t(j)];
+          m.noalias() -= gv * dx.transpose();
           bp += (ps.p[j] - pi) * gv;
           bv.noalias() += gv * (ps.v.col(j) - vi).transpose();
         }

@@ -20,7 +20,7 @@ class Sph : public Approximation<Dim> {
       Mat<Dim> gv = Mat<Dim>::Zero();
       for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
         const Index j = nb.j[std::size_t(e)];
-        const auto g = nb.gradw.col(e);
+        const Vec<Dim> g = nb.gradw(i, e);
         gp += ps.m[j] * (pi_rho2 + ps.p[j] / (ps.rho[j] * ps.rho[j])) * g;
         gv += ps.m[j] * g * (ps.v.col(j) - ps.v.col(i)).transpose();
       }

@@ -18,6 +18,7 @@ class AllPairs : public cspm::NeighbourSearch<Dim> {
     const Index n = x.cols();
     const double* xs = x.data();
     const double* hs = h.data();
+    cspm::check_neighbour_points(n, "all_pairs");
     out.offset.resize(std::size_t(rows) + 1);
     out.j.clear();  // keeps its capacity
     out.offset[0] = 0;
@@ -26,7 +27,7 @@ class AllPairs : public cspm::NeighbourSearch<Dim> {
       for (Index k = 0; k < n; ++k) {
         if (k != i &&
             cspm::neighbours::within_support<Dim>(xi, xs + Dim * k, hs[i], hs[k], support))
-          out.j.push_back(k);
+          out.j.push_back(cspm::NeighbourIndex(k));
       }
       out.offset[std::size_t(i) + 1] = Index(out.j.size());
     }

@@ -35,6 +35,7 @@ class CellList : public cspm::NeighbourSearch<Dim> {
              cspm::Neighbours<Dim>& out) override {
     const Index n = x.cols();
     if (rows < 0 || rows > n) throw std::invalid_argument("cell_list: rows out of range");
+    cspm::check_neighbour_points(n, "cell_list");
     out.offset.resize(std::size_t(rows) + 1);
     out.offset[0] = 0;
     if (!(support > 0)) throw std::invalid_argument("cell_list: the kernel support must be > 0");
@@ -75,10 +76,10 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     {
       const int t = omp_get_thread_num(), nt = omp_get_num_threads();
       const Index first = rows * t / nt, last = rows * (t + 1) / nt;
-      std::vector<Index>& buf = buffers_[std::size_t(t)];
+      std::vector<cspm::NeighbourIndex>& buf = buffers_[std::size_t(t)];
       buf.clear();
       for (Index i = first; i < last; ++i) {
-        row(i, [&](Index j) { buf.push_back(j); });
+        row(i, [&](Index j) { buf.push_back(cspm::NeighbourIndex(j)); });
         offset[i + 1] = Index(buf.size());
       }
       cspm::join_thread_rows(t, nt, first, last, buf.data(), Index(buf.size()), base_, out);
@@ -152,8 +153,8 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     cursor_.assign(off, off + rows);
     for (const auto& [m, k] : pairs_) {
       const Index a = id_[std::size_t(k)], b = id_[std::size_t(m)];
-      if (a < rows) out.j[std::size_t(cursor_[std::size_t(a)]++)] = b;
-      if (b < rows) out.j[std::size_t(cursor_[std::size_t(b)]++)] = a;
+      if (a < rows) out.j[std::size_t(cursor_[std::size_t(a)]++)] = cspm::NeighbourIndex(b);
+      if (b < rows) out.j[std::size_t(cursor_[std::size_t(b)]++)] = cspm::NeighbourIndex(a);
     }
   }
 
@@ -269,7 +270,7 @@ class CellList : public cspm::NeighbourSearch<Dim> {
   std::vector<std::int64_t> scoord_;    // cell coordinates of sorted position k
   std::vector<double> xs_;              // positions in sorted order
   std::vector<double> hs_;              // smoothing lengths in sorted order
-  std::vector<std::vector<Index>> buffers_;     // per-thread rows before concatenation
+  std::vector<std::vector<cspm::NeighbourIndex>> buffers_;  // per-thread rows, then joined
   std::vector<Index> base_;                     // where each thread's rows start in out.j
   std::vector<std::pair<Index, Index>> pairs_;  // 1D: pairs (m < k) in sorted positions
   std::vector<Index> count_;                    // 1D: neighbours per sorted position

@@ -22,13 +22,14 @@ class ArtificialViscosity : public Stabilizer<Dim> {
       for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
         const Index j = nb.j[std::size_t(e)];
         const Vec<Dim> vij = ps.v.col(i) - ps.v.col(j);
-        const double vx = vij.dot(nb.dx.col(e));
+        const Vec<Dim> dx = nb.dx(i, e);
+        const double vx = vij.dot(dx);
         if (vx >= 0) continue;
         const double h = 0.5 * (ps.h[i] + ps.h[j]);
-        const double phi = h * vx / (nb.dx.col(e).squaredNorm() + eta2_ * h * h);
+        const double phi = h * vx / (dx.squaredNorm() + eta2_ * h * h);
         const double cbar = 0.5 * (ps.c[i] + ps.c[j]), rhobar = 0.5 * (ps.rho[i] + ps.rho[j]);
         const double pi_ij = (-alpha_ * cbar * phi + beta_ * phi * phi) / rhobar;
-        const auto g = nb.gradw.col(e);
+        const Vec<Dim> g = dx * nb.dwdr_r[std::size_t(e)];
         dv -= ps.m[j] * pi_ij * g;
         du += 0.5 * ps.m[j] * pi_ij * vij.dot(g);
       }

@@ -16,6 +16,7 @@
 namespace {
 
 using cspm::Index;
+using cspm::NeighbourIndex;
 using cspm::Neighbours;
 using cspm::NeighbourSearch;
 
@@ -56,14 +57,15 @@ Layout<Dim> random_layout(Index n, unsigned seed, int outliers) {
 
 /// The rows by the definition, written independently of the plugins.
 template <int Dim>
-void definition_rows(const Layout<Dim>& l, std::vector<Index>& offset, std::vector<Index>& j) {
+void definition_rows(const Layout<Dim>& l, std::vector<Index>& offset,
+                     std::vector<NeighbourIndex>& j) {
   const Index n = l.x.cols();
   offset.assign(1, 0);
   j.clear();
   for (Index a = 0; a < n; ++a) {
     for (Index b = 0; b < n; ++b)
       if (b != a && (l.x.col(a) - l.x.col(b)).norm() < kSupport * 0.5 * (l.h[a] + l.h[b]))
-        j.push_back(b);
+        j.push_back(NeighbourIndex(b));
     offset.push_back(Index(j.size()));
   }
 }
@@ -98,7 +100,8 @@ void check_all_pairs_definition() {
     const auto l = random_layout<Dim>(400, seed, 3);
     Neighbours<Dim> nb;
     ap->build(l.x, l.h, kSupport, l.x.cols(), nb);
-    std::vector<Index> offset, j;
+    std::vector<Index> offset;
+    std::vector<NeighbourIndex> j;
     definition_rows(l, offset, j);
     // Squared distances against r: equal except within an ulp of the cut (none in practice).
     EXPECT_EQ(nb.offset, offset) << "seed " << seed;

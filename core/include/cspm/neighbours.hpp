@@ -1,32 +1,48 @@
-// Neighbour lists (compressed rows) with the pair geometry and kernel values cached per entry,
-// computed once per rate evaluation: grad_i W_ij = dW/dr(r_ij, h_ij) (x_i - x_j) / r_ij.
+// Neighbour lists (compressed rows) with the kernel values cached per entry, computed once per
+// rate evaluation: grad_i W_ij = dW/dr(r_ij, h_ij) (x_i - x_j) / r_ij (METHOD.md section 4).
 #pragma once
 
 #include <cspm/kernel.hpp>
 #include <cspm/types.hpp>
+#include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace cspm {
 
-/// What compute_pairs caches per entry: the gradients (dx, gradw) for the rates, or the kernel
-/// values (w) for a Shepard average.
+/// What compute_pairs caches per entry: the gradients (dwdr_r, from which dx and gradw follow)
+/// for the rates, or the kernel values (w) for a Shepard average.
 enum class PairData { gradients, values };
+
+/// A neighbour's index in a row: 32 bits, which halves the memory of the rows. A point set may
+/// hold at most kMaxNeighbourPoints points; check_neighbour_points enforces it.
+using NeighbourIndex = std::int32_t;
+inline constexpr Index kMaxNeighbourPoints = std::numeric_limits<NeighbourIndex>::max();
+/// Throws std::length_error naming `who` if a search is given more points than rows can index.
+void check_neighbour_points(Index points, const char* who);
 
 /// Row i (i < rows()) lists every j != i among all points with |x_i - x_j| < support * h_ij,
 /// h_ij = (h_i + h_j) / 2, in an order that depends on the positions only (never on threads).
 template <int Dim>
 struct Neighbours {
-  std::vector<Index> offset;  // row i is [offset[i], offset[i+1])
-  std::vector<Index> j;       // neighbour index per entry
-  Points<Dim> dx;             // x_i - x_j per entry (PairData::gradients)
-  Points<Dim> gradw;          // grad_i W(x_i - x_j, h_ij) (PairData::gradients)
-  std::vector<double> w;      // W(r_ij, h_ij) (PairData::values)
+  std::vector<Index> offset;       // row i is [offset[i], offset[i+1])
+  std::vector<NeighbourIndex> j;   // neighbour index per entry
+  std::vector<double> dwdr_r;      // dW/dr(r_ij, h_ij) / r_ij (0 at r = 0) (PairData::gradients)
+  std::vector<double> w;           // W(r_ij, h_ij) (PairData::values)
+  const Points<Dim>* x = nullptr;  // the positions of the last compute_pairs
 
   Index rows() const { return offset.empty() ? 0 : Index(offset.size()) - 1; }
   Index entries() const { return Index(j.size()); }
 
-  /// One pass over the rows (offset, j): fills dx and gradw, or w, from the positions, the
-  /// smoothing lengths and one kernel call per row. No allocation once sized.
+  /// x_i - x_j of entry e of row i, from the positions given to the last compute_pairs (they
+  /// must still exist). Computed, not stored: recomputing is cheaper than the memory traffic.
+  Vec<Dim> dx(Index i, Index e) const { return x->col(i) - x->col(j[std::size_t(e)]); }
+  /// grad_i W(x_i - x_j, h_ij) of entry e of row i (after compute_pairs(..., gradients)).
+  Vec<Dim> gradw(Index i, Index e) const { return dx(i, e) * dwdr_r[std::size_t(e)]; }
+
+  /// One pass over the rows (offset, j): fills dwdr_r, or w, from the positions (remembered for
+  /// dx and gradw), the smoothing lengths and one kernel call per block of rows. No allocation
+  /// once sized.
   void compute_pairs(const Points<Dim>& x, const Scalars& h, const Kernel<Dim>& kernel,
                      PairData what);
 };

@@ -13,8 +13,8 @@ namespace cspm {
 /// to its buffer. Makes the offsets absolute and copies the entries into out.j. `base` (nt + 1
 /// entries, base[0] = 0) is shared by the threads.
 template <int Dim>
-void join_thread_rows(int t, int nt, Index first, Index last, const Index* buf, Index count,
-                      std::vector<Index>& base, Neighbours<Dim>& out) {
+void join_thread_rows(int t, int nt, Index first, Index last, const NeighbourIndex* buf,
+                      Index count, std::vector<Index>& base, Neighbours<Dim>& out) {
   base[std::size_t(t) + 1] = count;
 #pragma omp barrier
 #pragma omp single

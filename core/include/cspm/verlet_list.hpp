@@ -7,6 +7,14 @@
 
 namespace cspm {
 
+/// A further test of the pairs of an update, applied while filtering (the plate filter of
+/// mirror_ghosts.hpp): applies(i) is asked once per row, keep(i, j) per entry of such a row.
+struct PairFilter {
+  virtual ~PairFilter() = default;
+  virtual bool applies(Index i) const = 0;
+  virtual bool keep(Index i, Index j) const = 0;
+};
+
 /// Each update filters the candidates into the exact rows of neighbours.hpp (the same rows as
 /// a fresh search, in the candidates' order; the caller then computes the pair data). The
 /// candidates stay valid while every point moved |x - x0| <= support/2 ((1 + skin) h0 - h), x0,
@@ -14,9 +22,11 @@ namespace cspm {
 template <int Dim>
 class VerletList {
  public:
-  /// Rows (offset, j) of points [0, rows) among all x.cols() points into out.
+  /// Rows (offset, j) of points [0, rows) among all x.cols() points into out, without the
+  /// pairs `filter` (if any) drops.
   void update(NeighbourSearch<Dim>& search, const Points<Dim>& x, const Scalars& h, double support,
-              double skin, Index rows, long layout, Neighbours<Dim>& out);
+              double skin, Index rows, long layout, Neighbours<Dim>& out,
+              const PairFilter* filter = nullptr);
 
   long builds() const { return builds_; }
   long updates() const { return updates_; }
@@ -29,8 +39,8 @@ class VerletList {
   Points<Dim> x0_;              // positions and smoothing lengths at the last build
   Scalars h0_;
   long layout_ = -1;
-  std::vector<std::vector<Index>> buffers_;  // per-thread rows before concatenation
-  std::vector<Index> base_;                  // where each thread's rows start in out.j
+  std::vector<std::vector<NeighbourIndex>> buffers_;  // per-thread rows before concatenation
+  std::vector<Index> base_;                           // where each thread's rows start in out.j
   long builds_ = 0, updates_ = 0;
 };
 
