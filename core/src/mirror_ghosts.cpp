@@ -17,19 +17,14 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
   if (!enabled_) return ps;
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const Wall<Dim>& wall = walls[w];
-    mirrored_.resize(std::size_t(n));
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
+    parallel_collect(n, mirrored_, [&](Index i, std::vector<Index>& out) {
       const Vec<Dim> y = ps.x.col(i);
       const double d = wall.distance(y, t), reach = support * ps.h[i];
-      mirrored_[std::size_t(i)] =
-          (d >= 0 || wall.two_sided) && std::abs(d) < reach && wall.covers(y, t, reach);
-    }
-    for (Index i = 0; i < n; ++i)
-      if (mirrored_[std::size_t(i)]) {
-        source_.push_back(i);
-        wall_.push_back(w);
-      }
+      if ((d >= 0 || wall.two_sided) && std::abs(d) < reach && wall.covers(y, t, reach))
+        out.push_back(i);
+    });
+    source_.insert(source_.end(), mirrored_.begin(), mirrored_.end());
+    wall_.resize(source_.size(), w);
   }
   if (source_ != last_source_ || wall_ != last_wall_) {
     last_source_ = source_;
@@ -38,29 +33,14 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
   }
   if (source_.empty()) return ps;
   const Index g = Index(source_.size());
-  // The owned particles first (in parallel chunks), then the ghosts. ext_ has the fields of ps.
+  // The owned particles first, then the ghosts; ext_ has the fields of ps.
   bool sized = ext_.size() == n + g && ext_.fields.size() == ps.fields.size();
   for (const auto& [name, f] : ps.fields) sized = sized && ext_.fields.count(name);
   if (!sized) {
     ext_.fields = ps.fields;
     ext_.resize(n + g);  // every entry is written below
   }
-  constexpr Index kChunk = 4096;
-#pragma omp parallel for schedule(static)
-  for (Index b = 0; b < n; b += kChunk) {
-    const Index len = std::min(kChunk, n - b);
-    ext_.x.middleCols(b, len) = ps.x.middleCols(b, len);
-    ext_.v.middleCols(b, len) = ps.v.middleCols(b, len);
-    for (auto [to, from] : {std::pair{&ext_.m, &ps.m},
-                            {&ext_.rho, &ps.rho},
-                            {&ext_.u, &ps.u},
-                            {&ext_.p, &ps.p},
-                            {&ext_.c, &ps.c},
-                            {&ext_.h, &ps.h}})
-      to->segment(b, len) = from->segment(b, len);
-    ext_.flags.segment(b, len) = ps.flags.segment(b, len);
-    for (auto& [name, f] : ext_.fields) f.segment(b, len) = ps.fields.at(name).segment(b, len);
-  }
+  ext_.copy_from(ps, n);
   for (Index k = 0; k < g; ++k) {
     const Index i = source_[std::size_t(k)], gi = n + k;
     const Wall<Dim>& wall = walls[wall_[std::size_t(k)]];

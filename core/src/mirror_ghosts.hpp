@@ -62,9 +62,9 @@ class MirrorGhosts {
   std::vector<std::size_t> last_wall_;
   long layout_ = 0;
   Particles<Dim> ext_;
-  std::vector<unsigned char> mirrored_;  // per owned particle: mirrored through the wall at hand
-  std::vector<Index> source_;            // ghost k mirrors owned particle source_[k]
-  std::vector<std::size_t> wall_;        // through walls[wall_[k]]
+  std::vector<Index> mirrored_;    // the particles mirrored through the wall at hand
+  std::vector<Index> source_;      // ghost k mirrors owned particle source_[k]
+  std::vector<std::size_t> wall_;  // through walls[wall_[k]]
 };
 
 /// The run's neighbours with the walls applied: the ghosts and the plate filter over the run's

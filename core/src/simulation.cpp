@@ -149,6 +149,7 @@ class Simulation : public System<Dim> {
     const Index n = ps.n_owned;
     model_.eos->update(ps, 0, n);
     if (s_.variable_h)
+#pragma omp parallel for schedule(static)
       for (Index i = 0; i < n; ++i) {
         const double ratio = rho0_[i] / ps.rho[i];  // h = h0 ratio^(1/Dim)
         ps.h[i] = h0_[i] * (Dim == 1 ? ratio : Dim == 2 ? std::sqrt(ratio) : std::cbrt(ratio));
@@ -158,6 +159,7 @@ class Simulation : public System<Dim> {
   double time_step() const {
     if (s_.dt) return *s_.dt;
     double dt = INFINITY;
+#pragma omp parallel for schedule(static) reduction(min : dt)
     for (Index i = 0; i < ps_.n_owned; ++i)
       dt = std::min(dt, ps_.h[i] / (ps_.c[i] + ps_.v.col(i).norm()));
     return *s_.cfl * dt;
@@ -224,8 +226,13 @@ class Simulation : public System<Dim> {
         dt_max_ = std::max(dt_max_, dt);
         ctx_.t = t;
         ctx_.dt = dt;
-        last_good = ps_;
+        if (last_good.same_shape(ps_))
+          last_good.copy_from(ps_, ps_.size());
+        else
+          last_good = ps_;
+        last_good.n_owned = ps_.n_owned;
         t0 = Clock::now();
+#pragma omp parallel for schedule(static)
         for (Index i = 0; i < ps_.n_owned; ++i) ps_.flags[i] &= ~kFlagBoundary;
         try {
           model_.integrator->step(ps_, dt, *this);

@@ -25,6 +25,7 @@ class IdealGas : public cspm::EquationOfState<Dim> {
     double* p = ps.p.data();
     double* c = ps.c.data();
     const double gg = gamma_ * gm1_;
+#pragma omp parallel for schedule(static)
     for (cspm::Index i = begin; i < end; ++i) {
       p[i] = gm1_ * rho[i] * u[i];
       c[i] = std::sqrt(gg * u[i]);

@@ -2,6 +2,7 @@
 // stage k: y <- a_k y0 + (1 - a_k) (y + dt f(y)); SSP-RK2 (Heun) a = {0, 1/2}, SSP-RK3 {0, 3/4,
 // 1/3}.
 #include <cspm/integrator.hpp>
+#include <cspm/parallel.hpp>
 #include <cspm/plugin.hpp>
 #include <vector>
 
@@ -15,18 +16,29 @@ class SspRk : public Integrator<Dim> {
 
   void step(Particles<Dim>& ps, double dt, System<Dim>& system) override {
     const Index n = ps.n_owned;
-    x0_ = ps.x.leftCols(n);
-    v0_ = ps.v.leftCols(n);
-    rho0_ = ps.rho.head(n);
-    u0_ = ps.u.head(n);
+    x0_.resize(Dim, n);
+    v0_.resize(Dim, n);
+    rho0_.resize(n);
+    u0_.resize(n);
+    parallel_chunks(n, [&](Index b, Index e) {
+      x0_.middleCols(b, e - b) = ps.x.middleCols(b, e - b);
+      v0_.middleCols(b, e - b) = ps.v.middleCols(b, e - b);
+      rho0_.segment(b, e - b) = ps.rho.segment(b, e - b);
+      u0_.segment(b, e - b) = ps.u.segment(b, e - b);
+    });
     for (double a : a_) {
       system.rates(ps, rates_);
-      const double b = 1 - a;
-      // x first: dx/dt is the stage velocity.
-      ps.x.leftCols(n) = a * x0_ + b * (ps.x.leftCols(n) + dt * ps.v.leftCols(n));
-      ps.v.leftCols(n) = a * v0_ + b * (ps.v.leftCols(n) + dt * rates_.dv.leftCols(n));
-      ps.rho.head(n) = a * rho0_ + b * (ps.rho.head(n) + dt * rates_.drho.head(n));
-      ps.u.head(n) = a * u0_ + b * (ps.u.head(n) + dt * rates_.du.head(n));
+      const double c = 1 - a;
+      parallel_chunks(n, [&](Index b, Index e) {
+        const Index l = e - b;
+        auto x = ps.x.middleCols(b, l), v = ps.v.middleCols(b, l);
+        auto rho = ps.rho.segment(b, l), u = ps.u.segment(b, l);
+        // x first: dx/dt is the stage velocity.
+        x = a * x0_.middleCols(b, l) + c * (x + dt * v);
+        v = a * v0_.middleCols(b, l) + c * (v + dt * rates_.dv.middleCols(b, l));
+        rho = a * rho0_.segment(b, l) + c * (rho + dt * rates_.drho.segment(b, l));
+        u = a * u0_.segment(b, l) + c * (u + dt * rates_.du.segment(b, l));
+      });
       system.close(ps);
     }
   }

@@ -65,8 +65,9 @@ class VelocitySmoothing : public Stabilizer<Dim> {
         v_new_.col(i) = num / den;
         max_change = std::max(max_change, (v_new_.col(i) - ps.v.col(i)).norm());
       }
+#pragma omp for schedule(static)
+      for (Index i = 0; i < n; ++i) ps.v.col(i) = v_new_.col(i);
     }
-    ps.v.leftCols(n) = v_new_;
 
     calls_ += 1;
     particle_updates_ += double(n);

@@ -2,6 +2,7 @@
 // Owned particles are [0, n_owned); ghost/halo particles follow in [n_owned, size()).
 #pragma once
 
+#include <cspm/parallel.hpp>
 #include <cspm/types.hpp>
 #include <cstdint>
 #include <map>
@@ -51,6 +52,34 @@ struct Particles {
 
   /// Volume V_i = m_i / rho_i.
   double volume(Index i) const { return m[i] / rho[i]; }
+
+  /// Whether `o` has the same size and fields (so copy_from needs no allocation).
+  bool same_shape(const Particles& o) const {
+    if (size() != o.size() || fields.size() != o.fields.size()) return false;
+    for (const auto& [name, f] : o.fields)
+      if (auto it = fields.find(name); it == fields.end() || it->second.size() != f.size())
+        return false;
+    return true;
+  }
+
+  /// Copies every array entry [0, n) of `from` into this store (at least n long, with the
+  /// fields of `from`), in parallel chunks; n_owned is left alone.
+  void copy_from(const Particles& from, Index n) {
+    parallel_chunks(n, [&](Index b, Index e) {
+      const Index len = e - b;
+      x.middleCols(b, len) = from.x.middleCols(b, len);
+      v.middleCols(b, len) = from.v.middleCols(b, len);
+      for (auto [to, src] : {std::pair{&m, &from.m},
+                             {&rho, &from.rho},
+                             {&u, &from.u},
+                             {&p, &from.p},
+                             {&c, &from.c},
+                             {&h, &from.h}})
+        to->segment(b, len) = src->segment(b, len);
+      flags.segment(b, len) = from.flags.segment(b, len);
+      for (auto& [name, f] : fields) f.segment(b, len) = from.fields.at(name).segment(b, len);
+    });
+  }
 };
 
 }  // namespace cspm

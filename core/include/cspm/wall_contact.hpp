@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cmath>
+#include <cspm/parallel.hpp>
 #include <cspm/particles.hpp>
 #include <cspm/wall.hpp>
 #include <vector>
@@ -35,8 +36,7 @@ double local_spacing(const Particles<Dim>& ps, Index i) {
 template <int Dim>
 void find_wall_contacts(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t,
                         double reach, std::vector<WallContact<Dim>>& out) {
-  out.clear();
-  for (Index i = 0; i < ps.n_owned; ++i) {
+  parallel_collect(ps.n_owned, out, [&](Index i, std::vector<WallContact<Dim>>& found) {
     const Vec<Dim> y = ps.x.col(i);
     const double dn = local_spacing(ps, i);
     for (std::size_t w = 0; w < walls.size(); ++w) {
@@ -48,9 +48,9 @@ void find_wall_contacts(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& 
         n = -n;
       }
       if (d >= reach * dn || !wall.covers(y, t, dn)) continue;
-      out.push_back({i, int(w), d, dn, n, wall.velocity_at(t)});
+      found.push_back({i, int(w), d, dn, n, wall.velocity_at(t)});
     }
-  }
+  });
 }
 
 }  // namespace cspm
