@@ -1,5 +1,5 @@
 // The time loop (METHOD.md section 6): rates from neighbours, approximation, boundary treatments
-// and stabilizers; integrator step; stability monitor; frames, final.csv and summary.json.
+// and stabilizers; integrator step; stability monitor; frames (summary.json etc.: run_summary).
 #include <omp.h>
 #include <spdlog/spdlog.h>
 
@@ -10,19 +10,17 @@
 #include <cspm/errors.hpp>
 #include <cspm/loader.hpp>
 #include <cspm/simulation.hpp>
-#include <cspm/version.hpp>
 #include <cspm/vtk_output.hpp>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
-#include "json_writer.hpp"
 #include "mirror_ghosts.hpp"
 #include "model.hpp"
 #include "monitor.hpp"
 #include "progress.hpp"
 #include "radial_probe.hpp"
 #include "reflection_probe.hpp"
+#include "run_summary.hpp"
 #include "verify.hpp"
 #include "wall_probe.hpp"
 #include "wall_work.hpp"
@@ -47,47 +45,6 @@ class PhaseTimer {
  private:
   std::map<std::string, double> t_;
 };
-
-template <int Dim>
-struct Totals {
-  double mass = 0, energy = 0;
-  Vec<Dim> momentum = Vec<Dim>::Zero();
-};
-
-template <int Dim>
-Totals<Dim> totals(const Particles<Dim>& ps) {
-  Totals<Dim> t;
-  for (Index i = 0; i < ps.n_owned; ++i) {
-    t.mass += ps.m[i];
-    t.momentum += ps.m[i] * ps.v.col(i);
-    t.energy += ps.m[i] * (ps.u[i] + 0.5 * ps.v.col(i).squaredNorm());
-  }
-  return t;
-}
-
-std::string csv_text(int dim, Index n, const auto& ps) {
-  static const char* axes = "xyz";
-  std::string out;
-  for (int d = 0; d < dim; ++d) out += std::string(d ? "," : "") + axes[d];
-  for (int d = 0; d < dim; ++d) out += std::string(",v") + axes[d];
-  out += ",rho,p,u,h,m\n";
-  char buf[32];
-  auto put = [&](double v, bool last = false) {
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    out += buf;
-    out += last ? '\n' : ',';
-  };
-  for (Index i = 0; i < n; ++i) {
-    for (int d = 0; d < dim; ++d) put(ps.x(d, i));
-    for (int d = 0; d < dim; ++d) put(ps.v(d, i));
-    put(ps.rho[i]);
-    put(ps.p[i]);
-    put(ps.u[i]);
-    put(ps.h[i]);
-    put(ps.m[i], true);
-  }
-  return out;
-}
 
 template <int Dim>
 class Simulation : public System<Dim> {
@@ -336,8 +293,7 @@ class Simulation : public System<Dim> {
     res.phase_seconds = timer_.totals();
     if (!opts_.write_output) return;
     const auto t0 = Clock::now();
-    write_text_atomically((fs::path(res.output_dir) / "final.csv").string(),
-                          csv_text(Dim, ps_.n_owned, ps_));
+    write_text_atomically((fs::path(res.output_dir) / "final.csv").string(), csv_text(ps_));
     if (vtk) vtk->write_walls(setup_.walls, bounding_box());
     if (wall_probe_ && wall_probe_->active())
       write_text_atomically((fs::path(res.output_dir) / "wall_pressure.csv").string(),
@@ -361,99 +317,36 @@ class Simulation : public System<Dim> {
 
   void write_summary(const RunResult& res, const Totals<Dim>& initial, const Instability<Dim>* bad,
                      const ExactComparison& cmp, VtkOutput<Dim>* vtk) {
-    const Totals<Dim> final_t = totals(ps_);
-    JsonWriter j;
-    j.begin_object();
-    j.value("status", res.status);
-    if (!res.message.empty()) j.value("message", res.message);
-    j.value("cspm_version", CSPM_VERSION);
-    j.value("deck", deck_.path());
-    j.value("dimension", Dim);
-    j.value("particles", long(ps_.n_owned));
-    j.value("t_end", s_.t_end);
-    j.value("t_final", res.t_final);
-    j.value("steps", res.steps);
-    j.value("rate_evaluations", rate_evaluations_);
-    j.value("dt_min", dt_min_);
-    j.value("dt_max", dt_max_);
-    j.value("wall_seconds", res.wall_seconds);
-    j.value("threads", omp_get_max_threads());
-    j.value("frames", long(vtk ? vtk->frames() : 0));
-    j.begin_object("plugins");
-    for (const auto& u : model_.used) {
-      j.begin_object(u.section);
-      j.value("family", u.family);
-      j.value("name", u.name);
-      j.object("params", u.params);
-      j.end_object();
-    }
-    j.end_object();
-    j.begin_object("conservation");
-    j.begin_object("mass");
-    j.value("initial", initial.mass).value("final", final_t.mass);
-    j.value("relative_drift", (final_t.mass - initial.mass) / initial.mass);
-    j.end_object();
-    j.begin_object("momentum");
-    j.value("initial", std::vector<double>(initial.momentum.data(), initial.momentum.data() + Dim));
-    j.value("final", std::vector<double>(final_t.momentum.data(), final_t.momentum.data() + Dim));
-    j.end_object();
-    j.begin_object("energy");
-    j.value("initial", initial.energy).value("final", final_t.energy);
-    j.value("relative_drift", (final_t.energy - initial.energy) / initial.energy);
-    if (wall_work_.any_moved()) {
-      j.value("wall_work", wall_work_.total());
-      j.value("wall_work_method",
-              "sum over steps of p_i dn_i^(D-1) v_B.(-n) dt over the "
-              "particles within one spacing of a moving wall");
-      j.value("relative_drift_net_of_wall_work",
-              (final_t.energy + wall_work_.total() - initial.energy) / initial.energy);
-    }
-    j.end_object();
-    j.end_object();
-    if (bad) {
-      j.begin_object("instability");
-      j.value("time", res.t_final);
-      j.value("step", res.steps + 1);
-      j.value("reason", bad->reason);
-      j.value("particle", long(bad->particle));
-      j.value("position", std::vector<double>(bad->position.data(), bad->position.data() + Dim));
-      j.end_object();
-    }
-    if (!setup_.walls.empty()) {
-      j.begin_array("walls");
-      for (const auto& w : setup_.walls) {
-        j.begin_object();
-        j.value("name", w.name);
-        j.value("point", std::vector<double>(w.point.data(), w.point.data() + Dim));
-        j.value("normal", std::vector<double>(w.normal.data(), w.normal.data() + Dim));
-        j.value("velocity", std::vector<double>(w.velocity.data(), w.velocity.data() + Dim));
-        j.value("start_time", w.start_time);
-        j.end_object();
-      }
-      j.end_array();
-    }
-    if (probe_) probe_->write(j, res.t_final);
-    if (radial_) radial_->write(j);
-    if (wall_probe_ && wall_probe_->active()) wall_probe_->write(j, setup_.walls);
-    if (setup_.riemann) {
-      j.begin_object("exact_riemann");
-      j.value("valid", cmp.valid);
-      j.value("note", cmp.note);
-      j.value("window", std::vector<double>{cmp.x_min, cmp.x_max});
-      j.value("particles_in_window", cmp.particles);
-      j.object("mean_abs_error", cmp.errors);
-      j.end_object();
-    }
     std::map<std::string, double> stats = model_.approximation->statistics();
     for (const auto& st : model_.stabilizers) stats.merge(st->statistics());
     for (const auto& b : model_.boundaries) stats.merge(b->statistics());
     stats["neighbour_searches"] = double(rate_search_->verlet().builds());
     stats["neighbour_list_updates"] = double(rate_search_->verlet().updates());
-    j.object("statistics", stats);
-    j.object("phase_seconds", timer_.totals());
-    j.object("deck_values", deck_.flat());
-    j.end_object();
-    write_text_atomically((fs::path(res.output_dir) / "summary.json").string(), j.str());
+    const Totals<Dim> final_t = totals(ps_);
+    const SummaryInput<Dim> in{
+        .result = res,
+        .deck = deck_,
+        .settings = s_,
+        .plugins = model_.used,
+        .statistics = stats,
+        .walls = setup_.walls,
+        .has_riemann = setup_.riemann.has_value(),
+        .exact = cmp,
+        .reflection_probe = probe_ ? &*probe_ : nullptr,
+        .radial_probe = radial_ ? &*radial_ : nullptr,
+        .wall_probe = wall_probe_ && wall_probe_->active() ? &*wall_probe_ : nullptr,
+        .wall_work = wall_work_,
+        .phase_seconds = timer_.totals(),
+        .rate_evaluations = rate_evaluations_,
+        .dt_min = dt_min_,
+        .dt_max = dt_max_,
+        .threads = omp_get_max_threads(),
+        .frames = long(vtk ? vtk->frames() : 0),
+        .initial = initial,
+        .final_totals = final_t,
+        .instability = bad,
+    };
+    write_text_atomically((fs::path(res.output_dir) / "summary.json").string(), summary_json(in));
   }
 
   const Deck& deck_;

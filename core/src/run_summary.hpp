@@ -1,0 +1,66 @@
+// A run's output files besides the frames: final.csv (the particles at t_final) and summary.json
+// (status, conservation, probes, exact comparison, statistics; DESIGN.md summary.json).
+#pragma once
+
+#include <cspm/deck.hpp>
+#include <cspm/particles.hpp>
+#include <cspm/simulation.hpp>
+#include <cspm/wall.hpp>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "model.hpp"
+#include "monitor.hpp"
+#include "radial_probe.hpp"
+#include "reflection_probe.hpp"
+#include "verify.hpp"
+#include "wall_probe.hpp"
+#include "wall_work.hpp"
+
+namespace cspm {
+
+/// Conserved totals over the owned particles.
+template <int Dim>
+struct Totals {
+  double mass = 0, energy = 0;
+  Vec<Dim> momentum = Vec<Dim>::Zero();
+};
+
+template <int Dim>
+Totals<Dim> totals(const Particles<Dim>& ps);
+
+/// final.csv: a header line, then x, v, rho, p, u, h, m of each owned particle (%.17g).
+template <int Dim>
+std::string csv_text(const Particles<Dim>& ps);
+
+/// What summary.json reports. The pointers are null when the run has no such thing.
+template <int Dim>
+struct SummaryInput {
+  const RunResult& result;
+  const Deck& deck;
+  const Settings& settings;
+  const std::vector<UsedPlugin>& plugins;
+  const std::map<std::string, double>& statistics;  // of the plugins and the neighbour search
+  const std::vector<Wall<Dim>>& walls;
+  bool has_riemann;              // the scene is a Riemann problem: write exact_riemann
+  const ExactComparison& exact;  // the comparison with it at t_final
+  const ReflectionProbe* reflection_probe;
+  const RadialProbe* radial_probe;
+  const WallPressureProbe<Dim>* wall_probe;  // null unless active
+  const WallWork<Dim>& wall_work;
+  const std::map<std::string, double>& phase_seconds;
+  long rate_evaluations;
+  double dt_min, dt_max;
+  int threads;
+  long frames;
+  const Totals<Dim>& initial;
+  const Totals<Dim>& final_totals;
+  const Instability<Dim>* instability;
+};
+
+/// The text of summary.json.
+template <int Dim>
+std::string summary_json(const SummaryInput<Dim>& in);
+
+}  // namespace cspm
