@@ -5,14 +5,16 @@
 #include <cmath>
 #include <cstdio>
 
+#include "number_text.hpp"
+
 namespace cspm {
 
 namespace {
 std::string number(double v) {
   if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  std::string s;
+  append_number(s, v);
+  return s;
 }
 }  // namespace
 

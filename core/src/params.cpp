@@ -1,12 +1,13 @@
 // Declared plugin parameters: builder, textual parsing with type and range checks.
 // Deck::params (deck.cpp) applies these to a deck section.
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cspm/deck.hpp>
 #include <cspm/params.hpp>
 #include <cstdlib>
 #include <stdexcept>
+
+#include "number_text.hpp"
 
 namespace cspm {
 
@@ -32,9 +33,9 @@ namespace {
 
 /// Shortest text that reads back to the same double ("1.4", not "1.3999999999999999").
 std::string fmt_number(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
+  std::string s;
+  append_number(s, v);
+  return s;
 }
 
 double parse_real(const std::string& text) {

@@ -3,9 +3,9 @@
 #include "run_summary.hpp"
 
 #include <cspm/version.hpp>
-#include <cstdio>
 
 #include "json_writer.hpp"
+#include "number_text.hpp"
 
 namespace cspm {
 
@@ -27,10 +27,9 @@ std::string csv_text(const Particles<Dim>& ps) {
   for (int d = 0; d < Dim; ++d) out += std::string(d ? "," : "") + axes[d];
   for (int d = 0; d < Dim; ++d) out += std::string(",v") + axes[d];
   out += ",rho,p,u,h,m\n";
-  char buf[32];
+  out.reserve(out.size() + std::size_t(ps.n_owned) * (2 * Dim + 5) * 20);
   auto put = [&](double v, bool last = false) {
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    out += buf;
+    append_number(out, v);
     out += last ? '\n' : ',';
   };
   for (Index i = 0; i < ps.n_owned; ++i) {

@@ -3,8 +3,9 @@
 #include "wall_probe.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <cspm/wall_contact.hpp>
+
+#include "number_text.hpp"
 
 namespace cspm {
 
@@ -18,8 +19,8 @@ WallPressureProbe<Dim>::WallPressureProbe(const std::vector<Wall<Dim>>& walls) {
 }
 
 template <int Dim>
-void WallPressureProbe<Dim>::observe(const Particles<Dim>& ps,
-                                     const std::vector<Wall<Dim>>& walls, double t) {
+void WallPressureProbe<Dim>::observe(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls,
+                                     double t) {
   if (walls_.empty()) return;
   std::vector<double> row(walls_.size(), 0.0);
   for (std::size_t k = 0; k < walls_.size(); ++k) {
@@ -46,13 +47,11 @@ std::string WallPressureProbe<Dim>::csv() const {
   std::string out = "t";
   for (std::size_t k = 0; k < walls_.size(); ++k) out += ",p_max_wall" + std::to_string(walls_[k]);
   out += "\n";
-  char buf[32];
   for (std::size_t s = 0; s < times_.size(); ++s) {
-    std::snprintf(buf, sizeof buf, "%.17g", times_[s]);
-    out += buf;
+    append_number(out, times_[s]);
     for (double p : p_[s]) {
-      std::snprintf(buf, sizeof buf, ",%.17g", p);
-      out += buf;
+      out += ',';
+      append_number(out, p);
     }
     out += "\n";
   }
