@@ -2,7 +2,6 @@
 // and shared by the approximation and the stabilizers (grad_i W_ij = dW/dr (x_i - x_j) / r).
 #include <omp.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cspm/neighbours.hpp>
 #include <stdexcept>
@@ -35,15 +34,12 @@ void pair_pass(Neighbours<Dim>& nb, const Points<Dim>& x, const Scalars& h,
   const NeighbourIndex* js = nb.j.data();
   double* fs = Grads ? nb.dwdr_r.data() : nullptr;
   double* ws = Grads ? nullptr : nb.w.data();
-  // Chunks of rows handed out dynamically: the threads finish together even when one of them
-  // runs slower (measured: a 2-thread run spent 12 % of its time waiting at the barriers).
-  constexpr Index kChunkRows = 128;
-  const Index chunks = (rows + kChunkRows - 1) / kChunkRows;
-#pragma omp parallel for schedule(dynamic)
-  for (Index c = 0; c < chunks; ++c) {
+#pragma omp parallel
+  {
     thread_local std::vector<double> scratch;  // grown to the largest block once per thread
-    const Index last = std::min(rows, (c + 1) * kChunkRows);
-    for (Index first = c * kChunkRows; first < last;) {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const Index last = rows * (t + 1) / nt;
+    for (Index first = rows * t / nt; first < last;) {
       Index end = first + 1;
       while (end < last && off[end + 1] - off[first] <= kBlock) ++end;
       const Index b = off[first], len = off[end] - b;

@@ -22,7 +22,7 @@ class Cspm : public Approximation<Dim> {
     {
 #pragma omp for schedule(static)
       for (Index j = 0; j < all; ++j) volume_[std::size_t(j)] = ps.volume(j);
-#pragma omp for schedule(dynamic, 128) reduction(+ : fallbacks)
+#pragma omp for schedule(static) reduction(+ : fallbacks)
       for (Index i = 0; i < n; ++i) {
         // M(k, l) = sum_j (x_j - x_i)_l g_k V_j ; b = sum_j (f_j - f_i) g V_j  (dx = x_i - x_j)
         Mat<Dim> m = Mat<Dim>::Zero(), bv = Mat<Dim>::Zero();

@@ -9,15 +9,12 @@
 
 namespace cspm {
 
-/// Calls f(begin, end) once per thread, for contiguous equal ranges of [0, n), in parallel
-/// (elementwise work only).
+/// Calls f(begin, end) for contiguous chunks of [0, n) in parallel (elementwise work only).
 template <class F>
 void parallel_chunks(Index n, F&& f) {
-#pragma omp parallel
-  {
-    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-    f(n * t / nt, n * (t + 1) / nt);
-  }
+  constexpr Index kChunk = 4096;
+#pragma omp parallel for schedule(static)
+  for (Index b = 0; b < n; b += kChunk) f(b, b + kChunk < n ? b + kChunk : n);
 }
 
 /// out = what collect(i, out) appends for i = 0, 1, ..., n - 1, in that order, computed in
