@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cspm/parallel.hpp>
 #include <cspm/thread_rows.hpp>
 #include <cspm/verlet_list.hpp>
 #include <vector>
@@ -20,10 +21,13 @@ bool VerletList<Dim>::valid(const Points<Dim>& x, const Scalars& h, double suppo
   const Index n = x.cols();
   const double half = 0.5 * 0.999 * support;
   long violations = 0;
-#pragma omp parallel for schedule(static) reduction(+ : violations)
-  for (Index i = 0; i < n; ++i) {
-    const double allowed = half * ((1 + skin) * h0_[i] - h[i]);
-    violations += !(allowed > 0 && (x.col(i) - x0_.col(i)).squaredNorm() <= allowed * allowed);
+#pragma omp parallel reduction(+ : violations)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    for (Index i = n * t / nt; i < n * (t + 1) / nt; ++i) {
+      const double allowed = half * ((1 + skin) * h0_[i] - h[i]);
+      violations += !(allowed > 0 && (x.col(i) - x0_.col(i)).squaredNorm() <= allowed * allowed);
+    }
   }
   return violations == 0;
 }
@@ -35,8 +39,12 @@ void VerletList<Dim>::update(NeighbourSearch<Dim>& search, const Points<Dim>& x,
   ++updates_;
   if (!valid(x, h, support, skin, rows, layout)) {
     search.build(x, h, support * (1 + skin), rows, candidates_);
-    x0_ = x;
-    h0_ = h;
+    x0_.resize(Dim, x.cols());
+    h0_.resize(h.size());
+    parallel_chunks(x.cols(), [&](Index b, Index e) {  // each thread copies what it checks
+      x0_.middleCols(b, e - b) = x.middleCols(b, e - b);
+      h0_.segment(b, e - b) = h.segment(b, e - b);
+    });
     layout_ = layout;
     ++builds_;
   }

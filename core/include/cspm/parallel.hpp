@@ -9,12 +9,17 @@
 
 namespace cspm {
 
-/// Calls f(begin, end) for contiguous chunks of [0, n) in parallel (elementwise work only).
+/// Calls f(begin, end) once per thread, for contiguous equal ranges of [0, n), in parallel
+/// (elementwise work only). Every parallel loop over particles splits them like this, so each
+/// thread keeps working on the particles whose data it wrote last: reading data another core
+/// wrote costs 2.6x more on the test machine (docs/performance.md).
 template <class F>
 void parallel_chunks(Index n, F&& f) {
-  constexpr Index kChunk = 4096;
-#pragma omp parallel for schedule(static)
-  for (Index b = 0; b < n; b += kChunk) f(b, b + kChunk < n ? b + kChunk : n);
+#pragma omp parallel
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    f(n * t / nt, n * (t + 1) / nt);
+  }
 }
 
 /// out = what collect(i, out) appends for i = 0, 1, ..., n - 1, in that order, computed in
