@@ -9,6 +9,7 @@
 #include <cspm/kernel.hpp>
 #include <cspm/loader.hpp>
 #include <cspm/registry.hpp>
+#include <cspm/version.hpp>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -49,7 +50,8 @@ TEST(LoaderErrors, WrongAbiVersionIsRefusedBeforeRegistering) {
   const auto before = Registry::instance().entries().size();
   const std::string msg = load_error(path);
   EXPECT_TRUE(contains(msg, "ABI version 999")) << msg;
-  EXPECT_TRUE(contains(msg, "this cspm has ABI version 1")) << msg;
+  EXPECT_TRUE(contains(msg, "this cspm has ABI version " + std::to_string(CSPM_PLUGIN_ABI_VERSION)))
+      << msg;
   EXPECT_TRUE(contains(msg, "cspm_fixture_bad_abi.so")) << msg;
   EXPECT_TRUE(contains(msg, "rebuild it")) << msg;
   EXPECT_EQ(Registry::instance().entries().size(), before);
