@@ -2,7 +2,6 @@
 // from the stage's state, so the ghosts always mirror the current positions and velocities.
 #include "mirror_ghosts.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 namespace cspm {
