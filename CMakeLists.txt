@@ -33,6 +33,11 @@ find_package(spdlog REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 
+# No code here reads errno after a math call; without it GCC inlines sqrt and vectorises the
+# loops that call it (measured: -2.2 % instructions on the 1D tube, -0.8 % in 2D; every output
+# byte-identical).
+add_compile_options(-fno-math-errno)
+
 add_library(cspm_warnings INTERFACE)
 target_compile_options(cspm_warnings INTERFACE -Wall -Wextra $<$<BOOL:${CSPM_WERROR}>:-Werror>
   # GCC 12 reports false -Wrestrict positives on "literal" + std::string (GCC bug 105329).
