@@ -14,16 +14,29 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
   source_.clear();
   wall_.clear();
   if (!enabled_) return ps;
-  for (std::size_t w = 0; w < walls.size(); ++w) {
-    const Wall<Dim>& wall = walls[w];
-    parallel_collect(n, mirrored_, [&](Index i, std::vector<Index>& out) {
-      const Vec<Dim> y = ps.x.col(i);
-      const double d = wall.distance(y, t), reach = support * ps.h[i];
+  // One pass over the particles finds (wall, particle) pairs in particle order; a counting
+  // sort by wall then gives the ghosts wall by wall, particles ascending within each.
+  shifts_.resize(walls.size());
+  for (std::size_t w = 0; w < walls.size(); ++w) shifts_[w] = walls[w].shift(t);
+  parallel_collect(n, found_, [&](Index i, std::vector<std::pair<std::size_t, Index>>& out) {
+    const Vec<Dim> y = ps.x.col(i);
+    const double reach = support * ps.h[i];
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      const Wall<Dim>& wall = walls[w];
+      const double d = wall.normal.dot(y - wall.point - shifts_[w]);  // wall.distance(y, t)
       if ((d >= 0 || wall.two_sided) && std::abs(d) < reach && wall.covers(y, t, reach))
-        out.push_back(i);
-    });
-    source_.insert(source_.end(), mirrored_.begin(), mirrored_.end());
-    wall_.resize(source_.size(), w);
+        out.push_back({w, i});
+    }
+  });
+  first_.assign(walls.size() + 1, 0);
+  for (const auto& f : found_) ++first_[f.first + 1];
+  for (std::size_t w = 0; w < walls.size(); ++w) first_[w + 1] += first_[w];
+  source_.resize(found_.size());
+  wall_.resize(found_.size());
+  for (const auto& [w, i] : found_) {
+    const std::size_t k = first_[w]++;
+    source_[k] = i;
+    wall_[k] = w;
   }
   if (source_ != last_source_ || wall_ != last_wall_) {
     last_source_ = source_;
