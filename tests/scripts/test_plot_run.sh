@@ -4,41 +4,13 @@
 # Usage: test_plot_run.sh <cspm program> <scratch folder>
 # Needs /usr/bin/python3 with numpy, matplotlib and vtk (or $PYTHON); exits 77 (skip) without.
 set -euo pipefail
-
-if [[ $# -ne 2 ]]; then
-  echo "usage: $0 <cspm program> <scratch folder>" >&2
-  exit 2
-fi
-cspm=$1
-scratch=$2
-root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 script=$root/share/scripts/plot_run.py
-python=${PYTHON:-/usr/bin/python3}
-
-fail() {
-  echo "FAIL: $*" >&2
-  exit 1
-}
 step() { echo "==> $*"; }
 
-[[ -x $cspm ]] || fail "no cspm program $cspm"
 [[ -f $script ]] || fail "no $script"
-[[ -n $scratch && $scratch != / ]] || fail "bad scratch folder '$scratch'"
-if ! "$python" -c 'import numpy, matplotlib, vtk' 2>/dev/null; then
-  echo "SKIP: $python lacks numpy, matplotlib or vtk" >&2
-  exit 77
-fi
-rm -rf "$scratch"
-mkdir -p "$scratch"
-
-# PNG at least 10 kB
-check_png() {
-  [[ -f $1 ]] || fail "missing $1"
-  local size
-  size=$(stat -c %s "$1")
-  ((size > 10000)) || fail "$1 is only $size bytes"
-  [[ $(head -c 8 "$1" | od -An -tx1 | tr -d ' \n') == 89504e470d0a1a0a ]] || fail "$1 is not a PNG"
-}
+require_python numpy matplotlib vtk
+fresh_scratch
 
 # the command must fail with exit code 2 and say why
 expect_exit2() {
@@ -63,15 +35,15 @@ for run in ex2d tube; do
     --out "$scratch/plots_$run" || fail "plot_run.py on $run failed"
   for field in p speed rho; do
     for t in 0.01 0.02; do
-      check_png "$scratch/plots_$run/${field}_t$t.png"
+      check_png "$scratch/plots_$run/${field}_t$t.png" 10000
     done
   done
-  check_png "$scratch/plots_$run/grid.png"
+  check_png "$scratch/plots_$run/grid.png" 10000
 
   step "plot $run from final.csv (default fields, into the run folder)"
   "$python" "$script" "$scratch/$run" || fail "plot_run.py on $run (final.csv) failed"
-  check_png "$scratch/$run/p_t0.02.png"
-  check_png "$scratch/$run/speed_t0.02.png"
+  check_png "$scratch/$run/p_t0.02.png" 10000
+  check_png "$scratch/$run/speed_t0.02.png" 10000
 done
 
 step "errors give exit code 2"

@@ -4,33 +4,9 @@
 # Usage: test_plot_study.sh <cspm program> <scratch folder>
 # Needs /usr/bin/python3 with numpy and matplotlib (or $PYTHON); exits 77 (skip) without.
 set -euo pipefail
-
-if [[ $# -ne 2 ]]; then
-  echo "usage: $0 <cspm program> <scratch folder>" >&2
-  exit 2
-fi
-cspm=$1
-scratch=$2
-root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
-python=${PYTHON:-/usr/bin/python3}
-
-fail() {
-  echo "FAIL: $*" >&2
-  exit 1
-}
-[[ -x $cspm ]] || fail "no cspm program $cspm"
-[[ -n $scratch && $scratch != / ]] || fail "bad scratch folder '$scratch'"
-if ! "$python" -c 'import numpy, matplotlib' 2>/dev/null; then
-  echo "SKIP: $python lacks numpy or matplotlib" >&2
-  exit 77
-fi
-rm -rf "$scratch"
-mkdir -p "$scratch"
-
-check_png() {
-  [[ -f $1 ]] || fail "missing $1"
-  [[ $(head -c 8 "$1" | od -An -tx1 | tr -d ' \n') == 89504e470d0a1a0a ]] || fail "$1 is not a PNG"
-}
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+require_python numpy matplotlib
+fresh_scratch
 
 cat >"$scratch/tiny.ini" <<INI
 [study]
