@@ -46,9 +46,7 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
   if (source_.empty()) return ps;
   const Index g = Index(source_.size());
   // The owned particles first, then the ghosts; ext_ has the fields of ps.
-  bool sized = ext_.size() == n + g && ext_.fields.size() == ps.fields.size();
-  for (const auto& [name, f] : ps.fields) sized = sized && ext_.fields.count(name);
-  if (!sized) {
+  if (!ext_.shaped_like(ps, n + g)) {
     ext_.fields = ps.fields;
     ext_.resize(n + g);  // every entry is written below
   }

@@ -183,7 +183,7 @@ class Simulation : public System<Dim> {
         dt_max_ = std::max(dt_max_, dt);
         ctx_.t = t;
         ctx_.dt = dt;
-        if (last_good.same_shape(ps_))
+        if (last_good.shaped_like(ps_, ps_.size()))
           last_good.copy_from(ps_, ps_.size());
         else
           last_good = ps_;

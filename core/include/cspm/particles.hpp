@@ -53,12 +53,12 @@ struct Particles {
   /// Volume V_i = m_i / rho_i.
   double volume(Index i) const { return m[i] / rho[i]; }
 
-  /// Whether `o` has the same size and fields (so copy_from needs no allocation).
-  bool same_shape(const Particles& o) const {
-    if (size() != o.size() || fields.size() != o.fields.size()) return false;
+  /// Whether this store has n entries and the fields of `o`, so copy_from(o, ...) needs no
+  /// allocation.
+  bool shaped_like(const Particles& o, Index n) const {
+    if (size() != n || fields.size() != o.fields.size()) return false;
     for (const auto& [name, f] : o.fields)
-      if (auto it = fields.find(name); it == fields.end() || it->second.size() != f.size())
-        return false;
+      if (auto it = fields.find(name); it == fields.end() || it->second.size() != n) return false;
     return true;
   }
 
