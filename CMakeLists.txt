@@ -38,10 +38,17 @@ find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 # byte-identical).
 add_compile_options(-fno-math-errno)
 
+# Code for the machine that builds it (AVX2/AVX-512 and FMA where it has them): the kernel,
+# pair and gradient loops run on wider vectors. Off for a binary that must run on other CPUs.
+option(CSPM_NATIVE "Compile for the building machine's CPU (-march=native)" ON)
+
 add_library(cspm_warnings INTERFACE)
 target_compile_options(cspm_warnings INTERFACE -Wall -Wextra $<$<BOOL:${CSPM_WERROR}>:-Werror>
   # GCC 12 reports false -Wrestrict positives on "literal" + std::string (GCC bug 105329).
-  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>
+  # ... and -Wmaybe-uninitialized ones inside its own AVX-512 intrinsics, which Eigen's
+  # reductions use under -march=native (GCC bug 105593, fixed in GCC 13).
+  $<$<AND:$<BOOL:${CSPM_NATIVE}>,$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-maybe-uninitialized>)
 if(CSPM_SANITIZE)
   string(REPLACE ";" "," _san "${CSPM_SANITIZE}")
   add_compile_options(-fsanitize=${_san} -fno-omit-frame-pointer -g)

@@ -18,6 +18,13 @@ target_link_libraries(cspm_core
   PRIVATE cspm_warnings Boost::filesystem ${CMAKE_DL_LIBS}
           VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_link_options(cspm_core PRIVATE -Wl,--no-undefined)
+# PUBLIC: plugins (in-tree and built against an installed cspm) get the same instruction set,
+# hence the same Eigen alignment, as the core they are loaded into. No contraction into FMA:
+# a loop's vector body and its scalar remainder would round differently, and results would
+# depend on where a row or a thread's range starts.
+if(CSPM_NATIVE)
+  target_compile_options(cspm_core PUBLIC -march=native -ffp-contract=off)
+endif()
 # The grad W loop of the pair pass vectorises only if its r > 0 test may run unconditionally.
 # -fno-trapping-math changes no value (only FP exception flags may differ).
 set_source_files_properties(src/neighbours.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)

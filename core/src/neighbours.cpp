@@ -55,10 +55,13 @@ void pair_pass(Neighbours<Dim>& nb, const Points<Dim>& x, const Scalars& h,
             const double dd = xi[d] - xs[Dim * j + d];
             r2 += dd * dd;
           }
-          r[k] = std::sqrt(r2);
+          r[k] = r2;
           hh[k] = 0.5 * (hi + hs[j]);
         }
       }
+      // A loop of its own, so that the square roots run on full vectors (in the gather loop
+      // above they were scalar: half of the pass's time).
+      for (Index k = 0; k < len; ++k) r[k] = std::sqrt(r[k]);
       kernel.evaluate(r, hh, Grads ? wk : ws + b, dw, len);
       if constexpr (Grads) {
         for (Index k = 0; k < len; ++k) {
