@@ -49,41 +49,48 @@ void VerletList<Dim>::update(NeighbourSearch<Dim>& search, const Points<Dim>& x,
     ++builds_;
   }
   const double half = 0.5 * support;
-  const double* xs = x.data();
-  const double* hs = h.data();
-  const Index* co = candidates_.offset.data();
-  const NeighbourIndex* cj = candidates_.j.data();
-  // Whether candidate j of row i (xi, hi) is a neighbour: the criterion of neighbours.hpp.
-  auto keep = [=](const double* xi, double hi, Index j) {
-    double r2 = 0;
-    for (int d = 0; d < Dim; ++d) {
-      const double dd = xi[d] - xs[Dim * j + d];
-      r2 += dd * dd;
-    }
-    const double reach = half * (hi + hs[j]);
-    return r2 < reach * reach;
-  };
   // One pass into per-thread buffers (contiguous row ranges), then their concatenation.
   out.offset.resize(std::size_t(rows) + 1);
   out.offset[0] = 0;
-  Index* off = out.offset.data();
   const int threads = omp_get_max_threads();
   if (buffers_.size() < std::size_t(threads)) buffers_.resize(std::size_t(threads));
   base_.assign(std::size_t(threads) + 1, 0);
 #pragma omp parallel num_threads(threads)
   {
+    // Locals of the thread: nothing in the loops below is reloaded from the shared frame.
+    const double* xs = x.data();
+    const double* hs = h.data();
+    const Index* co = candidates_.offset.data();
+    const NeighbourIndex* cj = candidates_.j.data();
+    Index* off = out.offset.data();
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     const Index first = rows * t / nt, last = rows * (t + 1) / nt;
     std::vector<NeighbourIndex>& buf = buffers_[std::size_t(t)];
     buf.resize(std::size_t(co[last] - co[first]));  // at most every candidate
+    NeighbourIndex* to = buf.data();
     Index k = 0;
     for (Index i = first; i < last; ++i) {
       const double* xi = xs + Dim * i;
       const double hi = hs[i];
-      const bool filtered = filter && filter->applies(i);
-      for (Index e = co[i]; e < co[i + 1]; ++e) {
-        buf[std::size_t(k)] = cj[e];  // kept only if it passes: k advances then
-        k += keep(xi, hi, cj[e]) && (!filtered || filter->keep(i, cj[e]));
+      // Whether candidate j is a neighbour: the criterion of neighbours.hpp. Every candidate
+      // is written and kept only if it passes (k advances then): no branch per candidate.
+      const auto within = [&](NeighbourIndex j) {
+        const double* xj = xs + Dim * Index(j);
+        double r2 = 0;
+        for (int d = 0; d < Dim; ++d) r2 += (xi[d] - xj[d]) * (xi[d] - xj[d]);
+        const double reach = half * (hi + hs[j]);
+        return r2 < reach * reach;
+      };
+      if (filter && filter->applies(i)) {
+        for (Index e = co[i]; e < co[i + 1]; ++e) {
+          to[k] = cj[e];
+          k += within(cj[e]) && filter->keep(i, cj[e]);
+        }
+      } else {
+        for (Index e = co[i]; e < co[i + 1]; ++e) {
+          to[k] = cj[e];
+          k += within(cj[e]);
+        }
       }
       off[i + 1] = k;
     }

@@ -60,14 +60,13 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     // (x - lo) / cell (relative error ~1e-16 times the cell count per axis).
     inv_cell_ = 1.0 / (reach * (1.0 + 1e-6));
     bin(x, h, n, lo);
-    fill_rows(rows, out, [&](Index i, auto&& emit) { scan(pos_[std::size_t(i)], support, emit); });
+    fill_rows(support, rows, out);
   }
 
  private:
-  /// Rows [0, rows) into out: row(i, emit) calls emit(j) per neighbour; one pass into per-thread
-  /// buffers (contiguous row ranges), then their concatenation.
-  template <class Row>
-  void fill_rows(Index rows, cspm::Neighbours<Dim>& out, Row&& row) {
+  /// Rows [0, rows) into out: one pass into per-thread buffers (contiguous row ranges), then
+  /// their concatenation.
+  void fill_rows(double support, Index rows, cspm::Neighbours<Dim>& out) {
     const int threads = omp_get_max_threads();
     if (buffers_.size() < std::size_t(threads)) buffers_.resize(std::size_t(threads));
     base_.assign(std::size_t(threads) + 1, 0);
@@ -77,12 +76,12 @@ class CellList : public cspm::NeighbourSearch<Dim> {
       const int t = omp_get_thread_num(), nt = omp_get_num_threads();
       const Index first = rows * t / nt, last = rows * (t + 1) / nt;
       std::vector<cspm::NeighbourIndex>& buf = buffers_[std::size_t(t)];
-      buf.clear();
+      Index end = 0;
       for (Index i = first; i < last; ++i) {
-        row(i, [&](Index j) { buf.push_back(cspm::NeighbourIndex(j)); });
-        offset[i + 1] = Index(buf.size());
+        end = scan(pos_[std::size_t(i)], support, buf, end);
+        offset[i + 1] = end;
       }
-      cspm::join_thread_rows(t, nt, first, last, buf.data(), Index(buf.size()), base_, out);
+      cspm::join_thread_rows(t, nt, first, last, buf.data(), end, base_, out);
     }
   }
 
@@ -235,15 +234,18 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     }
   }
 
-  /// Calls emit(j) for every neighbour j (original index) of the particle at sorted position k:
-  /// the particles of the buckets of its 3^Dim adjacent cells, each bucket visited once (two
-  /// cells may share a bucket; its particles are distance-checked anyway).
-  template <class Emit>
-  void scan(Index k, double support, Emit&& emit) const {
+  /// Writes every neighbour j (original index) of the particle at sorted position k into buf
+  /// from position `end` on, and returns the new end: the particles of the buckets of its 3^Dim
+  /// adjacent cells, each bucket visited once (two cells may share a bucket; its particles are
+  /// distance-checked anyway). buf only grows. Every candidate is written and kept only if it
+  /// passes (end advances then): no branch per candidate.
+  Index scan(Index k, double support, std::vector<cspm::NeighbourIndex>& buf, Index end) const {
     constexpr int kCells = Dim == 1 ? 3 : Dim == 2 ? 9 : 27;
     const std::int64_t* c = scoord_.data() + Dim * k;
-    const double* xk = xs_.data() + Dim * k;
-    const double hk = hs_[std::size_t(k)];
+    const double* xs = xs_.data();
+    const double* hs = hs_.data();
+    const Index* id = id_.data();
+    const double hk = hs[k];
     std::size_t seen[kCells];
     int nseen = 0;
     for (int cell = 0; cell < kCells; ++cell) {
@@ -252,11 +254,17 @@ class CellList : public cspm::NeighbourSearch<Dim> {
       const std::size_t b = bucket(cc);
       if (std::find(seen, seen + nseen, b) != seen + nseen) continue;
       seen[nseen++] = b;
-      for (Index m = start_[b], end = start_[b + 1]; m < end; ++m)
-        if (m != k && cspm::neighbours::within_support<Dim>(xk, xs_.data() + Dim * m, hk,
-                                                            hs_[std::size_t(m)], support))
-          emit(id_[std::size_t(m)]);
+      const Index from = start_[b], to = start_[b + 1];
+      if (buf.size() < std::size_t(end + to - from))
+        buf.resize(std::max(2 * buf.size(), std::size_t(end + to - from)));
+      cspm::NeighbourIndex* out = buf.data();
+      for (Index m = from; m < to; ++m) {
+        out[end] = cspm::NeighbourIndex(id[m]);
+        end += (m != k) & cspm::neighbours::within_support<Dim>(xs + Dim * k, xs + Dim * m, hk,
+                                                                hs[m], support);
+      }
     }
+    return end;
   }
 
   double inv_cell_ = 0;
