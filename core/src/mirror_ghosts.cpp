@@ -3,6 +3,7 @@
 #include "mirror_ghosts.hpp"
 
 #include <cmath>
+#include <cspm/parallel.hpp>
 
 namespace cspm {
 
@@ -13,11 +14,15 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
   const Index n = ps.n_owned;
   source_.clear();
   wall_.clear();
+  shifts_.resize(walls.size());
+  plates_.clear();
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    shifts_[w] = walls[w].shift(t);
+    if (walls[w].two_sided) plates_.push_back(w);
+  }
   if (!enabled_) return ps;
   // One pass over the particles finds (wall, particle) pairs in particle order; a counting
   // sort by wall then gives the ghosts wall by wall, particles ascending within each.
-  shifts_.resize(walls.size());
-  for (std::size_t w = 0; w < walls.size(); ++w) shifts_[w] = walls[w].shift(t);
   parallel_collect(n, found_, [&](Index i, std::vector<std::pair<std::size_t, Index>>& out) {
     const Vec<Dim> y = ps.x.col(i);
     const double reach = support * ps.h[i];
@@ -51,18 +56,20 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
     ext_.resize(n + g);  // every entry is written below
   }
   ext_.copy_from(ps, n);
-  for (Index k = 0; k < g; ++k) {
-    const Index i = source_[std::size_t(k)], gi = n + k;
-    const Wall<Dim>& wall = walls[wall_[std::size_t(k)]];
-    const Vec<Dim>& nrm = wall.normal;
-    const double d = wall.distance(ps.x.col(i), t);
-    const Vec<Dim> vb = wall.velocity_at(t);
-    ext_.x.col(gi) = ps.x.col(i) - 2 * d * nrm;
-    ext_.v.col(gi) = ps.v.col(i) - 2 * (ps.v.col(i) - vb).dot(nrm) * nrm;
-    for (auto* f : {&ext_.m, &ext_.rho, &ext_.u, &ext_.p, &ext_.c, &ext_.h}) (*f)[gi] = (*f)[i];
-    ext_.flags[gi] = kFlagGhost;
-    for (auto& [name, f] : ext_.fields) f[gi] = f[i];
-  }
+  parallel_chunks(g, [&](Index first, Index last) {
+    for (Index k = first; k < last; ++k) {
+      const Index i = source_[std::size_t(k)], gi = n + k;
+      const Wall<Dim>& wall = walls[wall_[std::size_t(k)]];
+      const Vec<Dim>& nrm = wall.normal;
+      const double d = wall.distance(ps.x.col(i), t);
+      const Vec<Dim> vb = wall.velocity_at(t);
+      ext_.x.col(gi) = ps.x.col(i) - 2 * d * nrm;
+      ext_.v.col(gi) = ps.v.col(i) - 2 * (ps.v.col(i) - vb).dot(nrm) * nrm;
+      for (auto* f : {&ext_.m, &ext_.rho, &ext_.u, &ext_.p, &ext_.c, &ext_.h}) (*f)[gi] = (*f)[i];
+      ext_.flags[gi] = kFlagGhost;
+      for (auto& [name, f] : ext_.fields) f[gi] = f[i];
+    }
+  });
   ext_.n_owned = n;
   return ext_;
 }
@@ -72,16 +79,21 @@ MirrorGhosts<Dim>::PlateFilter::PlateFilter(const MirrorGhosts& g, const Particl
                                             const std::vector<Wall<Dim>>& walls, double t,
                                             double support)
     : g_(g), ps_(ps), walls_(walls), t_(t) {
-  for (const auto& w : walls) any_ = any_ || w.two_sided;
-  if (any_ && ps.size() > 0) reach_ = 2 * support * ps.h.maxCoeff();
+  if (any() && ps.size() > 0) reach_ = 2 * support * ps.h.maxCoeff();
 }
 
 template <int Dim>
 bool MirrorGhosts<Dim>::PlateFilter::applies(Index i) const {
-  for (const auto& w : walls_)
-    if (w.two_sided && std::abs(w.distance(ps_.x.col(i), t_)) < reach_ &&
-        w.covers(ps_.x.col(i), t_, reach_))
+  // w.distance(y, t_) and w.covers(y, t_, reach_) with the build's shift of each plate.
+  const Vec<Dim> y = ps_.x.col(i);
+  for (const std::size_t p : g_.plates_) {
+    const Wall<Dim>& w = walls_[p];
+    const Vec<Dim> r = y - w.point - g_.shifts_[p];
+    const double d = w.normal.dot(r);
+    if (std::abs(d) < reach_ &&
+        (std::isinf(w.half_extent) || (r - d * w.normal).norm() <= w.half_extent + reach_))
       return true;
+  }
   return false;
 }
 
@@ -95,8 +107,8 @@ bool MirrorGhosts<Dim>::PlateFilter::keep(Index i, Index j) const {
     const bool same_face = (gw.distance(xi, t_) > 0) == (gw.distance(source, t_) > 0);
     return same_face && gw.crossed(xi, t_, xj, t_);
   }
-  for (const auto& w : walls_)
-    if (w.two_sided && w.crossed(xi, t_, xj, t_)) return false;
+  for (const std::size_t p : g_.plates_)
+    if (walls_[p].crossed(xi, t_, xj, t_)) return false;
   return true;
 }
 

@@ -36,13 +36,13 @@ class MirrorGhosts {
   /// CSPM pressure gradient of a particle on the shocked face sees the unshocked gas behind it.
   /// The filter drops each pair whose segment x_i -> x_j crosses a plate; a plate's ghost is seen
   /// only from its source's face, through the plate. `support` bounds the pair distance
-  /// (support x h). Valid while ps, walls and this build are.
+  /// (support x h). Valid while ps, walls and this build are, for the build's t.
   class PlateFilter : public PairFilter {
    public:
     PlateFilter(const MirrorGhosts& g, const Particles<Dim>& ps,
                 const std::vector<Wall<Dim>>& walls, double t, double support);
     /// Whether any wall is a plate (else the filter drops nothing).
-    bool any() const { return any_; }
+    bool any() const { return !g_.plates_.empty(); }
     /// Only a row i within 2R of a plate (R = support x max h, the longest pair) can hold a pair
     /// through it or a plate's ghost (itself within R of the plate).
     bool applies(Index i) const override;
@@ -53,7 +53,6 @@ class MirrorGhosts {
     const Particles<Dim>& ps_;
     const std::vector<Wall<Dim>>& walls_;
     double t_, reach_ = 0;
-    bool any_ = false;
   };
 
  private:
@@ -63,6 +62,7 @@ class MirrorGhosts {
   long layout_ = 0;
   Particles<Dim> ext_;
   std::vector<Vec<Dim>> shifts_;                      // wall displacements at the build's t
+  std::vector<std::size_t> plates_;                   // the two-sided walls
   std::vector<std::pair<std::size_t, Index>> found_;  // (wall, particle) in particle order
   std::vector<std::size_t> first_;                    // counting sort of found_ by wall
   std::vector<Index> source_;                         // ghost k mirrors owned particle source_[k]
