@@ -329,6 +329,8 @@ class Simulation : public System<Dim> {
     for (const auto& b : model_.boundaries) stats.merge(b->statistics());
     stats["neighbour_searches"] = double(rate_search_->verlet().builds());
     stats["neighbour_list_updates"] = double(rate_search_->verlet().updates());
+    stats["stabilizer_neighbour_searches"] = double(wall_search_->verlet().builds());
+    stats["stabilizer_neighbour_list_updates"] = double(wall_search_->verlet().updates());
     const Totals<Dim> final_t = totals(ps_);
     const SummaryInput<Dim> in{
         .result = res,

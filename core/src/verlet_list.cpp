@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cspm/big_vector.hpp>
 #include <cspm/parallel.hpp>
 #include <cspm/thread_rows.hpp>
 #include <cspm/verlet_list.hpp>
@@ -39,8 +40,8 @@ void VerletList<Dim>::update(NeighbourSearch<Dim>& search, const Points<Dim>& x,
   ++updates_;
   if (!valid(x, h, support, skin, rows, layout)) {
     search.build(x, h, support * (1 + skin), rows, candidates_);
-    x0_.resize(Dim, x.cols());
-    h0_.resize(h.size());
+    resize_big(x0_, Dim, x.cols());
+    resize_big(h0_, h.size(), 1);
     parallel_chunks(x.cols(), [&](Index b, Index e) {  // each thread copies what it checks
       x0_.middleCols(b, e - b) = x.middleCols(b, e - b);
       h0_.segment(b, e - b) = h.segment(b, e - b);
@@ -65,7 +66,7 @@ void VerletList<Dim>::update(NeighbourSearch<Dim>& search, const Points<Dim>& x,
     Index* off = out.offset.data();
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     const Index first = rows * t / nt, last = rows * (t + 1) / nt;
-    std::vector<NeighbourIndex>& buf = buffers_[std::size_t(t)];
+    BigVector<NeighbourIndex>& buf = buffers_[std::size_t(t)];
     buf.resize(std::size_t(co[last] - co[first]));  // at most every candidate
     NeighbourIndex* to = buf.data();
     Index k = 0;

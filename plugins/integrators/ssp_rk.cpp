@@ -1,6 +1,7 @@
 // Strong-stability-preserving Runge-Kutta schemes in Shu-Osher form for x, v, rho, u:
 // stage k: y <- a_k y0 + (1 - a_k) (y + dt f(y)); SSP-RK2 (Heun) a = {0, 1/2}, SSP-RK3 {0, 3/4,
 // 1/3}.
+#include <cspm/big_vector.hpp>
 #include <cspm/integrator.hpp>
 #include <cspm/parallel.hpp>
 #include <cspm/plugin.hpp>
@@ -16,10 +17,10 @@ class SspRk : public Integrator<Dim> {
 
   void step(Particles<Dim>& ps, double dt, System<Dim>& system) override {
     const Index n = ps.n_owned;
-    x0_.resize(Dim, n);
-    v0_.resize(Dim, n);
-    rho0_.resize(n);
-    u0_.resize(n);
+    resize_big(x0_, Dim, n);
+    resize_big(v0_, Dim, n);
+    resize_big(rho0_, n, 1);
+    resize_big(u0_, n, 1);
     parallel_chunks(n, [&](Index b, Index e) {
       x0_.middleCols(b, e - b) = ps.x.middleCols(b, e - b);
       v0_.middleCols(b, e - b) = ps.v.middleCols(b, e - b);

@@ -75,7 +75,7 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     {
       const int t = omp_get_thread_num(), nt = omp_get_num_threads();
       const Index first = rows * t / nt, last = rows * (t + 1) / nt;
-      std::vector<cspm::NeighbourIndex>& buf = buffers_[std::size_t(t)];
+      cspm::BigVector<cspm::NeighbourIndex>& buf = buffers_[std::size_t(t)];
       Index end = 0;
       for (Index i = first; i < last; ++i) {
         end = scan(pos_[std::size_t(i)], support, buf, end);
@@ -237,9 +237,9 @@ class CellList : public cspm::NeighbourSearch<Dim> {
   /// Writes every neighbour j (original index) of the particle at sorted position k into buf
   /// from position `end` on, and returns the new end: the particles of the buckets of its 3^Dim
   /// adjacent cells, each bucket visited once (two cells may share a bucket; its particles are
-  /// distance-checked anyway). buf only grows. Every candidate is written and kept only if it
+  /// distance-checked anyway). buf never shrinks. Every candidate is written and kept only if it
   /// passes (end advances then): no branch per candidate.
-  Index scan(Index k, double support, std::vector<cspm::NeighbourIndex>& buf, Index end) const {
+  Index scan(Index k, double support, cspm::BigVector<cspm::NeighbourIndex>& buf, Index end) const {
     constexpr int kCells = Dim == 1 ? 3 : Dim == 2 ? 9 : 27;
     const std::int64_t* c = scoord_.data() + Dim * k;
     const double* xs = xs_.data();
@@ -255,8 +255,8 @@ class CellList : public cspm::NeighbourSearch<Dim> {
       if (std::find(seen, seen + nseen, b) != seen + nseen) continue;
       seen[nseen++] = b;
       const Index from = start_[b], to = start_[b + 1];
-      if (buf.size() < std::size_t(end + to - from))
-        buf.resize(std::max(2 * buf.size(), std::size_t(end + to - from)));
+      // resize grows the capacity geometrically but writes (and so maps) only what is used
+      if (buf.size() < std::size_t(end + to - from)) buf.resize(std::size_t(end + to - from));
       cspm::NeighbourIndex* out = buf.data();
       for (Index m = from; m < to; ++m) {
         out[end] = cspm::NeighbourIndex(id[m]);
@@ -269,16 +269,16 @@ class CellList : public cspm::NeighbourSearch<Dim> {
 
   double inv_cell_ = 0;
   int shift_ = 60;
-  std::vector<Index> start_;            // bucket b holds sorted positions [start_[b], start_[b+1])
-  std::vector<Index> cursor_;           // counting-sort cursors
-  std::vector<std::size_t> bucket_of_;  // bucket of particle i
-  std::vector<std::int64_t> coord_;     // cell coordinates of particle i
-  std::vector<Index> id_;               // original index of sorted position k
-  std::vector<Index> pos_;              // sorted position of particle i
-  std::vector<std::int64_t> scoord_;    // cell coordinates of sorted position k
-  std::vector<double> xs_;              // positions in sorted order
-  std::vector<double> hs_;              // smoothing lengths in sorted order
-  std::vector<std::vector<cspm::NeighbourIndex>> buffers_;  // per-thread rows, then joined
+  cspm::BigVector<Index> start_;   // bucket b holds sorted positions [start_[b], start_[b+1])
+  cspm::BigVector<Index> cursor_;  // counting-sort cursors
+  cspm::BigVector<std::size_t> bucket_of_;  // bucket of particle i
+  cspm::BigVector<std::int64_t> coord_;     // cell coordinates of particle i
+  cspm::BigVector<Index> id_;               // original index of sorted position k
+  cspm::BigVector<Index> pos_;              // sorted position of particle i
+  cspm::BigVector<std::int64_t> scoord_;    // cell coordinates of sorted position k
+  cspm::BigVector<double> xs_;              // positions in sorted order
+  cspm::BigVector<double> hs_;              // smoothing lengths in sorted order
+  std::vector<cspm::BigVector<cspm::NeighbourIndex>> buffers_;  // per-thread rows, then joined
   std::vector<Index> base_;                     // where each thread's rows start in out.j
   std::vector<std::pair<Index, Index>> pairs_;  // 1D: pairs (m < k) in sorted positions
   std::vector<Index> count_;                    // 1D: neighbours per sorted position

@@ -1,6 +1,7 @@
 // Velocity field smoothing (METHOD.md section 5, Eq. 31): after every step the Shepard average
 // v_i <- sum_j v_j W'_ij V_j / sum_j W'_ij V_j (self term included) over h' = h_factor x h.
 #include <algorithm>
+#include <cspm/big_vector.hpp>
 #include <cspm/plugin.hpp>
 #include <cspm/stabilizer.hpp>
 #include <cspm/verlet_list.hpp>
@@ -39,12 +40,12 @@ class VelocitySmoothing : public Stabilizer<Dim> {
     nb_.compute_pairs(all.x, h_, kernel, PairData::values);
 
     // Self terms W'(0, h'_i) of the owned particles.
-    if (zeros_.size() != n) zeros_.setZero(n);
-    w0_.resize(n);
-    dw0_.resize(n);
+    if (zeros_.size() != n) zero_big(zeros_, n, 1);
+    resize_big(w0_, n, 1);
+    resize_big(dw0_, n, 1);
     kernel.evaluate(zeros_.data(), h_.data(), w0_.data(), dw0_.data(), n);
 
-    if (v_new_.cols() != n) v_new_.resize(Dim, n);
+    resize_big(v_new_, Dim, n);
     volume_.resize(std::size_t(all.size()));
     double max_change = 0;
 #pragma omp parallel

@@ -2,6 +2,7 @@
 // rate evaluation: grad_i W_ij = dW/dr(r_ij, h_ij) (x_i - x_j) / r_ij (METHOD.md section 4).
 #pragma once
 
+#include <cspm/big_vector.hpp>
 #include <cspm/kernel.hpp>
 #include <cspm/types.hpp>
 #include <cstdint>
@@ -26,9 +27,9 @@ void check_neighbour_points(Index points, const char* who);
 template <int Dim>
 struct Neighbours {
   std::vector<Index> offset;       // row i is [offset[i], offset[i+1])
-  std::vector<NeighbourIndex> j;   // neighbour index per entry
-  std::vector<double> dwdr_r;      // dW/dr(r_ij, h_ij) / r_ij (0 at r = 0) (PairData::gradients)
-  std::vector<double> w;           // W(r_ij, h_ij) (PairData::values)
+  BigVector<NeighbourIndex> j;     // neighbour index per entry
+  BigVector<double> dwdr_r;        // dW/dr(r_ij, h_ij) / r_ij (0 at r = 0) (PairData::gradients)
+  BigVector<double> w;             // W(r_ij, h_ij) (PairData::values)
   const Points<Dim>* x = nullptr;  // the positions of the last compute_pairs
 
   Index rows() const { return offset.empty() ? 0 : Index(offset.size()) - 1; }

@@ -2,6 +2,7 @@
 // Owned particles are [0, n_owned); ghost/halo particles follow in [n_owned, size()).
 #pragma once
 
+#include <cspm/big_vector.hpp>
 #include <cspm/parallel.hpp>
 #include <cspm/types.hpp>
 #include <cstdint>
@@ -35,18 +36,18 @@ struct Particles {
   Index size() const { return m.size(); }
 
   void resize(Index n) {
-    x.setZero(Dim, n);
-    v.setZero(Dim, n);
-    for (Scalars* s : {&m, &rho, &u, &p, &c, &h}) s->setZero(n);
-    flags.setZero(n);
-    for (auto& f : fields) f.second.setZero(n);
+    zero_big(x, Dim, n);
+    zero_big(v, Dim, n);
+    for (Scalars* s : {&m, &rho, &u, &p, &c, &h}) zero_big(*s, n, 1);
+    zero_big(flags, n, 1);
+    for (auto& f : fields) zero_big(f.second, n, 1);
     n_owned = n;
   }
 
   /// Returns the named extra field, creating it (zero) if absent.
   Scalars& require_field(const std::string& name) {
     auto [it, inserted] = fields.try_emplace(name);
-    if (inserted) it->second.setZero(size());
+    if (inserted) zero_big(it->second, size(), 1);
     return it->second;
   }
 

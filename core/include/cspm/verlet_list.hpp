@@ -39,8 +39,8 @@ class VerletList {
   Points<Dim> x0_;              // positions and smoothing lengths at the last build
   Scalars h0_;
   long layout_ = -1;
-  std::vector<std::vector<NeighbourIndex>> buffers_;  // per-thread rows before concatenation
-  std::vector<Index> base_;                           // where each thread's rows start in out.j
+  std::vector<BigVector<NeighbourIndex>> buffers_;  // per-thread rows before concatenation
+  std::vector<Index> base_;                         // where each thread's rows start in out.j
   long builds_ = 0, updates_ = 0;
 };
 
