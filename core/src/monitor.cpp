@@ -3,6 +3,7 @@
 #include "monitor.hpp"
 
 #include <cmath>
+#include <cspm/parallel.hpp>
 #include <sstream>
 
 namespace cspm {
@@ -20,17 +21,20 @@ std::optional<Instability<Dim>> StabilityMonitor<Dim>::check(const Particles<Dim
                                                              const std::vector<Wall<Dim>>& walls,
                                                              double t0, double t1) const {
   const Index n = ps.n_owned;
-  Index bad = n;
-#pragma omp parallel for schedule(static) reduction(min : bad)
-  for (Index i = 0; i < n; ++i) {
-    const bool ok = ps.x.col(i).allFinite() && ps.v.col(i).allFinite() &&
-                    std::isfinite(ps.rho[i]) && std::isfinite(ps.u[i]) && ps.rho[i] > 0 &&
-                    ps.p[i] > 0 && ps.v.col(i).norm() <= speed_limit_;
-    bool inside = true;
-    for (const auto& w : walls)
-      if (w.crossed(before.col(i), t0, ps.x.col(i), t1)) inside = false;
-    if (!ok || !inside) bad = std::min(bad, i);
-  }
+  const auto first_bad = [&](Index b, Index e) {  // the first particle in [b, e) that fails
+    for (Index i = b; i < e; ++i) {
+      const bool ok = ps.x.col(i).allFinite() && ps.v.col(i).allFinite() &&
+                      std::isfinite(ps.rho[i]) && std::isfinite(ps.u[i]) && ps.rho[i] > 0 &&
+                      ps.p[i] > 0 && ps.v.col(i).norm() <= speed_limit_;
+      bool inside = true;
+      for (const auto& w : walls)
+        if (w.crossed(before.col(i), t0, ps.x.col(i), t1)) inside = false;
+      if (!ok || !inside) return i;
+    }
+    return n;
+  };
+  const Index bad =
+      parallel_reduce(n, n, first_bad, [](Index a, Index b) { return std::min(a, b); });
   if (bad == n) return std::nullopt;
   Instability<Dim> r;
   r.particle = bad;

@@ -1,9 +1,8 @@
 // Pair geometry and kernel values cached per neighbour entry, computed once per rate evaluation
 // and shared by the approximation and the stabilizers (grad_i W_ij = dW/dr (x_i - x_j) / r).
-#include <omp.h>
-
 #include <cmath>
 #include <cspm/neighbours.hpp>
+#include <cspm/parallel.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -34,10 +33,8 @@ void pair_pass(Neighbours<Dim>& nb, const Points<Dim>& x, const Scalars& h,
   const NeighbourIndex* js = nb.j.data();
   double* fs = Grads ? nb.dwdr_r.data() : nullptr;
   double* ws = Grads ? nullptr : nb.w.data();
-#pragma omp parallel
-  {
+  parallel_region([&](int t, int nt) {
     thread_local std::vector<double> scratch;  // grown to the largest block once per thread
-    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     const Index last = rows * (t + 1) / nt;
     for (Index first = rows * t / nt; first < last;) {
       Index end = first + 1;
@@ -72,7 +69,7 @@ void pair_pass(Neighbours<Dim>& nb, const Points<Dim>& x, const Scalars& h,
       }
       first = end;
     }
-  }
+  });
 }
 
 }  // namespace

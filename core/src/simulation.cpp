@@ -9,6 +9,7 @@
 #include <cspm/atomic_file.hpp>
 #include <cspm/errors.hpp>
 #include <cspm/loader.hpp>
+#include <cspm/parallel.hpp>
 #include <cspm/simulation.hpp>
 #include <cspm/vtk_output.hpp>
 #include <cstdlib>
@@ -88,14 +89,13 @@ class Simulation : public System<Dim> {
     t0 = Clock::now();
     for (auto& b : model_.boundaries) b->modify_gradients(ps, nb_, out, ctx_);
     const Index n = ps.n_owned;
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
+    parallel_for(n, [&](Index i) {
       const double div = out.grad_v[std::size_t(i)].trace();
       out.div_v[i] = div;
       out.drho[i] = -ps.rho[i] * div;
       out.du[i] = -ps.p[i] / ps.rho[i] * div;
       out.dv.col(i) = -out.grad_p.col(i) / ps.rho[i];
-    }
+    });
     for (auto& st : model_.stabilizers) st->add_rates(ps, nb_, out, ctx_);
     timer_.add("rates", t0);
     ++rate_evaluations_;
@@ -106,20 +106,21 @@ class Simulation : public System<Dim> {
     const Index n = ps.n_owned;
     model_.eos->update(ps, 0, n);
     if (s_.variable_h)
-#pragma omp parallel for schedule(static)
-      for (Index i = 0; i < n; ++i) {
+      parallel_for(n, [&](Index i) {
         const double ratio = rho0_[i] / ps.rho[i];  // h = h0 ratio^(1/Dim)
         ps.h[i] = h0_[i] * (Dim == 1 ? ratio : Dim == 2 ? std::sqrt(ratio) : std::cbrt(ratio));
-      }
+      });
   }
 
   double time_step() const {
     if (s_.dt) return *s_.dt;
-    double dt = INFINITY;
-#pragma omp parallel for schedule(static) reduction(min : dt)
-    for (Index i = 0; i < ps_.n_owned; ++i)
-      dt = std::min(dt, ps_.h[i] / (ps_.c[i] + ps_.v.col(i).norm()));
-    return *s_.cfl * dt;
+    const auto smallest = [&](Index b, Index e) {
+      double dt = INFINITY;
+      for (Index i = b; i < e; ++i) dt = std::min(dt, ps_.h[i] / (ps_.c[i] + ps_.v.col(i).norm()));
+      return dt;
+    };
+    return *s_.cfl * parallel_reduce(ps_.n_owned, double(INFINITY), smallest,
+                                     [](double a, double b) { return std::min(a, b); });
   }
 
   RunResult run() {
@@ -189,8 +190,7 @@ class Simulation : public System<Dim> {
           last_good = ps_;
         last_good.n_owned = ps_.n_owned;
         t0 = Clock::now();
-#pragma omp parallel for schedule(static)
-        for (Index i = 0; i < ps_.n_owned; ++i) ps_.flags[i] &= ~kFlagBoundary;
+        parallel_for(ps_.n_owned, [&](Index i) { ps_.flags[i] &= ~kFlagBoundary; });
         try {
           model_.integrator->step(ps_, dt, *this);
         } catch (const NumericalBreakdown& e) {

@@ -21,16 +21,15 @@ bool VerletList<Dim>::valid(const Points<Dim>& x, const Scalars& h, double suppo
   // margin for the rounding of the squared-distance criterion.
   const Index n = x.cols();
   const double half = 0.5 * 0.999 * support;
-  long violations = 0;
-#pragma omp parallel reduction(+ : violations)
-  {
-    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-    for (Index i = n * t / nt; i < n * (t + 1) / nt; ++i) {
+  const auto count = [&](Index b, Index e) {
+    long violations = 0;
+    for (Index i = b; i < e; ++i) {
       const double allowed = half * ((1 + skin) * h0_[i] - h[i]);
       violations += !(allowed > 0 && (x.col(i) - x0_.col(i)).squaredNorm() <= allowed * allowed);
     }
-  }
-  return violations == 0;
+    return violations;
+  };
+  return parallel_reduce(n, 0L, count, [](long a, long b) { return a + b; }) == 0;
 }
 
 template <int Dim>
@@ -56,15 +55,13 @@ void VerletList<Dim>::update(NeighbourSearch<Dim>& search, const Points<Dim>& x,
   const int threads = omp_get_max_threads();
   if (buffers_.size() < std::size_t(threads)) buffers_.resize(std::size_t(threads));
   base_.assign(std::size_t(threads) + 1, 0);
-#pragma omp parallel num_threads(threads)
-  {
+  parallel_region([&](int t, int nt) {
     // Locals of the thread: nothing in the loops below is reloaded from the shared frame.
     const double* xs = x.data();
     const double* hs = h.data();
     const Index* co = candidates_.offset.data();
     const NeighbourIndex* cj = candidates_.j.data();
     Index* off = out.offset.data();
-    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     const Index first = rows * t / nt, last = rows * (t + 1) / nt;
     BigVector<NeighbourIndex>& buf = buffers_[std::size_t(t)];
     buf.resize(std::size_t(co[last] - co[first]));  // at most every candidate
@@ -96,7 +93,7 @@ void VerletList<Dim>::update(NeighbourSearch<Dim>& search, const Points<Dim>& x,
       off[i + 1] = k;
     }
     join_thread_rows(t, nt, first, last, buf.data(), k, base_, out);
-  }
+  });
 }
 
 template class VerletList<1>;

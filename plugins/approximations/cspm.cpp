@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <cspm/approximation.hpp>
+#include <cspm/parallel.hpp>
 #include <cspm/plugin.hpp>
 #include <vector>
 
@@ -18,8 +19,7 @@ class Cspm : public Approximation<Dim> {
     const Index n = ps.n_owned, all = ps.size();
     volume_.resize(std::size_t(all));
     long fallbacks = 0;
-#pragma omp parallel
-    {
+    parallel_region([&](int, int) {
 #pragma omp for schedule(static)
       for (Index j = 0; j < all; ++j) volume_[std::size_t(j)] = ps.volume(j);
 #pragma omp for schedule(static) reduction(+ : fallbacks)
@@ -47,7 +47,7 @@ class Cspm : public Approximation<Dim> {
           out.grad_v[std::size_t(i)] = bv;
         }
       }
-    }
+    });
     fallbacks_ += fallbacks;
     max_fallbacks_ = std::max(max_fallbacks_, fallbacks);
     calls_ += 1;

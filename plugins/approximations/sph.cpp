@@ -1,6 +1,7 @@
 // Standard SPH gradients: symmetric pressure gradient (momentum conserving) and the difference
 // form of the velocity gradient, so Eq. 1-3 become the classical SPH equations of the paper.
 #include <cspm/approximation.hpp>
+#include <cspm/parallel.hpp>
 #include <cspm/plugin.hpp>
 
 namespace cspm {
@@ -13,8 +14,7 @@ class Sph : public Approximation<Dim> {
 
   void gradients(const Particles<Dim>& ps, const Neighbours<Dim>& nb, Rates<Dim>& out) override {
     const Index n = ps.n_owned;
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
+    parallel_for(n, [&](Index i) {
       const double pi_rho2 = ps.p[i] / (ps.rho[i] * ps.rho[i]);
       Vec<Dim> gp = Vec<Dim>::Zero();
       Mat<Dim> gv = Mat<Dim>::Zero();
@@ -26,7 +26,7 @@ class Sph : public Approximation<Dim> {
       }
       out.grad_p.col(i) = ps.rho[i] * gp;
       out.grad_v[std::size_t(i)] = gv / ps.rho[i];
-    }
+    });
   }
 };
 

@@ -2,6 +2,7 @@
 // c = sqrt(gamma p / rho) (Eq. 30); u = p / ((gamma - 1) rho) is its inverse.
 #include <cmath>
 #include <cspm/eos.hpp>
+#include <cspm/parallel.hpp>
 #include <cspm/registry.hpp>
 
 namespace {
@@ -25,11 +26,11 @@ class IdealGas : public cspm::EquationOfState<Dim> {
     double* p = ps.p.data();
     double* c = ps.c.data();
     const double gg = gamma_ * gm1_;
-#pragma omp parallel for schedule(static)
-    for (cspm::Index i = begin; i < end; ++i) {
+    cspm::parallel_for(end - begin, [&](cspm::Index k) {
+      const cspm::Index i = begin + k;
       p[i] = gm1_ * rho[i] * u[i];
       c[i] = std::sqrt(gg * u[i]);
-    }
+    });
   }
 
  private:

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cspm/errors.hpp>
 #include <cspm/neighbours.hpp>
+#include <cspm/parallel.hpp>
 #include <cspm/registry.hpp>
 #include <cspm/thread_rows.hpp>
 #include <cstdint>
@@ -71,9 +72,7 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     if (buffers_.size() < std::size_t(threads)) buffers_.resize(std::size_t(threads));
     base_.assign(std::size_t(threads) + 1, 0);
     Index* offset = out.offset.data();
-#pragma omp parallel num_threads(threads)
-    {
-      const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    cspm::parallel_region([&](int t, int nt) {
       const Index first = rows * t / nt, last = rows * (t + 1) / nt;
       cspm::BigVector<cspm::NeighbourIndex>& buf = buffers_[std::size_t(t)];
       Index end = 0;
@@ -82,7 +81,7 @@ class CellList : public cspm::NeighbourSearch<Dim> {
         offset[i + 1] = end;
       }
       cspm::join_thread_rows(t, nt, first, last, buf.data(), end, base_, out);
-    }
+    });
   }
 
   /// 1D: id_ = the particles by ascending (x, index), pos_ its inverse, xs_ and hs_ in that

@@ -1,5 +1,6 @@
 // Monaghan-Gingold artificial viscosity (METHOD.md section 5, Eq. 28-29): Pi_ij for approaching
 // pairs, added to Dv/Dt as -sum m_j Pi_ij grad W and to Du/Dt as 1/2 sum m_j Pi_ij v_ij.grad W.
+#include <cspm/parallel.hpp>
 #include <cspm/plugin.hpp>
 #include <cspm/stabilizer.hpp>
 
@@ -15,8 +16,7 @@ class ArtificialViscosity : public Stabilizer<Dim> {
   void add_rates(const Particles<Dim>& ps, const Neighbours<Dim>& nb, Rates<Dim>& out,
                  const StepContext<Dim>&) override {
     const Index n = ps.n_owned;
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < n; ++i) {
+    parallel_for(n, [&](Index i) {
       Vec<Dim> dv = Vec<Dim>::Zero();
       double du = 0;
       for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
@@ -35,7 +35,7 @@ class ArtificialViscosity : public Stabilizer<Dim> {
       }
       out.dv.col(i) += dv;
       out.du[i] += du;
-    }
+    });
   }
 
  private:

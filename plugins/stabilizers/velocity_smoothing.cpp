@@ -2,6 +2,7 @@
 // v_i <- sum_j v_j W'_ij V_j / sum_j W'_ij V_j (self term included) over h' = h_factor x h.
 #include <algorithm>
 #include <cspm/big_vector.hpp>
+#include <cspm/parallel.hpp>
 #include <cspm/plugin.hpp>
 #include <cspm/stabilizer.hpp>
 #include <cspm/verlet_list.hpp>
@@ -48,8 +49,7 @@ class VelocitySmoothing : public Stabilizer<Dim> {
     resize_big(v_new_, Dim, n);
     volume_.resize(std::size_t(all.size()));
     double max_change = 0;
-#pragma omp parallel
-    {
+    parallel_region([&](int, int) {
 #pragma omp for schedule(static)
       for (Index j = 0; j < all.size(); ++j) volume_[std::size_t(j)] = all.volume(j);
 #pragma omp for schedule(static) reduction(max : max_change)
@@ -68,7 +68,7 @@ class VelocitySmoothing : public Stabilizer<Dim> {
       }
 #pragma omp for schedule(static)
       for (Index i = 0; i < n; ++i) ps.v.col(i) = v_new_.col(i);
-    }
+    });
 
     calls_ += 1;
     particle_updates_ += double(n);
