@@ -20,7 +20,7 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
     shifts_[w] = walls[w].shift(t);
     if (walls[w].two_sided) plates_.push_back(w);
   }
-  if (!enabled_) return ps;
+  if (!enabled_ || walls.empty()) return ps;
   // One pass over the particles finds (wall, particle) pairs in particle order; a counting
   // sort by wall then gives the ghosts wall by wall, particles ascending within each.
   parallel_collect(n, found_, [&](Index i, std::vector<std::pair<std::size_t, Index>>& out) {

@@ -22,7 +22,8 @@ class Cspm : public Approximation<Dim> {
     parallel_region([&](int, int) {
 #pragma omp for schedule(static)
       for (Index j = 0; j < all; ++j) volume_[std::size_t(j)] = ps.volume(j);
-#pragma omp for schedule(static) reduction(+ : fallbacks)
+      long mine = 0;  // fallbacks of this thread's rows
+#pragma omp for schedule(static)
       for (Index i = 0; i < n; ++i) {
         // M(k, l) = sum_j (x_j - x_i)_l g_k V_j ; b = sum_j (f_j - f_i) g V_j  (dx = x_i - x_j)
         Mat<Dim> m = Mat<Dim>::Zero(), bv = Mat<Dim>::Zero();
@@ -42,11 +43,13 @@ class Cspm : public Approximation<Dim> {
           out.grad_p.col(i) = inv * bp;
           out.grad_v[std::size_t(i)] = inv * bv;
         } else {
-          ++fallbacks;
+          ++mine;
           out.grad_p.col(i) = bp;
           out.grad_v[std::size_t(i)] = bv;
         }
       }
+#pragma omp atomic
+      fallbacks += mine;
     });
     fallbacks_ += fallbacks;
     max_fallbacks_ = std::max(max_fallbacks_, fallbacks);

@@ -52,7 +52,8 @@ class VelocitySmoothing : public Stabilizer<Dim> {
     parallel_region([&](int, int) {
 #pragma omp for schedule(static)
       for (Index j = 0; j < all.size(); ++j) volume_[std::size_t(j)] = all.volume(j);
-#pragma omp for schedule(static) reduction(max : max_change)
+      double mine = 0;  // the largest change among this thread's particles
+#pragma omp for schedule(static)
       for (Index i = 0; i < n; ++i) {
         const double self = w0_[i] * volume_[std::size_t(i)];
         Vec<Dim> num = self * ps.v.col(i);
@@ -64,8 +65,10 @@ class VelocitySmoothing : public Stabilizer<Dim> {
           den += wv;
         }
         v_new_.col(i) = num / den;
-        max_change = std::max(max_change, (v_new_.col(i) - ps.v.col(i)).norm());
+        mine = std::max(mine, (v_new_.col(i) - ps.v.col(i)).norm());
       }
+#pragma omp critical(cspm_velocity_smoothing)
+      max_change = std::max(max_change, mine);
 #pragma omp for schedule(static)
       for (Index i = 0; i < n; ++i) ps.v.col(i) = v_new_.col(i);
     });
