@@ -14,13 +14,12 @@
 
 namespace cspm {
 
-/// Arrays of at least this size go on huge pages. A page fault costs about 6 us on the test
-/// machine (a paravirtualised guest): mapping the arrays of 10^6 particles 4 KiB at a time took
-/// 15-20 % of a short run, and 2 MiB pages take 512x fewer faults. MADV_HUGEPAGE is advice:
-/// where transparent huge pages are off, the pages stay 4 KiB.
+/// Arrays of at least this size go on huge pages. A page fault costs 6-9 us on the test machine
+/// (a paravirtualised guest): mapping the arrays of 10^6 particles 4 KiB at a time took 15-20 %
+/// of a short run, and 2 MiB pages take 512x fewer faults. MADV_HUGEPAGE is advice: where
+/// transparent huge pages are off, the pages stay 4 KiB.
 inline constexpr std::size_t kHugeBytes = std::size_t(4) << 20;
-
-inline constexpr std::size_t kHugePage = std::size_t(2) << 20;
+inline constexpr std::size_t kHugePage = std::size_t(2) << 20;  // x86-64's huge page
 
 /// Asks for huge pages for the whole 2 MiB pages of [p, p + bytes), memory not yet written
 /// (pages already mapped keep their size); nothing below kHugeBytes. The start goes down to a
