@@ -2,6 +2,7 @@
 // from the stage's state, so the ghosts always mirror the current positions and velocities.
 #include "mirror_ghosts.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cspm/parallel.hpp>
 
@@ -79,7 +80,14 @@ MirrorGhosts<Dim>::PlateFilter::PlateFilter(const MirrorGhosts& g, const Particl
                                             const std::vector<Wall<Dim>>& walls, double t,
                                             double support)
     : g_(g), ps_(ps), walls_(walls), t_(t) {
-  if (any() && ps.size() > 0) reach_ = 2 * support * ps.h.maxCoeff();
+  if (any() && ps.size() > 0) {
+    const auto largest = [&](Index b, Index e) {
+      return b < e ? ps.h.segment(b, e - b).maxCoeff() : 0.0;
+    };
+    reach_ = 2 * support * parallel_reduce(ps.size(), 0.0, largest, [](double a, double b) {
+               return std::max(a, b);
+             });
+  }
 }
 
 template <int Dim>
@@ -116,7 +124,13 @@ template <int Dim>
 const Particles<Dim>& WallNeighbours<Dim>::build(const Particles<Dim>& owned, double t,
                                                  double scale, Neighbours<Dim>& out) {
   const Particles<Dim>& ps = ghosts_.build(owned, walls_, t, scale * support_);
-  const Scalars& h = scale == 1 ? ps.h : (h_ = scale * ps.h);
+  if (scale != 1) {
+    resize_big(h_, ps.size(), 1);
+    parallel_chunks(ps.size(), [&](Index b, Index e) {
+      h_.segment(b, e - b) = scale * ps.h.segment(b, e - b);
+    });
+  }
+  const Scalars& h = scale == 1 ? ps.h : h_;
   const typename MirrorGhosts<Dim>::PlateFilter plates(ghosts_, ps, walls_, t, scale * support_);
   verlet_.update(search_, ps.x, h, support_, skin_, ps.n_owned, ghosts_.layout(), out,
                  plates.any() ? &plates : nullptr);

@@ -3,6 +3,7 @@
 #include "wall_probe.hpp"
 
 #include <cmath>
+#include <cspm/parallel.hpp>
 #include <cspm/wall_contact.hpp>
 
 #include "number_text.hpp"
@@ -23,19 +24,33 @@ void WallPressureProbe<Dim>::observe(const Particles<Dim>& ps, const std::vector
                                      double t) {
   if (walls_.empty()) return;
   std::vector<double> row(walls_.size(), 0.0);
+  // The largest p next to the wall (0 if none is larger) and the first particle that has it.
+  struct Largest {
+    double p;
+    Index i;
+  };
+  const auto larger = [](Largest a, Largest b) {
+    return a.p > b.p || (a.p == b.p && a.i < b.i) ? a : b;
+  };
   for (std::size_t k = 0; k < walls_.size(); ++k) {
     const Wall<Dim>& w = walls[walls_[k]];
-    for (Index i = 0; i < ps.n_owned; ++i) {
-      const Vec<Dim> y = ps.x.col(i);
-      const double dn = local_spacing(ps, i);
-      const double d = w.distance(y, t);
-      if ((w.two_sided ? std::abs(d) : d) >= 2 * dn || !w.covers(y, t, dn)) continue;
-      if (ps.p[i] > row[k]) row[k] = ps.p[i];
-      if (ps.p[i] > peak_[k]) {
-        peak_[k] = ps.p[i];
-        peak_t_[k] = t;
-        peak_x_[k] = y;
+    const auto scan = [&](Index b, Index e) {
+      Largest best{0.0, -1};
+      for (Index i = b; i < e; ++i) {
+        const Vec<Dim> y = ps.x.col(i);
+        const double dn = local_spacing(ps, i);
+        const double d = w.distance(y, t);
+        if ((w.two_sided ? std::abs(d) : d) >= 2 * dn || !w.covers(y, t, dn)) continue;
+        if (ps.p[i] > best.p) best = {ps.p[i], i};
       }
+      return best;
+    };
+    const Largest best = parallel_reduce(ps.n_owned, Largest{0.0, -1}, scan, larger);
+    row[k] = best.p;
+    if (best.i >= 0 && best.p > peak_[k]) {
+      peak_[k] = best.p;
+      peak_t_[k] = t;
+      peak_x_[k] = ps.x.col(best.i);
     }
   }
   times_.push_back(t);

@@ -29,14 +29,15 @@ class VelocitySmoothing : public Stabilizer<Dim> {
           "velocity_smoothing: the step context has no kernel or neighbour search");
     const Kernel<Dim>& kernel = *ctx.kernel;
     const Index n = ps.n_owned;
-    h_ = h_factor_ * ps.h;
     // With the walls as in the rates (mirror ghosts, nothing through a plate) when the run
     // provides them, so a wall particle's average is not one-sided; at the end of the step.
     const Particles<Dim>& all =
         ctx.wall_search ? ctx.wall_search->build(ps, ctx.t + ctx.dt, h_factor_, nb_) : ps;
-    if (ctx.wall_search)
-      h_ = h_factor_ * all.h;
-    else
+    resize_big(h_, all.size(), 1);
+    parallel_chunks(all.size(), [&](Index b, Index e) {
+      h_.segment(b, e - b) = h_factor_ * all.h.segment(b, e - b);
+    });
+    if (!ctx.wall_search)
       verlet_.update(*ctx.search, ps.x, h_, kernel.support(), ctx.neighbour_skin, n, 0, nb_);
     nb_.compute_pairs(all.x, h_, kernel, PairData::values);
 
