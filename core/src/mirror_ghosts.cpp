@@ -2,7 +2,6 @@
 // from the stage's state, so the ghosts always mirror the current positions and velocities.
 #include "mirror_ghosts.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <cspm/parallel.hpp>
 
@@ -54,11 +53,12 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
   // The owned particles first, then the ghosts; ext_ has the fields of ps.
   if (!ext_.shaped_like(ps, n + g)) {
     ext_.fields = ps.fields;
-    ext_.resize(n + g);  // every entry is written below
+    ext_.size_for_overwrite(n + g);  // every entry is written below
   }
-  ext_.copy_from(ps, n);
-  parallel_chunks(g, [&](Index first, Index last) {
-    for (Index k = first; k < last; ++k) {
+  // One region: each thread copies its share of the owned particles and of the ghosts.
+  parallel_region([&](int th, int nth) {  // (t is the time here)
+    ext_.copy_range(ps, n * th / nth, n * (th + 1) / nth);
+    for (Index k = g * th / nth; k < g * (th + 1) / nth; ++k) {
       const Index i = source_[std::size_t(k)], gi = n + k;
       const Wall<Dim>& wall = walls[wall_[std::size_t(k)]];
       const Vec<Dim>& nrm = wall.normal;
@@ -66,9 +66,16 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
       const Vec<Dim> vb = wall.velocity_at(t);
       ext_.x.col(gi) = ps.x.col(i) - 2 * d * nrm;
       ext_.v.col(gi) = ps.v.col(i) - 2 * (ps.v.col(i) - vb).dot(nrm) * nrm;
-      for (auto* f : {&ext_.m, &ext_.rho, &ext_.u, &ext_.p, &ext_.c, &ext_.h}) (*f)[gi] = (*f)[i];
+      // From ps, not from ext_: another thread may not have copied particle i yet.
+      for (auto [to, from] : {std::pair{&ext_.m, &ps.m},
+                              {&ext_.rho, &ps.rho},
+                              {&ext_.u, &ps.u},
+                              {&ext_.p, &ps.p},
+                              {&ext_.c, &ps.c},
+                              {&ext_.h, &ps.h}})
+        (*to)[gi] = (*from)[i];
       ext_.flags[gi] = kFlagGhost;
-      for (auto& [name, f] : ext_.fields) f[gi] = f[i];
+      for (auto& [name, f] : ext_.fields) f[gi] = ps.fields.at(name)[i];
     }
   });
   ext_.n_owned = n;
@@ -80,14 +87,7 @@ MirrorGhosts<Dim>::PlateFilter::PlateFilter(const MirrorGhosts& g, const Particl
                                             const std::vector<Wall<Dim>>& walls, double t,
                                             double support)
     : g_(g), ps_(ps), walls_(walls), t_(t) {
-  if (any() && ps.size() > 0) {
-    const auto largest = [&](Index b, Index e) {
-      return b < e ? ps.h.segment(b, e - b).maxCoeff() : 0.0;
-    };
-    reach_ = 2 * support * parallel_reduce(ps.size(), 0.0, largest, [](double a, double b) {
-               return std::max(a, b);
-             });
-  }
+  if (any() && ps.size() > 0) reach_ = 2 * support * ps.h.maxCoeff();  // serial: 1-2 us
 }
 
 template <int Dim>
@@ -124,13 +124,7 @@ template <int Dim>
 const Particles<Dim>& WallNeighbours<Dim>::build(const Particles<Dim>& owned, double t,
                                                  double scale, Neighbours<Dim>& out) {
   const Particles<Dim>& ps = ghosts_.build(owned, walls_, t, scale * support_);
-  if (scale != 1) {
-    resize_big(h_, ps.size(), 1);
-    parallel_chunks(ps.size(), [&](Index b, Index e) {
-      h_.segment(b, e - b) = scale * ps.h.segment(b, e - b);
-    });
-  }
-  const Scalars& h = scale == 1 ? ps.h : h_;
+  const Scalars& h = scale == 1 ? ps.h : (h_ = scale * ps.h);
   const typename MirrorGhosts<Dim>::PlateFilter plates(ghosts_, ps, walls_, t, scale * support_);
   verlet_.update(search_, ps.x, h, support_, skin_, ps.n_owned, ghosts_.layout(), out,
                  plates.any() ? &plates : nullptr);

@@ -33,10 +33,7 @@ class VelocitySmoothing : public Stabilizer<Dim> {
     // provides them, so a wall particle's average is not one-sided; at the end of the step.
     const Particles<Dim>& all =
         ctx.wall_search ? ctx.wall_search->build(ps, ctx.t + ctx.dt, h_factor_, nb_) : ps;
-    resize_big(h_, all.size(), 1);
-    parallel_chunks(all.size(), [&](Index b, Index e) {
-      h_.segment(b, e - b) = h_factor_ * all.h.segment(b, e - b);
-    });
+    h_ = h_factor_ * all.h;  // serial: a parallel region costs more than this copy
     if (!ctx.wall_search)
       verlet_.update(*ctx.search, ps.x, h_, kernel.support(), ctx.neighbour_skin, n, 0, nb_);
     nb_.compute_pairs(all.x, h_, kernel, PairData::values);

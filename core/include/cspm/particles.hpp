@@ -44,6 +44,16 @@ struct Particles {
     n_owned = n;
   }
 
+  /// resize without zeroing, for a caller that writes every entry next.
+  void size_for_overwrite(Index n) {
+    resize_big(x, Dim, n);
+    resize_big(v, Dim, n);
+    for (Scalars* s : {&m, &rho, &u, &p, &c, &h}) resize_big(*s, n, 1);
+    resize_big(flags, n, 1);
+    for (auto& f : fields) resize_big(f.second, n, 1);
+    n_owned = n;
+  }
+
   /// Returns the named extra field, creating it (zero) if absent.
   Scalars& require_field(const std::string& name) {
     auto [it, inserted] = fields.try_emplace(name);
@@ -66,20 +76,23 @@ struct Particles {
   /// Copies every array entry [0, n) of `from` into this store (at least n long, with the
   /// fields of `from`), in parallel chunks; n_owned is left alone.
   void copy_from(const Particles& from, Index n) {
-    parallel_chunks(n, [&](Index b, Index e) {
-      const Index len = e - b;
-      x.middleCols(b, len) = from.x.middleCols(b, len);
-      v.middleCols(b, len) = from.v.middleCols(b, len);
-      for (auto [to, src] : {std::pair{&m, &from.m},
-                             {&rho, &from.rho},
-                             {&u, &from.u},
-                             {&p, &from.p},
-                             {&c, &from.c},
-                             {&h, &from.h}})
-        to->segment(b, len) = src->segment(b, len);
-      flags.segment(b, len) = from.flags.segment(b, len);
-      for (auto& [name, f] : fields) f.segment(b, len) = from.fields.at(name).segment(b, len);
-    });
+    parallel_chunks(n, [&](Index b, Index e) { copy_range(from, b, e); });
+  }
+
+  /// Entries [b, e) of every array from `from` (shaped like this), on the calling thread.
+  void copy_range(const Particles& from, Index b, Index e) {
+    const Index len = e - b;
+    x.middleCols(b, len) = from.x.middleCols(b, len);
+    v.middleCols(b, len) = from.v.middleCols(b, len);
+    for (auto [to, src] : {std::pair{&m, &from.m},
+                           {&rho, &from.rho},
+                           {&u, &from.u},
+                           {&p, &from.p},
+                           {&c, &from.c},
+                           {&h, &from.h}})
+      to->segment(b, len) = src->segment(b, len);
+    flags.segment(b, len) = from.flags.segment(b, len);
+    for (auto& [name, f] : fields) f.segment(b, len) = from.fields.at(name).segment(b, len);
   }
 };
 
