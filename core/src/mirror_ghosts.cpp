@@ -28,8 +28,8 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
     const double reach = support * ps.h[i];
     for (std::size_t w = 0; w < walls.size(); ++w) {
       const Wall<Dim>& wall = walls[w];
-      const double d = wall.normal.dot(y - wall.point - shifts_[w]);  // wall.distance(y, t)
-      if ((d >= 0 || wall.two_sided) && std::abs(d) < reach && wall.covers(y, t, reach))
+      const double d = wall.distance_at(y, shifts_[w]);
+      if ((d >= 0 || wall.two_sided) && std::abs(d) < reach && wall.covers_at(y, shifts_[w], reach))
         out.push_back({w, i});
     }
   });
@@ -92,16 +92,11 @@ MirrorGhosts<Dim>::PlateFilter::PlateFilter(const MirrorGhosts& g, const Particl
 
 template <int Dim>
 bool MirrorGhosts<Dim>::PlateFilter::applies(Index i) const {
-  // w.distance(y, t_) and w.covers(y, t_, reach_) with the build's shift of each plate.
   const Vec<Dim> y = ps_.x.col(i);
-  for (const std::size_t p : g_.plates_) {
-    const Wall<Dim>& w = walls_[p];
-    const Vec<Dim> r = y - w.point - g_.shifts_[p];
-    const double d = w.normal.dot(r);
-    if (std::abs(d) < reach_ &&
-        (std::isinf(w.half_extent) || (r - d * w.normal).norm() <= w.half_extent + reach_))
+  for (const std::size_t p : g_.plates_)  // with the build's shift of each plate
+    if (std::abs(walls_[p].distance_at(y, g_.shifts_[p])) < reach_ &&
+        walls_[p].covers_at(y, g_.shifts_[p], reach_))
       return true;
-  }
   return false;
 }
 

@@ -36,12 +36,12 @@ struct Particles {
   Index size() const { return m.size(); }
 
   void resize(Index n) {
-    zero_big(x, Dim, n);
-    zero_big(v, Dim, n);
-    for (Scalars* s : {&m, &rho, &u, &p, &c, &h}) zero_big(*s, n, 1);
-    zero_big(flags, n, 1);
-    for (auto& f : fields) zero_big(f.second, n, 1);
-    n_owned = n;
+    size_for_overwrite(n);
+    x.setZero();
+    v.setZero();
+    for (Scalars* s : {&m, &rho, &u, &p, &c, &h}) s->setZero();
+    flags.setZero();
+    for (auto& f : fields) f.second.setZero();
   }
 
   /// resize without zeroing, for a caller that writes every entry next.

@@ -2,6 +2,7 @@
 // they are assembled from: Drho/Dt = -rho div v, Dv/Dt = -grad p / rho, Du/Dt = -(p/rho) div v.
 #pragma once
 
+#include <algorithm>
 #include <cspm/big_vector.hpp>
 #include <cspm/types.hpp>
 
@@ -16,12 +17,10 @@ struct Rates {
   Points<Dim> dv;              // Dv/Dt
 
   void resize(Index n) {
-    grad_v.assign(std::size_t(n), Mat<Dim>::Zero());
-    zero_big(grad_p, Dim, n);
-    zero_big(div_v, n, 1);
-    zero_big(drho, n, 1);
-    zero_big(du, n, 1);
-    zero_big(dv, Dim, n);
+    size_for_overwrite(n);
+    std::fill(grad_v.begin(), grad_v.end(), Mat<Dim>::Zero());
+    for (auto* a : {&grad_p, &dv}) a->setZero();
+    for (auto* a : {&div_v, &drho, &du}) a->setZero();
   }
 
   /// Sizes every array to n without zeroing, for a caller that writes every value before reading

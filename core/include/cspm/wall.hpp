@@ -3,9 +3,8 @@
 // moment the incident shock arrives). Used by scenes, boundary treatments and the monitor.
 #pragma once
 
-#include <cspm/types.hpp>
-
 #include <cmath>
+#include <cspm/types.hpp>
 #include <limits>
 #include <string>
 
@@ -17,7 +16,7 @@ struct Wall {
   Vec<Dim> point = Vec<Dim>::Zero();   // a point on the wall (its centre when finite) at t = 0
   Vec<Dim> normal = Vec<Dim>::Zero();  // unit normal, pointing into the gas
   double half_extent = std::numeric_limits<double>::infinity();  // along the wall (Dim >= 2)
-  bool two_sided = false;  // gas on both faces (a finite wall inside the gas)
+  bool two_sided = false;                // gas on both faces (a finite wall inside the gas)
   Vec<Dim> velocity = Vec<Dim>::Zero();  // once moving
   double start_time = std::numeric_limits<double>::infinity();  // when it starts to move
   /// Start when the incident shock arrives: the first step after which a particle within
@@ -35,17 +34,23 @@ struct Wall {
   /// Wall velocity at time t.
   Vec<Dim> velocity_at(double t) const { return t >= start_time ? velocity : Vec<Dim>::Zero(); }
   /// Signed distance of y from the wall plane at time t (> 0 on the side the normal points to).
-  double distance(const Vec<Dim>& y, double t) const {
-    return normal.dot(y - point - shift(t));
-  }
+  double distance(const Vec<Dim>& y, double t) const { return distance_at(y, shift(t)); }
   /// Distance of y's projection onto the wall plane from the wall's centre (0 in 1D).
-  double lateral(const Vec<Dim>& y, double t) const {
-    const Vec<Dim> r = y - point - shift(t);
-    return (r - normal.dot(r) * normal).norm();
-  }
+  double lateral(const Vec<Dim>& y, double t) const { return lateral_at(y, shift(t)); }
   /// Whether y's projection lies on the wall, widened by `margin`.
   bool covers(const Vec<Dim>& y, double t, double margin = 0) const {
-    return std::isinf(half_extent) || lateral(y, t) <= half_extent + margin;
+    return covers_at(y, shift(t), margin);
+  }
+  /// The same with the wall displaced by s = shift(t), for a caller asking at one t for many y.
+  double distance_at(const Vec<Dim>& y, const Vec<Dim>& s) const {
+    return normal.dot(y - point - s);
+  }
+  double lateral_at(const Vec<Dim>& y, const Vec<Dim>& s) const {
+    const Vec<Dim> r = y - point - s;
+    return (r - normal.dot(r) * normal).norm();
+  }
+  bool covers_at(const Vec<Dim>& y, const Vec<Dim>& s, double margin = 0) const {
+    return std::isinf(half_extent) || lateral_at(y, s) <= half_extent + margin;
   }
   /// Whether a particle moving from y0 (time t0) to y1 (time t1) went through the wall.
   bool crossed(const Vec<Dim>& y0, double t0, const Vec<Dim>& y1, double t1) const {
