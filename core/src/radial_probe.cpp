@@ -46,8 +46,8 @@ void RadialProbe::record(const Particles<Dim>& ps, double t) {
       // A strip one spacing wide on the ray's counter-clockwise side (in 2D; 3D: around it), so
       // a lattice row at half a spacing from an axis is taken once, not with its mirror image.
       const double side = Dim == 2 ? rays[k][0] * y[1] - rays[k][1] * y[0] : 0.0;
-      const bool in_strip = Dim == 2 ? side >= 0 && side < 2 * half
-                                     : (y - along * rays[k]).norm() < 2 * half;
+      const bool in_strip =
+          Dim == 2 ? side >= 0 && side < 2 * half : (y - along * rays[k]).norm() < 2 * half;
       if (along > 0 && in_strip) on.push_back({along, i});
     }
     std::sort(on.begin(), on.end());

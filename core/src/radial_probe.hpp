@@ -5,7 +5,6 @@
 #include <cspm/exact/radial_euler.hpp>
 #include <cspm/particles.hpp>
 #include <cspm/scene.hpp>
-
 #include <optional>
 #include <vector>
 
@@ -14,10 +13,11 @@
 namespace cspm {
 
 /// How it measures, at each output time: the particles in a strip one spacing wide beside a ray
-/// (x axis, y axis, diagonal; its counter-clockwise side) sorted by radius form a profile; its shock radius uses the
-/// reference's definition (exact::shock_radius: half-jump crossing below the post-shock peak).
-/// The pressure error is the mean of |p - p_ref(r)| / p_ref(r) over the x-axis particles more
-/// than three smoothing lengths from the reference shock (outside its smeared width).
+/// (x axis, y axis, diagonal; its counter-clockwise side) sorted by radius form a profile; its
+/// shock radius uses the reference's definition (exact::shock_radius: half-jump crossing below the
+/// post-shock peak). The pressure error is the mean of |p - p_ref(r)| / p_ref(r) over the x-axis
+/// particles more than three smoothing lengths from the reference shock (outside its smeared
+/// width).
 class RadialProbe {
  public:
   /// Empty when the scene is not radially symmetric. Solves the reference at `times`.

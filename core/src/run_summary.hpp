@@ -30,7 +30,8 @@ struct Totals {
 template <int Dim>
 Totals<Dim> totals(const Particles<Dim>& ps);
 
-/// final.csv: a header line, then x, v, rho, p, u, h, m of each owned particle (the shortest text that reads back exactly).
+/// final.csv: a header line, then x, v, rho, p, u, h, m of each owned particle (the shortest text
+/// that reads back exactly).
 template <int Dim>
 std::string csv_text(const Particles<Dim>& ps);
 

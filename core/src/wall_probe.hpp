@@ -4,7 +4,6 @@
 
 #include <cspm/particles.hpp>
 #include <cspm/wall.hpp>
-
 #include <string>
 #include <vector>
 
@@ -23,7 +22,7 @@ class WallPressureProbe {
   void write(JsonWriter& j, const std::vector<Wall<Dim>>& walls) const;
 
  private:
-  std::vector<std::size_t> walls_;      // indices of the probed walls
+  std::vector<std::size_t> walls_;  // indices of the probed walls
   std::vector<double> times_;
   std::vector<std::vector<double>> p_;  // [step][probed wall]
   std::vector<double> peak_, peak_t_;

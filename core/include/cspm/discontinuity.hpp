@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cspm/types.hpp>
-
 #include <functional>
 
 namespace cspm {

@@ -22,9 +22,9 @@ struct RiemannSetup {
 /// A radially symmetric problem (the explosion): what the radial reference solver needs.
 struct RadialSetup {
   exact::GasState inner, outer;
-  double r0 = 0;      // radius of the initial discontinuity
-  double r_max = 0;   // distance to the nearest closed boundary
-  double spacing = 0; // particle spacing (the unit of the comparison's tolerances)
+  double r0 = 0;       // radius of the initial discontinuity
+  double r_max = 0;    // distance to the nearest closed boundary
+  double spacing = 0;  // particle spacing (the unit of the comparison's tolerances)
 };
 
 template <int Dim>

@@ -29,7 +29,7 @@ struct RunResult {
   std::map<std::string, double> errors;  // "rho", "v", "p", "u": mean |f - f_exact| in window
   long particles = 0;
   long rate_evaluations = 0;
-  double pair_entries = 0;                // neighbour entries summed over rate evaluations
+  double pair_entries = 0;  // neighbour entries summed over rate evaluations
   std::map<std::string, double> phase_seconds;
 };
 
