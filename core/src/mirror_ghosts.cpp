@@ -116,13 +116,30 @@ bool MirrorGhosts<Dim>::PlateFilter::keep(Index i, Index j) const {
 }
 
 template <int Dim>
-const Particles<Dim>& WallNeighbours<Dim>::build(const Particles<Dim>& owned, double t,
-                                                 double scale, Neighbours<Dim>& out) {
-  const Particles<Dim>& ps = ghosts_.build(owned, walls_, t, scale * support_);
+const Particles<Dim>& WallNeighbours<Dim>::candidates(const Particles<Dim>& owned, double t,
+                                                      double scale) {
+  const double support = kernel_.support();
+  const Particles<Dim>& ps = ghosts_.build(owned, walls_, t, scale * support);
   const Scalars& h = scale == 1 ? ps.h : (h_ = scale * ps.h);
-  const typename MirrorGhosts<Dim>::PlateFilter plates(ghosts_, ps, walls_, t, scale * support_);
-  verlet_.update(search_, ps.x, h, support_, skin_, ps.n_owned, ghosts_.layout(), out,
-                 plates.any() ? &plates : nullptr);
+  plates_.emplace(ghosts_, ps, walls_, t, scale * support);
+  verlet_.prepare(search_, ps.x, h, support, skin_, ps.n_owned, ghosts_.layout());
+  ps_ = &ps;
+  h_used_ = &h;
+  return ps;
+}
+
+template <int Dim>
+void WallNeighbours<Dim>::pairs(PairData what, Neighbours<Dim>& out) {
+  verlet_.filter(ps_->x, *h_used_, kernel_.support(), out, plates_->any() ? &*plates_ : nullptr,
+                 &kernel_, what);
+}
+
+template <int Dim>
+const Particles<Dim>& WallNeighbours<Dim>::build(const Particles<Dim>& owned, double t,
+                                                 double scale, PairData what,
+                                                 Neighbours<Dim>& out) {
+  const Particles<Dim>& ps = candidates(owned, t, scale);
+  pairs(what, out);
   return ps;
 }
 

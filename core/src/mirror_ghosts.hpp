@@ -2,11 +2,13 @@
 // a wall has a full kernel support; and no interaction through a finite plate.
 #pragma once
 
+#include <cspm/kernel.hpp>
 #include <cspm/neighbours.hpp>
 #include <cspm/particles.hpp>
 #include <cspm/step_context.hpp>
 #include <cspm/verlet_list.hpp>
 #include <cspm/wall.hpp>
+#include <optional>
 #include <vector>
 
 namespace cspm {
@@ -76,20 +78,31 @@ class MirrorGhosts {
 template <int Dim>
 class WallNeighbours : public WallAwareSearch<Dim> {
  public:
-  WallNeighbours(bool ghosts, NeighbourSearch<Dim>& search, double support, double skin,
+  WallNeighbours(bool ghosts, NeighbourSearch<Dim>& search, const Kernel<Dim>& kernel, double skin,
                  const std::vector<Wall<Dim>>& walls)
-      : ghosts_(ghosts), search_(search), support_(support), skin_(skin), walls_(walls) {}
-  const Particles<Dim>& build(const Particles<Dim>& owned, double t, double scale,
+      : ghosts_(ghosts), search_(search), kernel_(kernel), skin_(skin), walls_(walls) {}
+  /// candidates, then pairs.
+  const Particles<Dim>& build(const Particles<Dim>& owned, double t, double scale, PairData what,
                               Neighbours<Dim>& out) override;
+  /// The search half: the ghosts of `owned` at t and the Verlet candidates (searched again if
+  /// needed); returns the particles with their ghosts, valid until the next call.
+  const Particles<Dim>& candidates(const Particles<Dim>& owned, double t, double scale);
+  /// The pair half, after candidates: the exact rows, through the plate filter, with their
+  /// pair data.
+  void pairs(PairData what, Neighbours<Dim>& out);
   const VerletList<Dim>& verlet() const { return verlet_; }
 
  private:
   MirrorGhosts<Dim> ghosts_;
   NeighbourSearch<Dim>& search_;
-  double support_, skin_;
+  const Kernel<Dim>& kernel_;
+  double skin_;
   const std::vector<Wall<Dim>>& walls_;
   VerletList<Dim> verlet_;
   Scalars h_;
+  const Particles<Dim>* ps_ = nullptr;  // of the last candidates
+  const Scalars* h_used_ = nullptr;
+  std::optional<typename MirrorGhosts<Dim>::PlateFilter> plates_;
 };
 
 extern template class MirrorGhosts<1>;

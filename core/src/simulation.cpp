@@ -61,10 +61,10 @@ class Simulation : public System<Dim> {
     ctx_.discontinuities = &setup_.discontinuities;
     ctx_.kernel = model_.kernel.get();
     ctx_.search = model_.search.get();
-    rate_search_.emplace(s_.mirror_ghosts, *model_.search, model_.kernel->support(),
-                         s_.neighbour_skin, setup_.walls);
-    wall_search_.emplace(s_.mirror_ghosts, *model_.search, model_.kernel->support(),
-                         s_.neighbour_skin, setup_.walls);
+    rate_search_.emplace(s_.mirror_ghosts, *model_.search, *model_.kernel, s_.neighbour_skin,
+                         setup_.walls);
+    wall_search_.emplace(s_.mirror_ghosts, *model_.search, *model_.kernel, s_.neighbour_skin,
+                         setup_.walls);
     ctx_.wall_search = &*wall_search_;
     ctx_.neighbour_skin = s_.neighbour_skin;
     close(ps_);
@@ -77,11 +77,11 @@ class Simulation : public System<Dim> {
   // System: rates at state ps.
   void rates(const Particles<Dim>& owned, Rates<Dim>& out) override {
     auto t0 = Clock::now();
-    const Particles<Dim>& ps = rate_search_->build(owned, ctx_.t, 1.0, nb_);
+    const Particles<Dim>& ps = rate_search_->candidates(owned, ctx_.t, 1.0);
     timer_.add("neighbours", t0);
     t0 = Clock::now();
-    nb_.compute_pairs(ps.x, ps.h, *model_.kernel, PairData::gradients);
-    timer_.add("kernel", t0);
+    rate_search_->pairs(PairData::gradients, nb_);  // the cutoff test and the kernel per pair
+    timer_.add("pairs", t0);
     t0 = Clock::now();
     out.size_for_overwrite(ps.n_owned);  // every value is written below before it is read
     model_.approximation->gradients(ps, nb_, out);

@@ -1,11 +1,10 @@
 // Verlet list (verlet_list.hpp): validity check, candidate build, and the per-update filter of
-// the candidates into exact rows (one pass into per-thread buffers, then concatenated).
+// the candidates into exact rows with their pair data (neighbours.hpp), in one pass.
 #include <omp.h>
 
 #include <algorithm>
 #include <cspm/big_vector.hpp>
 #include <cspm/parallel.hpp>
-#include <cspm/thread_rows.hpp>
 #include <cspm/verlet_list.hpp>
 #include <vector>
 
@@ -33,66 +32,116 @@ bool VerletList<Dim>::valid(const Points<Dim>& x, const Scalars& h, double suppo
 }
 
 template <int Dim>
-void VerletList<Dim>::update(NeighbourSearch<Dim>& search, const Points<Dim>& x, const Scalars& h,
-                             double support, double skin, Index rows, long layout,
-                             Neighbours<Dim>& out, const PairFilter* filter) {
+void VerletList<Dim>::prepare(NeighbourSearch<Dim>& search, const Points<Dim>& x, const Scalars& h,
+                              double support, double skin, Index rows, long layout) {
   ++updates_;
-  if (!valid(x, h, support, skin, rows, layout)) {
-    search.build(x, h, support * (1 + skin), rows, candidates_);
-    resize_big(x0_, Dim, x.cols());
-    resize_big(h0_, h.size(), 1);
-    parallel_chunks(x.cols(), [&](Index b, Index e) {  // each thread copies what it checks
-      x0_.middleCols(b, e - b) = x.middleCols(b, e - b);
-      h0_.segment(b, e - b) = h.segment(b, e - b);
-    });
-    layout_ = layout;
-    ++builds_;
-  }
+  if (valid(x, h, support, skin, rows, layout)) return;
+  search.build(x, h, support * (1 + skin), rows, candidates_);
+  resize_big(x0_, Dim, x.cols());
+  resize_big(h0_, h.size(), 1);
+  parallel_chunks(x.cols(), [&](Index b, Index e) {  // each thread copies what it checks
+    x0_.middleCols(b, e - b) = x.middleCols(b, e - b);
+    h0_.segment(b, e - b) = h.segment(b, e - b);
+  });
+  layout_ = layout;
+  ++builds_;
+}
+
+template <int Dim>
+void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double support,
+                             Neighbours<Dim>& out, const PairFilter* filter,
+                             const Kernel<Dim>* kernel, PairData what) {
+  const Index rows = candidates_.rows();
   const double half = 0.5 * support;
-  // One pass into per-thread buffers (contiguous row ranges), then their concatenation.
+  BigVector<double>& data = what == PairData::gradients ? out.dwdr_r : out.w;
+  out.x = &x;
   out.offset.resize(std::size_t(rows) + 1);
   out.offset[0] = 0;
   const int threads = omp_get_max_threads();
   if (buffers_.size() < std::size_t(threads)) buffers_.resize(std::size_t(threads));
   base_.assign(std::size_t(threads) + 1, 0);
+  // Thread 0 writes its rows straight into out, the others into buffers of their own that are
+  // then appended: one thread copies nothing.
+  const Index* co = candidates_.offset.data();
   parallel_region([&](int t, int nt) {
     // Locals of the thread: nothing in the loops below is reloaded from the shared frame.
     const double* xs = x.data();
     const double* hs = h.data();
-    const Index* co = candidates_.offset.data();
     const NeighbourIndex* cj = candidates_.j.data();
     Index* off = out.offset.data();
     const Index first = rows * t / nt, last = rows * (t + 1) / nt;
-    BigVector<NeighbourIndex>& buf = buffers_[std::size_t(t)];
-    buf.resize(std::size_t(co[last] - co[first]));  // at most every candidate
-    NeighbourIndex* to = buf.data();
+    const std::size_t most = std::size_t(co[last] - co[first]);  // every candidate kept
+    Buffer& buf = buffers_[std::size_t(t)];
+    BigVector<NeighbourIndex>& js = t == 0 ? out.j : buf.j;
+    BigVector<double>& ds = t == 0 ? data : buf.data;
+    js.resize(most);
+    if (kernel) ds.resize(most);
+    NeighbourIndex* to = js.data();
+    double* pd = ds.data();
+    thread_local std::vector<double> scratch;  // r^2 and h_ij of a block, then the kernel's
     Index k = 0;
-    for (Index i = first; i < last; ++i) {
-      const double* xi = xs + Dim * i;
-      const double hi = hs[i];
-      // Whether candidate j is a neighbour: the criterion of neighbours.hpp. Every candidate
-      // is written and kept only if it passes (k advances then): no branch per candidate.
-      const auto within = [&](NeighbourIndex j) {
-        const double* xj = xs + Dim * Index(j);
-        double r2 = 0;
-        for (int d = 0; d < Dim; ++d) r2 += (xi[d] - xj[d]) * (xi[d] - xj[d]);
-        const double reach = half * (hi + hs[j]);
-        return r2 < reach * reach;
-      };
-      if (filter && filter->applies(i)) {
-        for (Index e = co[i]; e < co[i + 1]; ++e) {
-          to[k] = cj[e];
-          k += within(cj[e]) && filter->keep(i, cj[e]);
+    for (Index b = first; b < last;) {  // blocks of whole rows, as in compute_pairs
+      Index end = b + 1;
+      while (end < last && co[end + 1] - co[b] <= kPairBlock) ++end;
+      const Index len = co[end] - co[b], k0 = k;
+      if (scratch.size() < std::size_t(4 * len)) scratch.resize(std::size_t(4 * len));
+      double *r2 = scratch.data(), *hh = r2 + len;  // entry k of the block at k - k0
+      for (Index i = b; i < end; ++i) {
+        const double* xi = xs + Dim * i;
+        const double hi = hs[i];
+        // Whether candidate j is a neighbour: the criterion of neighbours.hpp. Every candidate
+        // is written and kept only if it passes (k advances then): no branch per candidate.
+        const auto within = [&](NeighbourIndex j) {
+          const double* xj = xs + Dim * Index(j);
+          double d2 = 0;
+          for (int d = 0; d < Dim; ++d) d2 += (xi[d] - xj[d]) * (xi[d] - xj[d]);
+          const double reach = half * (hi + hs[j]);
+          return d2 < reach * reach;
+        };
+        if (filter && filter->applies(i)) {
+          for (Index e = co[i]; e < co[i + 1]; ++e) {
+            to[k] = cj[e];
+            k += within(cj[e]) && filter->keep(i, cj[e]);
+          }
+        } else {
+          for (Index e = co[i]; e < co[i + 1]; ++e) {
+            to[k] = cj[e];
+            k += within(cj[e]);
+          }
         }
-      } else {
-        for (Index e = co[i]; e < co[i + 1]; ++e) {
-          to[k] = cj[e];
-          k += within(cj[e]);
+        off[i + 1] = k;
+      }
+      // The pair data of the block's rows, their points still in L1.
+      if (kernel) {
+        for (Index i = b, e = k0; i < end; ++i) {
+          const double* xi = xs + Dim * i;
+          const double hi = hs[i];
+          for (; e < off[i + 1]; ++e) {
+            const double* xj = xs + Dim * Index(to[e]);
+            double d2 = 0;
+            for (int d = 0; d < Dim; ++d) d2 += (xi[d] - xj[d]) * (xi[d] - xj[d]);
+            r2[e - k0] = d2;
+            hh[e - k0] = 0.5 * (hi + hs[to[e]]);
+          }
         }
       }
-      off[i + 1] = k;
+      if (kernel) pair_data(*kernel, what, r2, hh, k - k0, hh + len, pd + k0);
+      b = end;
     }
-    join_thread_rows(t, nt, first, last, buf.data(), k, base_, out);
+    base_[std::size_t(t) + 1] = k;
+#pragma omp barrier
+#pragma omp single
+    {
+      for (int m = 0; m < nt; ++m) base_[std::size_t(m) + 1] += base_[std::size_t(m)];
+      out.j.resize(std::size_t(base_[std::size_t(nt)]));
+      if (kernel) data.resize(out.j.size());
+    }  // implicit barrier: every thread sees the sizes
+    if (t > 0) {
+      const Index at = base_[std::size_t(t)];
+      for (Index i = first; i < last; ++i) off[i + 1] += at;
+      std::copy(buf.j.begin(), buf.j.begin() + k, out.j.begin() + at);
+      if (kernel) std::copy(buf.data.begin(), buf.data.begin() + k, data.begin() + at);
+    }
   });
 }
 

@@ -32,11 +32,13 @@ class VelocitySmoothing : public Stabilizer<Dim> {
     // With the walls as in the rates (mirror ghosts, nothing through a plate) when the run
     // provides them, so a wall particle's average is not one-sided; at the end of the step.
     const Particles<Dim>& all =
-        ctx.wall_search ? ctx.wall_search->build(ps, ctx.t + ctx.dt, h_factor_, nb_) : ps;
+        ctx.wall_search
+            ? ctx.wall_search->build(ps, ctx.t + ctx.dt, h_factor_, PairData::values, nb_)
+            : ps;
     h_ = h_factor_ * all.h;  // serial: a parallel region costs more than this copy
     if (!ctx.wall_search)
-      verlet_.update(*ctx.search, ps.x, h_, kernel.support(), ctx.neighbour_skin, n, 0, nb_);
-    nb_.compute_pairs(all.x, h_, kernel, PairData::values);
+      verlet_.update(*ctx.search, ps.x, h_, kernel.support(), ctx.neighbour_skin, n, 0, nb_,
+                     nullptr, &kernel, PairData::values);
 
     // Self terms W'(0, h'_i) of the owned particles.
     if (zeros_.size() != n) zero_big(zeros_, n, 1);

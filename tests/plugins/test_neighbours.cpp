@@ -1,12 +1,15 @@
 // Tests of the neighbour searches (plugins/neighbours): all_pairs against the criterion of
-// neighbours.hpp, cell_list row for row against all_pairs in 1D/2D/3D on awkward layouts.
+// neighbours.hpp, cell_list row for row against all_pairs in 1D/2D/3D on awkward layouts, and
+// the Verlet list's rows and pair data against a fresh search and compute_pairs.
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cspm/neighbours.hpp>
+#include <cspm/verlet_list.hpp>
 #include <limits>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -282,6 +285,79 @@ TEST(NeighbourCellList, RejectsNonFinitePositions) {
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("particle 42"), std::string::npos) << e.what();
   }
+}
+
+/// Row i's pair data by neighbour index: the same pair must get bit-identical data whichever
+/// list it comes from (the rows' order differs).
+std::map<std::pair<Index, NeighbourIndex>, double> pair_map(const Neighbours<2>& nb,
+                                                            const cspm::BigVector<double>& d) {
+  std::map<std::pair<Index, NeighbourIndex>, double> m;
+  for (Index i = 0; i < nb.rows(); ++i)
+    for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e)
+      m[{i, nb.j[std::size_t(e)]}] = d[std::size_t(e)];
+  return m;
+}
+
+/// Drops the pairs (i, j) with i + j divisible by 3 from the rows i < 1000.
+struct DropSome : cspm::PairFilter {
+  bool applies(Index i) const override { return i < 1000; }
+  bool keep(Index i, Index j) const override { return (i + j) % 3 != 0; }
+};
+
+// The Verlet list's update (candidates reused while the particles move less than the skin
+// allows, then searched again) gives the rows of a fresh search, through a pair filter, and
+// the same pair data as compute_pairs bit for bit, on 1 and on 3 threads alike.
+TEST(VerletList, SameRowsAndPairDataAsAFreshSearch) {
+  auto cl = search<2>("cell_list");
+  const auto kernel = cspm::test::make<cspm::Kernel, 2>("cubic_spline");
+  auto l = random_layout<2>(3000, 11, 0);
+  const Index rows = 2500;  // the last 500 points are seen, like ghosts, but have no row
+  const double skin = 0.2;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> kick(-1.0, 1.0);
+  cspm::VerletList<2> verlet;
+  const DropSome drop;
+  const int threads = omp_get_max_threads();
+  for (int call = 0; call < 8; ++call) {
+    SCOPED_TRACE("call " + std::to_string(call));
+    Neighbours<2> ref;
+    cl->build(l.x, l.h, kSupport, rows, ref);
+    // The filter, applied to the reference rows by hand.
+    Neighbours<2> kept;
+    kept.offset.assign(1, 0);
+    for (Index i = 0; i < rows; ++i) {
+      for (Index e = ref.offset[std::size_t(i)]; e < ref.offset[std::size_t(i) + 1]; ++e)
+        if (!drop.applies(i) || drop.keep(i, ref.j[std::size_t(e)]))
+          kept.j.push_back(ref.j[std::size_t(e)]);
+      kept.offset.push_back(Index(kept.j.size()));
+    }
+    kept.compute_pairs(l.x, l.h, *kernel, cspm::PairData::gradients);
+    for (const int nt : {1, 3}) {
+      omp_set_num_threads(nt);
+      Neighbours<2> got;
+      verlet.update(*cl, l.x, l.h, kSupport, skin, rows, 0, got, &drop, kernel.get(),
+                    cspm::PairData::gradients);
+      expect_same_rows(kept, got);
+      EXPECT_EQ(pair_map(kept, kept.dwdr_r), pair_map(got, got.dwdr_r)) << nt << " threads";
+      EXPECT_EQ(got.x, &l.x);
+    }
+    omp_set_num_threads(threads);
+    Neighbours<2> values;
+    verlet.update(*cl, l.x, l.h, kSupport, skin, rows, 0, values, nullptr, kernel.get(),
+                  cspm::PairData::values);
+    ref.compute_pairs(l.x, l.h, *kernel, cspm::PairData::values);
+    expect_same_rows(ref, values);
+    EXPECT_EQ(pair_map(ref, ref.w), pair_map(values, values.w));
+    // Small moves (a tenth of what the skin allows) keep the candidates; every third call
+    // moves a few points by several smoothing lengths, which must force a new search.
+    for (Index i = 0; i < l.x.cols(); ++i)
+      for (int d = 0; d < 2; ++d) l.x(d, i) += 0.1 * skin * l.h[i] * kick(rng);
+    if (call % 3 == 2)
+      for (Index i = 0; i < l.x.cols(); i += 97) l.x(0, i) += 3 * l.h[i];
+  }
+  EXPECT_EQ(verlet.updates(), 8 * 3);
+  EXPECT_GT(verlet.builds(), 2);                 // the big moves searched again
+  EXPECT_LT(verlet.builds(), verlet.updates());  // the small ones did not
 }
 
 }  // namespace

@@ -48,6 +48,17 @@ struct Neighbours {
                      PairData what);
 };
 
+/// Entries are given pair data in blocks of whole rows of about this many entries: their r_ij
+/// and h_ij in per-thread scratch, then one kernel call per block.
+inline constexpr Index kPairBlock = 256;
+
+/// The pair data of n entries from their squared distances r2 (overwritten with r_ij) and h_ij:
+/// W, or dW/dr / r (0 at r = 0), into out; scratch holds 2 n doubles. Elementwise: how entries
+/// are blocked never changes a result.
+template <int Dim>
+void pair_data(const Kernel<Dim>& kernel, PairData what, double* r2, const double* hij, Index n,
+               double* scratch, double* out);
+
 /// Neighbour search interface: builds the rows (offset, j) of the first `rows` particles.
 template <int Dim>
 class NeighbourSearch {

@@ -19,10 +19,11 @@ class WallAwareSearch {
  public:
   virtual ~WallAwareSearch() = default;
   /// Rows (offset, j) of the particles `owned` (at time t) among themselves and their ghosts,
-  /// all with smoothing length scale x h (the caller computes the pair data); returns those
-  /// particles, ghosts beyond owned.n_owned (valid until the next call).
+  /// all with smoothing length scale x h, with the pair data `what` of the run's kernel (as
+  /// Neighbours::compute_pairs with scale x h); returns those particles, ghosts beyond
+  /// owned.n_owned (valid until the next call).
   virtual const Particles<Dim>& build(const Particles<Dim>& owned, double t, double scale,
-                                      Neighbours<Dim>& out) = 0;
+                                      PairData what, Neighbours<Dim>& out) = 0;
 };
 
 template <int Dim>

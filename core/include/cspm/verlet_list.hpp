@@ -16,17 +16,30 @@ struct PairFilter {
 };
 
 /// Each update filters the candidates into the exact rows of neighbours.hpp (the same rows as
-/// a fresh search, in the candidates' order; the caller then computes the pair data). The
-/// candidates stay valid while every point moved |x - x0| <= support/2 ((1 + skin) h0 - h), x0,
-/// h0 at their build; a change of the point set (`layout`) or skin = 0 rebuilds at every update.
+/// a fresh search, in the candidates' order) and, given a kernel, computes their pair data as
+/// compute_pairs would, in the same pass. The candidates stay valid while every point moved
+/// |x - x0| <= support/2 ((1 + skin) h0 - h), x0, h0 at their build; a change of the point set
+/// (`layout`) or skin = 0 rebuilds at every update.
 template <int Dim>
 class VerletList {
  public:
-  /// Rows (offset, j) of points [0, rows) among all x.cols() points into out, without the
-  /// pairs `filter` (if any) drops.
+  /// prepare, then filter.
   void update(NeighbourSearch<Dim>& search, const Points<Dim>& x, const Scalars& h, double support,
               double skin, Index rows, long layout, Neighbours<Dim>& out,
-              const PairFilter* filter = nullptr);
+              const PairFilter* filter = nullptr, const Kernel<Dim>* kernel = nullptr,
+              PairData what = PairData::gradients) {
+    prepare(search, x, h, support, skin, rows, layout);
+    this->filter(x, h, support, out, filter, kernel, what);
+  }
+  /// Candidates for the rows of points [0, rows) among all x.cols() points: kept if still
+  /// valid, else searched again.
+  void prepare(NeighbourSearch<Dim>& search, const Points<Dim>& x, const Scalars& h, double support,
+               double skin, Index rows, long layout);
+  /// Rows (offset, j) of the candidates within support x h_ij into out, without the pairs
+  /// `filter` (if any) drops; with a kernel also their pair data `what` (out.x = &x).
+  void filter(const Points<Dim>& x, const Scalars& h, double support, Neighbours<Dim>& out,
+              const PairFilter* filter = nullptr, const Kernel<Dim>* kernel = nullptr,
+              PairData what = PairData::gradients);
 
   long builds() const { return builds_; }
   long updates() const { return updates_; }
@@ -39,8 +52,12 @@ class VerletList {
   Points<Dim> x0_;              // positions and smoothing lengths at the last build
   Scalars h0_;
   long layout_ = -1;
-  std::vector<BigVector<NeighbourIndex>> buffers_;  // per-thread rows before concatenation
-  std::vector<Index> base_;                         // where each thread's rows start in out.j
+  struct Buffer {  // rows of a thread t > 0 (entries, pair data) before they are appended
+    BigVector<NeighbourIndex> j;
+    BigVector<double> data;
+  };
+  std::vector<Buffer> buffers_;
+  std::vector<Index> base_;  // where each thread's rows start in out.j
   long builds_ = 0, updates_ = 0;
 };
 
