@@ -2,6 +2,9 @@
 // from the stage's state, so the ghosts always mirror the current positions and velocities.
 #include "mirror_ghosts.hpp"
 
+#include <omp.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cspm/parallel.hpp>
 
@@ -12,51 +15,76 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
                                                const std::vector<Wall<Dim>>& walls, double t,
                                                double support) {
   const Index n = ps.n_owned;
-  source_.clear();
-  wall_.clear();
   shifts_.resize(walls.size());
   plates_.clear();
   for (std::size_t w = 0; w < walls.size(); ++w) {
     shifts_[w] = walls[w].shift(t);
     if (walls[w].two_sided) plates_.push_back(w);
   }
-  if (!enabled_ || walls.empty()) return ps;
-  // One pass over the particles finds (wall, particle) pairs in particle order; a counting
-  // sort by wall then gives the ghosts wall by wall, particles ascending within each.
-  parallel_collect(n, found_, [&](Index i, std::vector<std::pair<std::size_t, Index>>& out) {
-    const Vec<Dim> y = ps.x.col(i);
-    const double reach = support * ps.h[i];
-    for (std::size_t w = 0; w < walls.size(); ++w) {
-      const Wall<Dim>& wall = walls[w];
-      const double d = wall.distance_at(y, shifts_[w]);
-      if ((d >= 0 || wall.two_sided) && std::abs(d) < reach && wall.covers_at(y, shifts_[w], reach))
-        out.push_back({w, i});
-    }
-  });
-  first_.assign(walls.size() + 1, 0);
-  for (const auto& f : found_) ++first_[f.first + 1];
-  for (std::size_t w = 0; w < walls.size(); ++w) first_[w + 1] += first_[w];
-  source_.resize(found_.size());
-  wall_.resize(found_.size());
-  for (const auto& [w, i] : found_) {
-    const std::size_t k = first_[w]++;
-    source_[k] = i;
-    wall_[k] = w;
+  if (!enabled_ || walls.empty()) {
+    source_.clear();
+    wall_.clear();
+    return ps;
   }
-  if (source_ != last_source_ || wall_ != last_wall_) {
-    last_source_ = source_;
-    last_wall_ = wall_;
-    ++layout_;
-  }
-  if (source_.empty()) return ps;
-  const Index g = Index(source_.size());
-  // The owned particles first, then the ghosts; ext_ has the fields of ps.
-  if (!ext_.shaped_like(ps, n + g)) {
-    ext_.fields = ps.fields;
-    ext_.size_for_overwrite(n + g);  // every entry is written below
-  }
-  // One region: each thread copies its share of the owned particles and of the ghosts.
+  const int threads = omp_get_max_threads();
+  if (scans_.size() < std::size_t(threads)) scans_.resize(std::size_t(threads));
+  Index g = 0;
+  // One region: each thread scans its contiguous share of the particles wall by wall (so the
+  // ghosts come wall by wall, particles ascending within each, once the threads' lists are
+  // joined in order), then copies its share of the owned particles and of the ghosts.
   parallel_region([&](int th, int nth) {  // (t is the time here)
+    Scan& mine = scans_[std::size_t(th)];
+    mine.source.clear();
+    mine.end.clear();
+    const Index b = n * th / nth, e = n * (th + 1) / nth;
+    const double* xs = ps.x.data();
+    const double* hs = ps.h.data();
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      const Wall<Dim> wall = walls[w];  // a local: nothing of it is reloaded in the loop
+      const Vec<Dim> shift = shifts_[w];
+      // Blocks of particles: every index is written and kept only if it passes (no branch
+      // per particle), then the block's kept ones are appended.
+      Index block[256];
+      for (Index i0 = b; i0 < e; i0 += 256) {
+        const Index i1 = std::min(e, i0 + 256);
+        int k = 0;
+        for (Index i = i0; i < i1; ++i) {
+          const Vec<Dim> y = Eigen::Map<const Vec<Dim>>(xs + Dim * i);
+          const double reach = support * hs[i];
+          const double d = wall.distance_at(y, shift);
+          block[k] = i;
+          k += (d >= 0 || wall.two_sided) && std::abs(d) < reach && wall.covers_at(y, shift, reach);
+        }
+        mine.source.insert(mine.source.end(), block, block + k);
+      }
+      mine.end.push_back(mine.source.size());
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      source_.clear();
+      wall_.clear();
+      for (std::size_t w = 0; w < walls.size(); ++w)
+        for (int m = 0; m < nth; ++m) {
+          const Scan& sc = scans_[std::size_t(m)];
+          const auto from = sc.source.begin() + std::ptrdiff_t(w > 0 ? sc.end[w - 1] : 0),
+                     to = sc.source.begin() + std::ptrdiff_t(sc.end[w]);
+          source_.insert(source_.end(), from, to);
+          wall_.insert(wall_.end(), std::size_t(to - from), w);
+        }
+      if (source_ != last_source_ || wall_ != last_wall_) {
+        last_source_ = source_;
+        last_wall_ = wall_;
+        ++layout_;
+      }
+      g = Index(source_.size());
+      // The owned particles first, then the ghosts; ext_ has the fields of ps.
+      if (g > 0 && !ext_.shaped_like(ps, n + g)) {
+        ext_.fields = ps.fields;
+        ext_.size_for_overwrite(n + g);  // every entry is written below
+      }
+    }  // implicit barrier: every thread sees the ghosts
+    if (g == 0) return;
     ext_.copy_range(ps, n * th / nth, n * (th + 1) / nth);
     for (Index k = g * th / nth; k < g * (th + 1) / nth; ++k) {
       const Index i = source_[std::size_t(k)], gi = n + k;
@@ -78,6 +106,7 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
       for (auto& [name, f] : ext_.fields) f[gi] = ps.fields.at(name)[i];
     }
   });
+  if (g == 0) return ps;
   ext_.n_owned = n;
   return ext_;
 }

@@ -63,12 +63,15 @@ class MirrorGhosts {
   std::vector<std::size_t> last_wall_;
   long layout_ = 0;
   Particles<Dim> ext_;
-  std::vector<Vec<Dim>> shifts_;                      // wall displacements at the build's t
-  std::vector<std::size_t> plates_;                   // the two-sided walls
-  std::vector<std::pair<std::size_t, Index>> found_;  // (wall, particle) in particle order
-  std::vector<std::size_t> first_;                    // counting sort of found_ by wall
-  std::vector<Index> source_;                         // ghost k mirrors owned particle source_[k]
-  std::vector<std::size_t> wall_;                     // through walls[wall_[k]]
+  std::vector<Vec<Dim>> shifts_;     // wall displacements at the build's t
+  std::vector<std::size_t> plates_;  // the two-sided walls
+  struct Scan {                      // one thread's ghosts: wall w's are [end[w - 1], end[w])
+    std::vector<Index> source;
+    std::vector<std::size_t> end;
+  };
+  std::vector<Scan> scans_;
+  std::vector<Index> source_;      // ghost k mirrors owned particle source_[k]
+  std::vector<std::size_t> wall_;  // through walls[wall_[k]]
 };
 
 /// The run's neighbours with the walls applied: the ghosts and the plate filter over the run's

@@ -16,6 +16,10 @@ class Cspm : public Approximation<Dim> {
   explicit Cspm(const Params& p) : min_rcond_(p.real("min_rcond")) {}
 
   void gradients(const Particles<Dim>& ps, const Neighbours<Dim>& nb, Rates<Dim>& out) override {
+    if constexpr (Dim == 2) {
+      gradients_2d(ps, nb, out);
+      return;
+    }
     const Index n = ps.n_owned, all = ps.size();
     volume_.resize(std::size_t(all));
     long fallbacks = 0;
@@ -39,6 +43,58 @@ class Cspm : public Approximation<Dim> {
           bv.noalias() += gv * (ps.v.col(j) - vi).transpose();
         }
         Mat<Dim> inv;
+        if (invert(m, inv)) {
+          out.grad_p.col(i) = inv * bp;
+          out.grad_v[std::size_t(i)] = inv * bv;
+        } else {
+          ++mine;
+          out.grad_p.col(i) = bp;
+          out.grad_v[std::size_t(i)] = bv;
+        }
+      }
+#pragma omp atomic
+      fallbacks += mine;
+    });
+    fallbacks_ += fallbacks;
+    max_fallbacks_ = std::max(max_fallbacks_, fallbacks);
+    calls_ += 1;
+  }
+
+  /// The same sums in 2D with one 8-wide vector per entry. Per point a 64-byte record
+  /// P = (x, v, p, V, 0, 0), so d = P_j - P_i holds x_j - x_i, v_j - v_i and p_j - p_i at once;
+  /// with gv = (x_i - x_j) dW/dr / r V_j, the products gv_k d_l (l < 4) are the entries of M
+  /// and b_v, gv_k d_4 those of b_p. The same operations in the same order as the general
+  /// path (x_j - x_i = -(x_i - x_j) exactly), so the same figures, at a third of the
+  /// instructions.
+  void gradients_2d(const Particles<2>& ps, const Neighbours<2>& nb, Rates<2>& out) {
+    using V8 = double __attribute__((vector_size(64)));
+    const Index n = ps.n_owned, all = ps.size();
+    if (records_.size() < std::size_t(all)) records_.resize(std::size_t(all));
+    V8* rec = records_.data();
+    long fallbacks = 0;
+    parallel_region([&](int, int) {
+#pragma omp for schedule(static)
+      for (Index j = 0; j < all; ++j)
+        rec[j] = V8{ps.x(0, j), ps.x(1, j), ps.v(0, j), ps.v(1, j), ps.p[j], ps.volume(j), 0, 0};
+      long mine = 0;  // fallbacks of this thread's rows
+#pragma omp for schedule(static)
+      for (Index i = 0; i < n; ++i) {
+        const V8 pi = rec[i];
+        V8 acc = {}, accp = {};  // (gv_0 d_0..3, gv_1 d_0..3); gv_0 d_4 in lane 0, gv_1 d_4 in 4
+        for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
+          const V8 pj = rec[nb.j[std::size_t(e)]];
+          const V8 d = pj - pi;
+          const V8 dx = -__builtin_shufflevector(d, d, 0, 0, 0, 0, 1, 1, 1, 1);
+          const V8 vol = __builtin_shufflevector(pj, pj, 5, 5, 5, 5, 5, 5, 5, 5);
+          const V8 gv = dx * nb.dwdr_r[std::size_t(e)] * vol;
+          acc += gv * __builtin_shufflevector(d, d, 0, 1, 2, 3, 0, 1, 2, 3);
+          accp += gv * __builtin_shufflevector(d, d, 4, 4, 4, 4, 4, 4, 4, 4);
+        }
+        Mat<2> m, bv;
+        m << acc[0], acc[1], acc[4], acc[5];
+        bv << acc[2], acc[3], acc[6], acc[7];
+        const Vec<2> bp(accp[0], accp[4]);
+        Mat<2> inv;
         if (invert(m, inv)) {
           out.grad_p.col(i) = inv * bp;
           out.grad_v[std::size_t(i)] = inv * bv;
@@ -81,6 +137,7 @@ class Cspm : public Approximation<Dim> {
 
   double min_rcond_;
   std::vector<double> volume_;  // V_j = m_j / rho_j of all points, once per evaluation
+  std::vector<double __attribute__((vector_size(64)))> records_;  // 2D: (x, v, p, V, 0, 0)
   long fallbacks_ = 0, max_fallbacks_ = 0, calls_ = 0;
 };
 
