@@ -120,13 +120,17 @@ MirrorGhosts<Dim>::PlateFilter::PlateFilter(const MirrorGhosts& g, const Particl
 }
 
 template <int Dim>
-bool MirrorGhosts<Dim>::PlateFilter::applies(Index i) const {
-  const Vec<Dim> y = ps_.x.col(i);
-  for (const std::size_t p : g_.plates_)  // with the build's shift of each plate
-    if (std::abs(walls_[p].distance_at(y, g_.shifts_[p])) < reach_ &&
-        walls_[p].covers_at(y, g_.shifts_[p], reach_))
-      return true;
-  return false;
+void MirrorGhosts<Dim>::PlateFilter::applies(Index first, Index last, bool* to) const {
+  std::fill(to, to + (last - first), false);
+  for (const std::size_t p : g_.plates_) {
+    const Wall<Dim>& plate = walls_[p];
+    const Vec<Dim> shift = g_.shifts_[p];  // the build's
+    for (Index i = first; i < last; ++i) {
+      const Vec<Dim> y = ps_.x.col(i);
+      to[i - first] |=
+          std::abs(plate.distance_at(y, shift)) < reach_ && plate.covers_at(y, shift, reach_);
+    }
+  }
 }
 
 template <int Dim>

@@ -45,9 +45,9 @@ class MirrorGhosts {
                 const std::vector<Wall<Dim>>& walls, double t, double support);
     /// Whether any wall is a plate (else the filter drops nothing).
     bool any() const { return !g_.plates_.empty(); }
-    /// Only a row i within 2R of a plate (R = support x max h, the longest pair) can hold a pair
-    /// through it or a plate's ghost (itself within R of the plate).
-    bool applies(Index i) const override;
+    /// The rows within 2R of a plate (R = support x max h, the longest pair): only they can hold
+    /// a pair through it or a plate's ghost (itself within R of the plate).
+    void applies(Index first, Index last, bool* to) const override;
     bool keep(Index i, Index j) const override;
 
    private:

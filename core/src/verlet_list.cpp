@@ -6,6 +6,7 @@
 #include <cspm/big_vector.hpp>
 #include <cspm/parallel.hpp>
 #include <cspm/verlet_list.hpp>
+#include <memory>
 #include <vector>
 
 namespace cspm {
@@ -79,6 +80,9 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
     NeighbourIndex* to = js.data();
     double* pd = ds.data();
     thread_local std::vector<double> scratch;  // r^2 and h_ij of a block, then the kernel's
+    // The rows of a block the filter is for (bool, not char: a char store could alias anything).
+    thread_local std::unique_ptr<bool[]> applies;
+    thread_local Index applies_size = 0;
     Index k = 0;
     for (Index b = first; b < last;) {  // blocks of whole rows, as in compute_pairs
       Index end = b + 1;
@@ -86,6 +90,10 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
       const Index len = co[end] - co[b], k0 = k;
       if (scratch.size() < std::size_t(4 * len)) scratch.resize(std::size_t(4 * len));
       double *r2 = scratch.data(), *hh = r2 + len;  // entry k of the block at k - k0
+      if (filter) {
+        if (applies_size < end - b) applies.reset(new bool[std::size_t(applies_size = end - b)]);
+        filter->applies(b, end, applies.get());
+      }
       for (Index i = b; i < end; ++i) {
         const double* xi = xs + Dim * i;
         const double hi = hs[i];
@@ -98,7 +106,7 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
           const double reach = half * (hi + hs[j]);
           return d2 < reach * reach;
         };
-        if (filter && filter->applies(i)) {
+        if (filter && applies[i - b]) {
           for (Index e = co[i]; e < co[i + 1]; ++e) {
             to[k] = cj[e];
             k += within(cj[e]) && filter->keep(i, cj[e]);

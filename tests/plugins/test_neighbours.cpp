@@ -300,7 +300,9 @@ std::map<std::pair<Index, NeighbourIndex>, double> pair_map(const Neighbours<2>&
 
 /// Drops the pairs (i, j) with i + j divisible by 3 from the rows i < 1000.
 struct DropSome : cspm::PairFilter {
-  bool applies(Index i) const override { return i < 1000; }
+  void applies(Index first, Index last, bool* to) const override {
+    for (Index i = first; i < last; ++i) to[i - first] = i < 1000;
+  }
   bool keep(Index i, Index j) const override { return (i + j) % 3 != 0; }
 };
 
@@ -327,7 +329,7 @@ TEST(VerletList, SameRowsAndPairDataAsAFreshSearch) {
     kept.offset.assign(1, 0);
     for (Index i = 0; i < rows; ++i) {
       for (Index e = ref.offset[std::size_t(i)]; e < ref.offset[std::size_t(i) + 1]; ++e)
-        if (!drop.applies(i) || drop.keep(i, ref.j[std::size_t(e)]))
+        if (i >= 1000 || drop.keep(i, ref.j[std::size_t(e)]))
           kept.j.push_back(ref.j[std::size_t(e)]);
       kept.offset.push_back(Index(kept.j.size()));
     }

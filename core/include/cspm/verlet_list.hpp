@@ -8,10 +8,12 @@
 namespace cspm {
 
 /// A further test of the pairs of an update, applied while filtering (the plate filter of
-/// mirror_ghosts.hpp): applies(i) is asked once per row, keep(i, j) per entry of such a row.
+/// mirror_ghosts.hpp): applies is asked once per block of rows [first, last) and sets
+/// to[i - first] for each row i it may drop pairs from; keep(i, j) is asked per entry of such
+/// a row.
 struct PairFilter {
   virtual ~PairFilter() = default;
-  virtual bool applies(Index i) const = 0;
+  virtual void applies(Index first, Index last, bool* to) const = 0;
   virtual bool keep(Index i, Index j) const = 0;
 };
 
