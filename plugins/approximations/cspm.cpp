@@ -16,10 +16,12 @@ class Cspm : public Approximation<Dim> {
   explicit Cspm(const Params& p) : min_rcond_(p.real("min_rcond")) {}
 
   void gradients(const Particles<Dim>& ps, const Neighbours<Dim>& nb, Rates<Dim>& out) override {
+#ifdef __AVX__  // with SSE2 alone the 8-wide vectors take 4 instructions each: no gain
     if constexpr (Dim == 2) {
       gradients_2d(ps, nb, out);
       return;
     }
+#endif
     const Index n = ps.n_owned, all = ps.size();
     volume_.resize(std::size_t(all));
     long fallbacks = 0;
@@ -64,8 +66,8 @@ class Cspm : public Approximation<Dim> {
   /// P = (x, v, p, V, 0, 0), so d = P_j - P_i holds x_j - x_i, v_j - v_i and p_j - p_i at once;
   /// with gv = (x_i - x_j) dW/dr / r V_j, the products gv_k d_l (l < 4) are the entries of M
   /// and b_v, gv_k d_4 those of b_p. The same operations in the same order as the general
-  /// path (x_j - x_i = -(x_i - x_j) exactly), so the same figures, at a third of the
-  /// instructions.
+  /// path (x_j - x_i = -(x_i - x_j) exactly), so the same figures, at half of the instructions
+  /// (17 per entry with AVX-512).
   void gradients_2d(const Particles<2>& ps, const Neighbours<2>& nb, Rates<2>& out) {
     using V8 = double __attribute__((vector_size(64)));
     const Index n = ps.n_owned, all = ps.size();
