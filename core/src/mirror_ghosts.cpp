@@ -44,9 +44,10 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
       const Vec<Dim> shift = shifts_[w];
       // Blocks of particles: every index is written and kept only if it passes (no branch
       // per particle), then the block's kept ones are appended.
-      Index block[256];
-      for (Index i0 = b; i0 < e; i0 += 256) {
-        const Index i1 = std::min(e, i0 + 256);
+      constexpr Index kBlock = 256;
+      Index block[kBlock];
+      for (Index i0 = b; i0 < e; i0 += kBlock) {
+        const Index i1 = std::min(e, i0 + kBlock);
         int k = 0;
         for (Index i = i0; i < i1; ++i) {
           const Vec<Dim> y = Eigen::Map<const Vec<Dim>>(xs + Dim * i);

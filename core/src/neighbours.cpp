@@ -39,20 +39,7 @@ void pair_pass(Neighbours<Dim>& nb, const Points<Dim>& x, const Scalars& h,
       const Index b = off[first], len = off[end] - b;
       if (scratch.size() < std::size_t(4 * len)) scratch.resize(std::size_t(4 * len));
       double *r2 = scratch.data(), *hh = r2 + len;
-      for (Index i = first; i < end; ++i) {
-        const double* xi = xs + Dim * i;
-        const double hi = hs[i];
-        for (Index e = off[i]; e < off[i + 1]; ++e) {
-          const Index j = js[e], k = e - b;
-          double d2 = 0;
-          for (int d = 0; d < Dim; ++d) {
-            const double dd = xi[d] - xs[Dim * j + d];
-            d2 += dd * dd;
-          }
-          r2[k] = d2;
-          hh[k] = 0.5 * (hi + hs[j]);
-        }
-      }
+      pair_geometry<Dim>(xs, hs, off + 1, js, first, end, b, r2, hh);
       pair_data(kernel, what, r2, hh, len, hh + len, data + b);
       first = end;
     }

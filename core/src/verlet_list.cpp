@@ -121,19 +121,9 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
       }
       // The pair data of the block's rows, their points still in L1.
       if (kernel) {
-        for (Index i = b, e = k0; i < end; ++i) {
-          const double* xi = xs + Dim * i;
-          const double hi = hs[i];
-          for (; e < off[i + 1]; ++e) {
-            const double* xj = xs + Dim * Index(to[e]);
-            double d2 = 0;
-            for (int d = 0; d < Dim; ++d) d2 += (xi[d] - xj[d]) * (xi[d] - xj[d]);
-            r2[e - k0] = d2;
-            hh[e - k0] = 0.5 * (hi + hs[to[e]]);
-          }
-        }
+        pair_geometry<Dim>(xs, hs, off + 1, to, b, end, k0, r2, hh);
+        pair_data(*kernel, what, r2, hh, k - k0, hh + len, pd + k0);
       }
-      if (kernel) pair_data(*kernel, what, r2, hh, k - k0, hh + len, pd + k0);
       b = end;
     }
     base_[std::size_t(t) + 1] = k;

@@ -22,44 +22,25 @@ class Cspm : public Approximation<Dim> {
       return;
     }
 #endif
-    const Index n = ps.n_owned, all = ps.size();
-    volume_.resize(std::size_t(all));
-    long fallbacks = 0;
-    parallel_region([&](int, int) {
-#pragma omp for schedule(static)
-      for (Index j = 0; j < all; ++j) volume_[std::size_t(j)] = ps.volume(j);
-      long mine = 0;  // fallbacks of this thread's rows
-#pragma omp for schedule(static)
-      for (Index i = 0; i < n; ++i) {
-        // M(k, l) = sum_j (x_j - x_i)_l g_k V_j ; b = sum_j (f_j - f_i) g V_j  (dx = x_i - x_j)
-        Mat<Dim> m = Mat<Dim>::Zero(), bv = Mat<Dim>::Zero();
-        Vec<Dim> bp = Vec<Dim>::Zero();
-        const double pi = ps.p[i];
-        const Vec<Dim> vi = ps.v.col(i);
-        for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
-          const Index j = nb.j[std::size_t(e)];
-          const Vec<Dim> dx = nb.dx(i, e),
-                         gv = dx * nb.dwdr_r[std::size_t(e)] * volume_[std::size_t(j)];
-          m.noalias() -= gv * dx.transpose();
-          bp += (ps.p[j] - pi) * gv;
-          bv.noalias() += gv * (ps.v.col(j) - vi).transpose();
-        }
-        Mat<Dim> inv;
-        if (invert(m, inv)) {
-          out.grad_p.col(i) = inv * bp;
-          out.grad_v[std::size_t(i)] = inv * bv;
-        } else {
-          ++mine;
-          out.grad_p.col(i) = bp;
-          out.grad_v[std::size_t(i)] = bv;
-        }
-      }
-#pragma omp atomic
-      fallbacks += mine;
-    });
-    fallbacks_ += fallbacks;
-    max_fallbacks_ = std::max(max_fallbacks_, fallbacks);
-    calls_ += 1;
+    volume_.resize(std::size_t(ps.size()));
+    solve_rows(
+        ps, out, [&](Index j) { volume_[std::size_t(j)] = ps.volume(j); },
+        [&](Index i, Mat<Dim>& m, Vec<Dim>& bp, Mat<Dim>& bv) {
+          // M(k, l) = sum_j (x_j - x_i)_l g_k V_j ; b = sum_j (f_j - f_i) g V_j  (dx = x_i - x_j)
+          m.setZero();
+          bv.setZero();
+          bp.setZero();
+          const double pi = ps.p[i];
+          const Vec<Dim> vi = ps.v.col(i);
+          for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
+            const Index j = nb.j[std::size_t(e)];
+            const Vec<Dim> dx = nb.dx(i, e),
+                           gv = dx * nb.dwdr_r[std::size_t(e)] * volume_[std::size_t(j)];
+            m.noalias() -= gv * dx.transpose();
+            bp += (ps.p[j] - pi) * gv;
+            bv.noalias() += gv * (ps.v.col(j) - vi).transpose();
+          }
+        });
   }
 
   /// The same sums in 2D with one 8-wide vector per entry. Per point a 64-byte record
@@ -70,33 +51,47 @@ class Cspm : public Approximation<Dim> {
   /// (17 per entry with AVX-512).
   void gradients_2d(const Particles<2>& ps, const Neighbours<2>& nb, Rates<2>& out) {
     using V8 = double __attribute__((vector_size(64)));
-    const Index n = ps.n_owned, all = ps.size();
-    if (records_.size() < std::size_t(all)) records_.resize(std::size_t(all));
+    if (records_.size() < std::size_t(ps.size())) records_.resize(std::size_t(ps.size()));
     V8* rec = records_.data();
+    solve_rows(
+        ps, out,
+        [&](Index j) {
+          rec[j] = V8{ps.x(0, j), ps.x(1, j), ps.v(0, j), ps.v(1, j), ps.p[j], ps.volume(j), 0, 0};
+        },
+        [&](Index i, Mat<2>& m, Vec<2>& bp, Mat<2>& bv) {
+          const V8 pi = rec[i];
+          V8 acc = {}, accp = {};  // (gv_0 d_0..3, gv_1 d_0..3); gv_0 d_4 in lane 0, gv_1 d_4 in 4
+          for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
+            const V8 pj = rec[nb.j[std::size_t(e)]];
+            const V8 d = pj - pi;
+            const V8 dx = -__builtin_shufflevector(d, d, 0, 0, 0, 0, 1, 1, 1, 1);
+            const V8 vol = __builtin_shufflevector(pj, pj, 5, 5, 5, 5, 5, 5, 5, 5);
+            const V8 gv = dx * nb.dwdr_r[std::size_t(e)] * vol;
+            acc += gv * __builtin_shufflevector(d, d, 0, 1, 2, 3, 0, 1, 2, 3);
+            accp += gv * __builtin_shufflevector(d, d, 4, 4, 4, 4, 4, 4, 4, 4);
+          }
+          m << acc[0], acc[1], acc[4], acc[5];
+          bv << acc[2], acc[3], acc[6], acc[7];
+          bp << accp[0], accp[4];
+        });
+  }
+
+  /// What both paths share: pack(j) for every point, then for every owned row i its sums
+  /// (M_i, b_p, b_v) and grad p_i = M_i^-1 b_p, grad v_i = M_i^-1 b_v, or the sums themselves
+  /// where M_i is ill-conditioned (a fallback, counted).
+  template <class Pack, class Sums>
+  void solve_rows(const Particles<Dim>& ps, Rates<Dim>& out, Pack&& pack, Sums&& sums) {
+    const Index n = ps.n_owned, all = ps.size();
     long fallbacks = 0;
     parallel_region([&](int, int) {
 #pragma omp for schedule(static)
-      for (Index j = 0; j < all; ++j)
-        rec[j] = V8{ps.x(0, j), ps.x(1, j), ps.v(0, j), ps.v(1, j), ps.p[j], ps.volume(j), 0, 0};
+      for (Index j = 0; j < all; ++j) pack(j);
       long mine = 0;  // fallbacks of this thread's rows
 #pragma omp for schedule(static)
       for (Index i = 0; i < n; ++i) {
-        const V8 pi = rec[i];
-        V8 acc = {}, accp = {};  // (gv_0 d_0..3, gv_1 d_0..3); gv_0 d_4 in lane 0, gv_1 d_4 in 4
-        for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
-          const V8 pj = rec[nb.j[std::size_t(e)]];
-          const V8 d = pj - pi;
-          const V8 dx = -__builtin_shufflevector(d, d, 0, 0, 0, 0, 1, 1, 1, 1);
-          const V8 vol = __builtin_shufflevector(pj, pj, 5, 5, 5, 5, 5, 5, 5, 5);
-          const V8 gv = dx * nb.dwdr_r[std::size_t(e)] * vol;
-          acc += gv * __builtin_shufflevector(d, d, 0, 1, 2, 3, 0, 1, 2, 3);
-          accp += gv * __builtin_shufflevector(d, d, 4, 4, 4, 4, 4, 4, 4, 4);
-        }
-        Mat<2> m, bv;
-        m << acc[0], acc[1], acc[4], acc[5];
-        bv << acc[2], acc[3], acc[6], acc[7];
-        const Vec<2> bp(accp[0], accp[4]);
-        Mat<2> inv;
+        Mat<Dim> m, bv, inv;
+        Vec<Dim> bp;
+        sums(i, m, bp, bv);
         if (invert(m, inv)) {
           out.grad_p.col(i) = inv * bp;
           out.grad_v[std::size_t(i)] = inv * bv;

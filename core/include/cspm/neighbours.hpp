@@ -52,6 +52,26 @@ struct Neighbours {
 /// and h_ij in per-thread scratch, then one kernel call per block.
 inline constexpr Index kPairBlock = 256;
 
+/// r_ij^2 and h_ij of the entries of rows [first, end) into r2 and hij from index 0: row i's
+/// entries are js[e] for e up to row_end[i], the first row's from `begin`. The gather half of
+/// a block's pair data (pair_data is the other).
+template <int Dim>
+inline void pair_geometry(const double* xs, const double* hs, const Index* row_end,
+                          const NeighbourIndex* js, Index first, Index end, Index begin, double* r2,
+                          double* hij) {
+  for (Index i = first, e = begin; i < end; ++i) {
+    const double* xi = xs + Dim * i;
+    const double hi = hs[i];
+    for (; e < row_end[i]; ++e) {
+      const double* xj = xs + Dim * Index(js[e]);
+      double d2 = 0;
+      for (int d = 0; d < Dim; ++d) d2 += (xi[d] - xj[d]) * (xi[d] - xj[d]);
+      r2[e - begin] = d2;
+      hij[e - begin] = 0.5 * (hi + hs[js[e]]);
+    }
+  }
+}
+
 /// The pair data of n entries from their squared distances r2 (overwritten with r_ij) and h_ij:
 /// W, or dW/dr / r (0 at r = 0), into out; scratch holds 2 n doubles. Elementwise: how entries
 /// are blocked never changes a result.
