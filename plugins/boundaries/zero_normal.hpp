@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cspm/wall_contact.hpp>
-
 #include <map>
 #include <string>
 #include <vector>
