@@ -36,7 +36,7 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
     Scan& mine = scans_[std::size_t(th)];
     mine.source.clear();
     mine.end.clear();
-    const Index b = n * th / nth, e = n * (th + 1) / nth;
+    const Index b = chunk_begin(n, th, nth), e = chunk_begin(n, th + 1, nth);
     const double* xs = ps.x.data();
     const double* hs = ps.h.data();
     for (std::size_t w = 0; w < walls.size(); ++w) {
@@ -86,8 +86,8 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
       }
     }  // implicit barrier: every thread sees the ghosts
     if (g == 0) return;
-    ext_.copy_range(ps, n * th / nth, n * (th + 1) / nth);
-    for (Index k = g * th / nth; k < g * (th + 1) / nth; ++k) {
+    ext_.copy_range(ps, b, e);
+    for (Index k = chunk_begin(g, th, nth), last = chunk_begin(g, th + 1, nth); k < last; ++k) {
       const Index i = source_[std::size_t(k)], gi = n + k;
       const Wall<Dim>& wall = walls[wall_[std::size_t(k)]];
       const Vec<Dim>& nrm = wall.normal;

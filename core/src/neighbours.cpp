@@ -32,8 +32,8 @@ void pair_pass(Neighbours<Dim>& nb, const Points<Dim>& x, const Scalars& h,
   double* data = what == PairData::gradients ? nb.dwdr_r.data() : nb.w.data();
   parallel_region([&](int t, int nt) {
     thread_local std::vector<double> scratch;  // grown to the largest block once per thread
-    const Index last = rows * (t + 1) / nt;
-    for (Index first = rows * t / nt; first < last;) {
+    const Index last = chunk_begin(rows, t + 1, nt);
+    for (Index first = chunk_begin(rows, t, nt); first < last;) {
       Index end = first + 1;
       while (end < last && off[end + 1] - off[first] <= kPairBlock) ++end;
       const Index b = off[first], len = off[end] - b;

@@ -61,6 +61,7 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
   const int threads = omp_get_max_threads();
   if (buffers_.size() < std::size_t(threads)) buffers_.resize(std::size_t(threads));
   base_.assign(std::size_t(threads) + 1, 0);
+  busy_.assign(std::size_t(threads), 0.0);
   // Thread 0 writes its rows straight into out, the others into buffers of their own that are
   // then appended: one thread copies nothing.
   const Index* co = candidates_.offset.data();
@@ -70,7 +71,8 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
     const double* hs = h.data();
     const NeighbourIndex* cj = candidates_.j.data();
     Index* off = out.offset.data();
-    const Index first = rows * t / nt, last = rows * (t + 1) / nt;
+    const double start = omp_get_wtime();
+    const Index first = chunk_begin(rows, t, nt), last = chunk_begin(rows, t + 1, nt);
     const std::size_t most = std::size_t(co[last] - co[first]);  // every candidate kept
     Buffer& buf = buffers_[std::size_t(t)];
     BigVector<NeighbourIndex>& js = t == 0 ? out.j : buf.j;
@@ -127,6 +129,8 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
       b = end;
     }
     base_[std::size_t(t) + 1] = k;
+    busy_[std::size_t(t)] = omp_get_wtime() - start;
+    if (t == 0) team_ = nt;
 #pragma omp barrier
 #pragma omp single
     {
@@ -141,6 +145,7 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
       if (kernel) std::copy(buf.data.begin(), buf.data.begin() + k, data.begin() + at);
     }
   });
+  rebalance(busy_.data(), team_);  // the filter's rows stand for every particle loop
 }
 
 template class VerletList<1>;

@@ -83,12 +83,12 @@ class Cspm : public Approximation<Dim> {
   void solve_rows(const Particles<Dim>& ps, Rates<Dim>& out, Pack&& pack, Sums&& sums) {
     const Index n = ps.n_owned, all = ps.size();
     long fallbacks = 0;
-    parallel_region([&](int, int) {
-#pragma omp for schedule(static)
-      for (Index j = 0; j < all; ++j) pack(j);
+    parallel_region([&](int t, int nt) {
+      for (Index j = chunk_begin(all, t, nt), last = chunk_begin(all, t + 1, nt); j < last; ++j)
+        pack(j);
+#pragma omp barrier
       long mine = 0;  // fallbacks of this thread's rows
-#pragma omp for schedule(static)
-      for (Index i = 0; i < n; ++i) {
+      for (Index i = chunk_begin(n, t, nt), last = chunk_begin(n, t + 1, nt); i < last; ++i) {
         Mat<Dim> m, bv, inv;
         Vec<Dim> bp;
         sums(i, m, bp, bv);

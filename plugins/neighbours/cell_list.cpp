@@ -73,7 +73,7 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     base_.assign(std::size_t(threads) + 1, 0);
     Index* offset = out.offset.data();
     cspm::parallel_region([&](int t, int nt) {
-      const Index first = rows * t / nt, last = rows * (t + 1) / nt;
+      const Index first = cspm::chunk_begin(rows, t, nt), last = cspm::chunk_begin(rows, t + 1, nt);
       cspm::BigVector<cspm::NeighbourIndex>& buf = buffers_[std::size_t(t)];
       Index end = 0;
       for (Index i = first; i < last; ++i) {

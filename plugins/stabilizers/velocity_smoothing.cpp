@@ -49,12 +49,14 @@ class VelocitySmoothing : public Stabilizer<Dim> {
     resize_big(v_new_, Dim, n);
     volume_.resize(std::size_t(all.size()));
     double max_change = 0;
-    parallel_region([&](int, int) {
-#pragma omp for schedule(static)
-      for (Index j = 0; j < all.size(); ++j) volume_[std::size_t(j)] = all.volume(j);
+    parallel_region([&](int t, int nt) {
+      const Index b = chunk_begin(n, t, nt), e = chunk_begin(n, t + 1, nt);
+      for (Index j = chunk_begin(all.size(), t, nt), last = chunk_begin(all.size(), t + 1, nt);
+           j < last; ++j)
+        volume_[std::size_t(j)] = all.volume(j);
+#pragma omp barrier
       double mine = 0;  // the largest change among this thread's particles
-#pragma omp for schedule(static)
-      for (Index i = 0; i < n; ++i) {
+      for (Index i = b; i < e; ++i) {
         const double self = w0_[i] * volume_[std::size_t(i)];
         Vec<Dim> num = self * ps.v.col(i);
         double den = self;
@@ -69,8 +71,8 @@ class VelocitySmoothing : public Stabilizer<Dim> {
       }
 #pragma omp critical(cspm_velocity_smoothing)
       max_change = std::max(max_change, mine);
-#pragma omp for schedule(static)
-      for (Index i = 0; i < n; ++i) ps.v.col(i) = v_new_.col(i);
+#pragma omp barrier  // every thread has read the old velocities
+      for (Index i = b; i < e; ++i) ps.v.col(i) = v_new_.col(i);
     });
 
     calls_ += 1;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cspm/neighbours.hpp>
+#include <cspm/parallel.hpp>
 #include <cspm/verlet_list.hpp>
 #include <limits>
 #include <map>
@@ -320,6 +321,8 @@ TEST(VerletList, SameRowsAndPairDataAsAFreshSearch) {
   cspm::VerletList<2> verlet;
   const DropSome drop;
   const int threads = omp_get_max_threads();
+  const double skewed[3] = {1.0, 3.0, 1.0};  // unequal shares for the 3-thread updates
+  cspm::rebalance(skewed, 3);
   for (int call = 0; call < 8; ++call) {
     SCOPED_TRACE("call " + std::to_string(call));
     Neighbours<2> ref;
@@ -357,6 +360,7 @@ TEST(VerletList, SameRowsAndPairDataAsAFreshSearch) {
     if (call % 3 == 2)
       for (Index i = 0; i < l.x.cols(); i += 97) l.x(0, i) += 3 * l.h[i];
   }
+  cspm::reset_balance();
   EXPECT_EQ(verlet.updates(), 8 * 3);
   EXPECT_GT(verlet.builds(), 2);                 // the big moves searched again
   EXPECT_LT(verlet.builds(), verlet.updates());  // the small ones did not

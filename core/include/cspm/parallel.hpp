@@ -24,13 +24,25 @@ void parallel_region(F&& body) {
   body(omp_get_thread_num(), omp_get_num_threads());
 }
 
-/// Calls f(begin, end) once per thread, for contiguous equal ranges of [0, n), in parallel
-/// (elementwise work only). Every parallel loop over particles splits them like this, so each
-/// thread keeps working on the particles whose data it wrote last: reading data another core
-/// wrote costs 2.6x more on the test machine (docs/performance.md).
+/// Where thread t of nt starts in [0, n): every parallel loop over particles gives thread t
+/// [chunk_begin(n, t, nt), chunk_begin(n, t + 1, nt)), so each thread keeps working on the
+/// particles whose data it wrote last (reading data another core wrote costs 2.6x more on the
+/// test machine, docs/performance.md). Equal shares n t / nt until rebalance moves them; no
+/// result depends on the split (every loop is elementwise or joined in index order).
+Index chunk_begin(Index n, int t, int nt);
+/// Moves the split toward equal times, from the busy seconds[t] of each thread t of nt in a
+/// loop split by chunk_begin (call between regions; the Verlet filter does, per evaluation).
+/// On a host that runs one core slower than the other, equal shares leave the fast core
+/// waiting.
+void rebalance(const double* seconds, int nt);
+/// Back to equal shares.
+void reset_balance();
+
+/// Calls f(begin, end) once per thread, for the contiguous ranges of [0, n) of chunk_begin, in
+/// parallel (elementwise work only).
 template <class F>
 void parallel_chunks(Index n, F&& f) {
-  parallel_region([&](int t, int nt) { f(n * t / nt, n * (t + 1) / nt); });
+  parallel_region([&](int t, int nt) { f(chunk_begin(n, t, nt), chunk_begin(n, t + 1, nt)); });
 }
 
 /// f(i) for every i in [0, n), over the ranges of parallel_chunks.
@@ -67,7 +79,8 @@ void parallel_collect(Index n, std::vector<T>& out, F&& collect) {
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     buf.clear();
-    for (Index i = n * t / nt, last = n * (t + 1) / nt; i < last; ++i) collect(i, buf);
+    for (Index i = chunk_begin(n, t, nt), last = chunk_begin(n, t + 1, nt); i < last; ++i)
+      collect(i, buf);
 #pragma omp for ordered schedule(static, 1)
     for (int k = 0; k < nt; ++k) {
 #pragma omp ordered

@@ -59,7 +59,9 @@ class VerletList {
     BigVector<double> data;
   };
   std::vector<Buffer> buffers_;
-  std::vector<Index> base_;  // where each thread's rows start in out.j
+  std::vector<Index> base_;   // where each thread's rows start in out.j
+  std::vector<double> busy_;  // each thread's seconds in the last filter (for rebalance)
+  int team_ = 1;
   long builds_ = 0, updates_ = 0;
 };
 
