@@ -11,6 +11,7 @@ namespace {
 // The start of each thread's share as a fraction of [0, 1], for a team of start.size() - 1
 // threads; empty: equal shares. Written only between regions (rebalance runs serially).
 std::vector<double> g_start;
+std::vector<double> g_speed;  // rebalance's scratch: no allocation per call once sized
 
 }  // namespace
 
@@ -29,7 +30,8 @@ void rebalance(const double* seconds, int nt) {
   }
   // Speed of thread t: its share over its time. The new shares follow the speeds half-way
   // (the host's speed changes between evaluations too) and within [1/2, 3/2] of equal.
-  std::vector<double> speed(static_cast<std::size_t>(nt));
+  std::vector<double>& speed = g_speed;
+  speed.resize(std::size_t(nt));
   double total = 0;
   for (int t = 0; t < nt; ++t) {
     const double s = g_start[std::size_t(t) + 1] - g_start[std::size_t(t)];
