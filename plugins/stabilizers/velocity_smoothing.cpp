@@ -35,7 +35,7 @@ class VelocitySmoothing : public Stabilizer<Dim> {
         ctx.wall_search
             ? ctx.wall_search->build(ps, ctx.t + ctx.dt, h_factor_, PairData::values, nb_)
             : ps;
-    h_ = h_factor_ * all.h;  // serial: a parallel region costs more than this copy
+    h_ = h_factor_ * ps.h;  // the owned particles' (the wall search scales its own)
     if (!ctx.wall_search)
       verlet_.update(*ctx.search, ps.x, h_, kernel.support(), ctx.neighbour_skin, n, 0, nb_,
                      nullptr, &kernel, PairData::values);
@@ -92,7 +92,7 @@ class VelocitySmoothing : public Stabilizer<Dim> {
   double h_factor_;
   VerletList<Dim> verlet_;  // without the run's wall search (unit tests): candidates of the h' set
   Neighbours<Dim> nb_;      // the h' neighbour set (self excluded, as in the main set)
-  Scalars h_;               // h'_i of the particles and their ghosts
+  Scalars h_;               // h'_i of the owned particles
   Scalars zeros_, w0_, dw0_;
   Points<Dim> v_new_;
   std::vector<double> volume_;  // V_j = m_j / rho_j
