@@ -1,6 +1,7 @@
-// Neighbour search "cell_list": particles sorted by cell (counting sort into a hashed table of
-// cells of size >= support * max h); each particle scans its 3^Dim adjacent cells, O(N). In 1D:
-// particles sorted by x, each pair found from its right end by a bounded scan to the left.
+// Neighbour search "cell_list": particles sorted by cell (counting sort over the cells of size
+// >= support * max h: a row-major grid, or a hashed table where the grid would be sparse); each
+// particle scans its 3^Dim adjacent cells, O(N). In 1D: particles sorted by x, each pair found
+// from its right end by a bounded scan to the left.
 #include <omp.h>
 
 #include <algorithm>
@@ -22,8 +23,12 @@ namespace {
 
 using cspm::Index;
 
-/// The same rows as all_pairs (same criterion) at O(N) cost whatever the layout: cells are
-/// hashed into a table of about 2 N buckets, so far-away particles cost neither time nor memory.
+/// The same rows as all_pairs (same criterion) at O(N) cost whatever the layout. Where the cells
+/// of the bounding box (with a border of one) number at most 2 N, each is its own bucket of a
+/// row-major grid: the cells of a row are then contiguous in the sorted order, so a particle's
+/// adjacent cells are 3^(Dim-1) runs of memory (at 10^5 particles the hashed table's scattered
+/// cells made the search 1.4x slower). Otherwise cells are hashed into a table of about 2 N
+/// buckets, so far-away particles cost neither time nor memory.
 /// Each row is in scan order (adjacent cells, then ascending index within a cell): it depends on
 /// the positions only. One pass fills per-thread buffers that are then concatenated. Buffers
 /// are kept between calls: no allocation after the first call at the same size.
@@ -40,8 +45,8 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     out.offset.resize(std::size_t(rows) + 1);
     out.offset[0] = 0;
     if (!(support > 0)) throw std::invalid_argument("cell_list: the kernel support must be > 0");
-    double lo[Dim] = {};
-    const double hmax = n > 0 ? bounding_box(x, h, lo) : 0.0;
+    double lo[Dim] = {}, hi[Dim] = {};
+    const double hmax = n > 0 ? bounding_box(x, h, lo, hi) : 0.0;
     const double reach = support * hmax;  // the largest pair distance that can be a neighbour
     if (n == 0 || !(reach > 0)) {
       std::fill(out.offset.begin(), out.offset.end(), Index(0));
@@ -60,6 +65,7 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     // The margin keeps two points closer than `reach` in adjacent cells despite the rounding of
     // (x - lo) / cell (relative error ~1e-16 times the cell count per axis).
     inv_cell_ = 1.0 / (reach * (1.0 + 1e-6));
+    choose_table(n, lo, hi);
     bin(x, h, n, lo);
     fill_rows(support, rows, out);
   }
@@ -156,19 +162,21 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     }
   }
 
-  /// Lower corner of the box of x into lo; returns max h. Non-finite input is an error (a NaN
+  /// Corners of the box of x into lo and hi; returns max h. Non-finite input is an error (a NaN
   /// would make the cell index undefined).
-  static double bounding_box(const cspm::Points<Dim>& x, const cspm::Scalars& h, double* lo) {
+  static double bounding_box(const cspm::Points<Dim>& x, const cspm::Scalars& h, double* lo,
+                             double* hi) {
     const Index n = x.cols();
     const double* xs = x.data();
     double hmax = 0.0;
-    for (int d = 0; d < Dim; ++d) lo[d] = xs[d];
+    for (int d = 0; d < Dim; ++d) lo[d] = hi[d] = xs[d];
     bool finite = true;
     for (Index i = 0; i < n; ++i) {
       for (int d = 0; d < Dim; ++d) {
         const double v = xs[Dim * i + d];
         finite = finite && std::isfinite(v);
         lo[d] = std::min(lo[d], v);
+        hi[d] = std::max(hi[d], v);
       }
       finite = finite && std::isfinite(h[i]);
       hmax = std::max(hmax, h[i]);
@@ -185,33 +193,57 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     return hmax;
   }
 
-  /// Bucket of the cell with coordinates c (Fibonacci hashing of the packed coordinates).
+  /// The grid of the box [lo, hi] (cell coordinates from 1, a border of empty cells around)
+  /// if it has at most 2 n cells, else a hashed table of 2^bits >= 2 n buckets.
+  void choose_table(Index n, const double* lo, const double* hi) {
+    double cells = 1;
+    for (int d = 0; d < Dim; ++d) cells *= std::floor((hi[d] - lo[d]) * inv_cell_) + 3;
+    dense_ = cells <= double(2 * n);
+    if (dense_) {
+      std::size_t stride = 1;
+      for (int d = 0; d < Dim; ++d) {
+        stride_[d] = stride;
+        stride *= std::size_t(std::floor((hi[d] - lo[d]) * inv_cell_)) + 3;
+      }
+      table_ = stride;
+      return;
+    }
+    int bits = 4;
+    while ((std::size_t(1) << bits) < std::size_t(2 * n)) ++bits;
+    shift_ = 64 - bits;
+    table_ = std::size_t(1) << bits;
+  }
+
+  /// Bucket of the cell with coordinates c: its row-major index in the grid, or Fibonacci
+  /// hashing of the packed coordinates.
   std::size_t bucket(const std::int64_t* c) const {
+    if (dense_) {
+      std::size_t b = 0;
+      for (int d = 0; d < Dim; ++d) b += std::size_t(c[d]) * stride_[d];
+      return b;
+    }
     std::uint64_t key = 0;
     for (int d = 0; d < Dim; ++d) key = key * 0x100000001b3ULL + std::uint64_t(c[d]);
     return std::size_t((key * 0x9E3779B97F4A7C15ULL) >> shift_);
   }
 
   /// Counting sort of the particles by bucket (stable: ascending index within a bucket), with
-  /// sorted copies of positions, smoothing lengths and cell coordinates for locality.
+  /// sorted copies of positions, smoothing lengths and cell coordinates for locality. The cells
+  /// and the copies in parallel, the counts and the scatter on one thread.
   void bin(const cspm::Points<Dim>& x, const cspm::Scalars& h, Index n, const double* lo) {
-    int bits = 4;
-    while ((std::size_t(1) << bits) < std::size_t(2 * n)) ++bits;
-    shift_ = 64 - bits;
-    const std::size_t table = std::size_t(1) << bits;
     const double* xs = x.data();
     constexpr double kMaxCoord = 1e15;  // far outliers share a cell: slow for them, never wrong
     coord_.resize(std::size_t(Dim * n));
     bucket_of_.resize(std::size_t(n));
-    start_.assign(table + 1, 0);
-    for (Index i = 0; i < n; ++i) {
+    cspm::parallel_for(n, [&](Index i) {
       std::int64_t* c = coord_.data() + Dim * i;
-      for (int d = 0; d < Dim; ++d)
-        c[d] = std::int64_t(std::min((xs[Dim * i + d] - lo[d]) * inv_cell_, kMaxCoord));
+      for (int d = 0; d < Dim; ++d)  // from 1: the grid's cell 0 is the border
+        c[d] = 1 + std::int64_t(std::min((xs[Dim * i + d] - lo[d]) * inv_cell_, kMaxCoord));
       bucket_of_[std::size_t(i)] = bucket(c);
-      ++start_[bucket_of_[std::size_t(i)] + 1];
-    }
-    for (std::size_t b = 0; b < table; ++b) start_[b + 1] += start_[b];
+    });
+    start_.assign(table_ + 1, 0);
+    for (Index i = 0; i < n; ++i) ++start_[bucket_of_[std::size_t(i)] + 1];
+    for (std::size_t b = 0; b < table_; ++b) start_[b + 1] += start_[b];
     cursor_.assign(start_.begin(), start_.end() - 1);
     id_.resize(std::size_t(n));
     pos_.resize(std::size_t(n));
@@ -223,21 +255,21 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     xs_.resize(std::size_t(Dim * n));
     hs_.resize(std::size_t(n));
     scoord_.resize(std::size_t(Dim * n));
-    for (Index k = 0; k < n; ++k) {
+    cspm::parallel_for(n, [&](Index k) {
       const Index i = id_[std::size_t(k)];
       for (int d = 0; d < Dim; ++d) {
         xs_[std::size_t(Dim * k + d)] = xs[Dim * i + d];
         scoord_[std::size_t(Dim * k + d)] = coord_[std::size_t(Dim * i + d)];
       }
       hs_[std::size_t(k)] = h[i];
-    }
+    });
   }
 
   /// Writes every neighbour j (original index) of the particle at sorted position k into buf
   /// from position `end` on, and returns the new end: the particles of the buckets of its 3^Dim
-  /// adjacent cells, each bucket visited once (two cells may share a bucket; its particles are
-  /// distance-checked anyway). buf never shrinks. Every candidate is written and kept only if it
-  /// passes (end advances then): no branch per candidate.
+  /// adjacent cells, each bucket visited once (two cells may share a hashed bucket; its particles
+  /// are distance-checked anyway). buf never shrinks. Every candidate is written and kept only if
+  /// it passes (end advances then): no branch per candidate.
   Index scan(Index k, double support, cspm::BigVector<cspm::NeighbourIndex>& buf, Index end) const {
     constexpr int kCells = Dim == 1 ? 3 : Dim == 2 ? 9 : 27;
     const std::int64_t* c = scoord_.data() + Dim * k;
@@ -251,7 +283,7 @@ class CellList : public cspm::NeighbourSearch<Dim> {
       std::int64_t cc[Dim];
       for (int d = 0, rest = cell; d < Dim; ++d, rest /= 3) cc[d] = c[d] + rest % 3 - 1;
       const std::size_t b = bucket(cc);
-      if (std::find(seen, seen + nseen, b) != seen + nseen) continue;
+      if (!dense_ && std::find(seen, seen + nseen, b) != seen + nseen) continue;
       seen[nseen++] = b;
       const Index from = start_[b], to = start_[b + 1];
       // resize grows the capacity geometrically but writes (and so maps) only what is used
@@ -267,7 +299,10 @@ class CellList : public cspm::NeighbourSearch<Dim> {
   }
 
   double inv_cell_ = 0;
-  int shift_ = 60;
+  bool dense_ = false;             // cells are buckets of a row-major grid (else hashed)
+  std::size_t stride_[Dim] = {};   // the grid's strides
+  std::size_t table_ = 0;          // buckets
+  int shift_ = 60;                 // hashing: 64 - log2(table_)
   cspm::BigVector<Index> start_;   // bucket b holds sorted positions [start_[b], start_[b+1])
   cspm::BigVector<Index> cursor_;  // counting-sort cursors
   cspm::BigVector<std::size_t> bucket_of_;  // bucket of particle i

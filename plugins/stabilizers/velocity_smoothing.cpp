@@ -35,17 +35,18 @@ class VelocitySmoothing : public Stabilizer<Dim> {
         ctx.wall_search
             ? ctx.wall_search->build(ps, ctx.t + ctx.dt, h_factor_, PairData::values, nb_)
             : ps;
-    h_ = h_factor_ * ps.h;  // the owned particles' (the wall search scales its own)
+    // h' of ps's points (the wall search scales its own)
+    resize_big(h_, ps.size(), 1);
+    parallel_chunks(ps.size(), [&](Index b, Index e) {
+      h_.segment(b, e - b) = h_factor_ * ps.h.segment(b, e - b);
+    });
     if (!ctx.wall_search)
       verlet_.update(*ctx.search, ps.x, h_, kernel.support(), ctx.neighbour_skin, n, 0, nb_,
                      nullptr, &kernel, PairData::values);
 
-    // Self terms W'(0, h'_i) of the owned particles.
     if (zeros_.size() != n) zero_big(zeros_, n, 1);
     resize_big(w0_, n, 1);
     resize_big(dw0_, n, 1);
-    kernel.evaluate(zeros_.data(), h_.data(), w0_.data(), dw0_.data(), n);
-
     resize_big(v_new_, Dim, n);
     volume_.resize(std::size_t(all.size()));
     double max_change = 0;
@@ -54,6 +55,8 @@ class VelocitySmoothing : public Stabilizer<Dim> {
       for (Index j = chunk_begin(all.size(), t, nt), last = chunk_begin(all.size(), t + 1, nt);
            j < last; ++j)
         volume_[std::size_t(j)] = all.volume(j);
+      // Self terms W'(0, h'_i) of the thread's particles.
+      kernel.evaluate(zeros_.data() + b, h_.data() + b, w0_.data() + b, dw0_.data() + b, e - b);
 #pragma omp barrier
       double mine = 0;  // the largest change among this thread's particles
       for (Index i = b; i < e; ++i) {
@@ -92,7 +95,7 @@ class VelocitySmoothing : public Stabilizer<Dim> {
   double h_factor_;
   VerletList<Dim> verlet_;  // without the run's wall search (unit tests): candidates of the h' set
   Neighbours<Dim> nb_;      // the h' neighbour set (self excluded, as in the main set)
-  Scalars h_;               // h'_i of the owned particles
+  Scalars h_;               // h'_i of ps's points
   Scalars zeros_, w0_, dw0_;
   Points<Dim> v_new_;
   std::vector<double> volume_;  // V_j = m_j / rho_j
