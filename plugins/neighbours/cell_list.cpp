@@ -277,15 +277,8 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     const double* hs = hs_.data();
     const Index* id = id_.data();
     const double hk = hs[k];
-    std::size_t seen[kCells];
-    int nseen = 0;
-    for (int cell = 0; cell < kCells; ++cell) {
-      std::int64_t cc[Dim];
-      for (int d = 0, rest = cell; d < Dim; ++d, rest /= 3) cc[d] = c[d] + rest % 3 - 1;
-      const std::size_t b = bucket(cc);
-      if (!dense_ && std::find(seen, seen + nseen, b) != seen + nseen) continue;
-      seen[nseen++] = b;
-      const Index from = start_[b], to = start_[b + 1];
+    // The particles in sorted positions [from, to) (whole buckets).
+    const auto visit = [&](Index from, Index to) {
       // resize grows the capacity geometrically but writes (and so maps) only what is used
       if (buf.size() < std::size_t(end + to - from)) buf.resize(std::size_t(end + to - from));
       cspm::NeighbourIndex* out = buf.data();
@@ -294,6 +287,25 @@ class CellList : public cspm::NeighbourSearch<Dim> {
         end += (m != k) & cspm::neighbours::within_support<Dim>(xs + Dim * k, xs + Dim * m, hk,
                                                                 hs[m], support);
       }
+    };
+    std::int64_t cc[Dim];
+    if (dense_) {  // the 3 cells along axis 0 are 3 consecutive buckets: one run per row
+      for (int row = 0; row < kCells / 3; ++row) {
+        cc[0] = c[0] - 1;
+        for (int d = 1, rest = row; d < Dim; ++d, rest /= 3) cc[d] = c[d] + rest % 3 - 1;
+        const std::size_t b = bucket(cc);
+        visit(start_[b], start_[b + 3]);
+      }
+      return end;
+    }
+    std::size_t seen[kCells];
+    int nseen = 0;
+    for (int cell = 0; cell < kCells; ++cell) {
+      for (int d = 0, rest = cell; d < Dim; ++d, rest /= 3) cc[d] = c[d] + rest % 3 - 1;
+      const std::size_t b = bucket(cc);
+      if (std::find(seen, seen + nseen, b) != seen + nseen) continue;
+      seen[nseen++] = b;
+      visit(start_[b], start_[b + 1]);
     }
     return end;
   }
