@@ -26,9 +26,11 @@ class ArtificialViscosity : public Stabilizer<Dim> {
         const double vx = vij.dot(dx);
         if (vx >= 0) continue;
         const double h = 0.5 * (ps.h[i] + ps.h[j]);
-        const double phi = h * vx / (dx.squaredNorm() + eta2_ * h * h);
         const double cbar = 0.5 * (ps.c[i] + ps.c[j]), rhobar = 0.5 * (ps.rho[i] + ps.rho[j]);
-        const double pi_ij = (-alpha_ * cbar * phi + beta_ * phi * phi) / rhobar;
+        // phi = h vx / q, pi_ij = (-alpha cbar phi + beta phi^2) / rhobar, with one division
+        // (two dependent ones took a third of the tube's viscosity loop)
+        const double q = dx.squaredNorm() + eta2_ * h * h, hv = h * vx;
+        const double pi_ij = hv * (beta_ * hv - alpha_ * cbar * q) / (q * q * rhobar);
         const Vec<Dim> g = dx * nb.dwdr_r[std::size_t(e)];
         dv -= ps.m[j] * pi_ij * g;
         du += 0.5 * ps.m[j] * pi_ij * vij.dot(g);
