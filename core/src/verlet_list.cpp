@@ -57,14 +57,14 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
   BigVector<double>& data = what == PairData::gradients ? out.dwdr_r : out.w;
   out.x = &x;
   out.offset.resize(std::size_t(rows) + 1);
-  out.offset[0] = 0;
   const int threads = omp_get_max_threads();
   if (buffers_.size() < std::size_t(threads)) buffers_.resize(std::size_t(threads));
   base_.assign(std::size_t(threads) + 1, 0);
   busy_.assign(std::size_t(threads), 0.0);
-  // Thread 0 writes its rows straight into out, the others into buffers of their own that are
-  // then appended: one thread copies nothing.
+  // Room for every candidate: what is never written is never mapped.
   const Index* co = candidates_.offset.data();
+  out.j.resize(std::size_t(co[rows] - co[0]));
+  if (kernel) data.resize(out.j.size());
   parallel_region([&](int t, int nt) {
     // Locals of the thread: nothing in the loops below is reloaded from the shared frame.
     const double* xs = x.data();
@@ -73,78 +73,106 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
     Index* off = out.offset.data();
     const double start = omp_get_wtime();
     const Index first = chunk_begin(rows, t, nt), last = chunk_begin(rows, t + 1, nt);
-    const std::size_t most = std::size_t(co[last] - co[first]);  // every candidate kept
+    // Thread 0 writes its rows backward, so that they end at `mid` (its candidate count), and
+    // thread 1 forward from there: on up to 2 threads nothing is copied, and out.offset[0] is
+    // where thread 0's rows begin. Threads t > 1 fill buffers of their own, appended below.
+    const Index mid = co[chunk_begin(rows, 1, nt)] - co[0];
     Buffer& buf = buffers_[std::size_t(t)];
-    BigVector<NeighbourIndex>& js = t == 0 ? out.j : buf.j;
-    BigVector<double>& ds = t == 0 ? data : buf.data;
-    js.resize(most);
-    if (kernel) ds.resize(most);
-    NeighbourIndex* to = js.data();
-    double* pd = ds.data();
+    if (t > 1) {
+      buf.j.resize(std::size_t(co[last] - co[first]));  // every candidate kept
+      if (kernel) buf.data.resize(buf.j.size());
+    }
+    NeighbourIndex* to = t > 1 ? buf.j.data() : out.j.data();
+    double* pd = t > 1 ? buf.data.data() : data.data();
     thread_local std::vector<double> scratch;  // r^2 and h_ij of a block, then the kernel's
     // The rows of a block the filter is for (bool, not char: a char store could alias anything).
     thread_local std::unique_ptr<bool[]> applies;
     thread_local Index applies_size = 0;
-    Index k = 0;
-    for (Index b = first; b < last;) {  // blocks of whole rows, as in compute_pairs
-      Index end = b + 1;
-      while (end < last && co[end + 1] - co[b] <= kPairBlock) ++end;
-      const Index len = co[end] - co[b], k0 = k;
-      if (scratch.size() < std::size_t(4 * len)) scratch.resize(std::size_t(4 * len));
-      double *r2 = scratch.data(), *hh = r2 + len;  // entry k of the block at k - k0
+    // Whether candidate j of row i is a neighbour: the criterion of neighbours.hpp, then (if
+    // `filtered`) the filter's.
+    const auto keep = [&](Index i, NeighbourIndex j, auto filtered) {
+      const double* xi = xs + Dim * i;
+      const double* xj = xs + Dim * Index(j);
+      double d2 = 0;
+      for (int d = 0; d < Dim; ++d) d2 += (xi[d] - xj[d]) * (xi[d] - xj[d]);
+      const double reach = half * (hs[i] + hs[j]);
+      if constexpr (filtered) return d2 < reach * reach && filter->keep(i, j);
+      return d2 < reach * reach;
+    };
+    // Every candidate is written and kept only if it passes (k moves then): no branch per
+    // candidate. Backward, k is the end of what is written and each row still ascends.
+    Index k = t > 1 ? 0 : mid;
+    const auto row = [&](Index i, auto filtered) {
+      if (t == 0) {
+        off[i + 1] = k;
+        for (Index e = co[i + 1] - 1; e >= co[i]; --e) {
+          to[k - 1] = cj[e];  // k > e - co[0] >= 0: in range
+          k -= keep(i, cj[e], filtered);
+        }
+      } else {
+        for (Index e = co[i]; e < co[i + 1]; ++e) {
+          to[k] = cj[e];
+          k += keep(i, cj[e], filtered);
+        }
+        off[i + 1] = k;
+      }
+    };
+    // Rows [b, end), then their pair data while their points are still in L1.
+    const auto block = [&](Index b, Index end) {
       if (filter) {
         if (applies_size < end - b) applies.reset(new bool[std::size_t(applies_size = end - b)]);
         filter->applies(b, end, applies.get());
       }
-      for (Index i = b; i < end; ++i) {
-        const double* xi = xs + Dim * i;
-        const double hi = hs[i];
-        // Whether candidate j is a neighbour: the criterion of neighbours.hpp. Every candidate
-        // is written and kept only if it passes (k advances then): no branch per candidate.
-        const auto within = [&](NeighbourIndex j) {
-          const double* xj = xs + Dim * Index(j);
-          double d2 = 0;
-          for (int d = 0; d < Dim; ++d) d2 += (xi[d] - xj[d]) * (xi[d] - xj[d]);
-          const double reach = half * (hi + hs[j]);
-          return d2 < reach * reach;
-        };
-        if (filter && applies[i - b]) {
-          for (Index e = co[i]; e < co[i + 1]; ++e) {
-            to[k] = cj[e];
-            k += within(cj[e]) && filter->keep(i, cj[e]);
-          }
-        } else {
-          for (Index e = co[i]; e < co[i + 1]; ++e) {
-            to[k] = cj[e];
-            k += within(cj[e]);
-          }
-        }
-        off[i + 1] = k;
+      const Index k_before = k;
+      for (Index n = 0; n < end - b; ++n) {
+        const Index i = t == 0 ? end - 1 - n : b + n;
+        if (filter && applies[i - b])
+          row(i, std::true_type{});
+        else
+          row(i, std::false_type{});
       }
-      // The pair data of the block's rows, their points still in L1.
       if (kernel) {
+        const Index k0 = std::min(k, k_before), len = std::max(k, k_before) - k0;
+        if (scratch.size() < std::size_t(4 * len)) scratch.resize(std::size_t(4 * len));
+        double *r2 = scratch.data(), *hh = r2 + len;
         pair_geometry<Dim>(xs, hs, off + 1, to, b, end, k0, r2, hh);
-        pair_data(*kernel, what, r2, hh, k - k0, hh + len, pd + k0);
+        pair_data(*kernel, what, r2, hh, len, hh + len, pd + k0);
       }
-      b = end;
+    };
+    // Blocks of whole rows of about kPairBlock candidates, as in compute_pairs.
+    if (t == 0) {
+      for (Index end = last; end > first;) {
+        Index b = end - 1;
+        while (b > first && co[end] - co[b - 1] <= kPairBlock) --b;
+        block(b, end);
+        end = b;
+      }
+      off[0] = k;
+    } else {
+      for (Index b = first; b < last;) {
+        Index end = b + 1;
+        while (end < last && co[end + 1] - co[b] <= kPairBlock) ++end;
+        block(b, end);
+        b = end;
+      }
     }
-    base_[std::size_t(t) + 1] = k;
+    base_[std::size_t(t) + 1] = k;  // thread 1: its end; threads > 1: their counts
     busy_[std::size_t(t)] = omp_get_wtime() - start;
     if (t == 0) team_ = nt;
+    if (nt <= 2) return;
 #pragma omp barrier
 #pragma omp single
-    {
-      for (int m = 0; m < nt; ++m) base_[std::size_t(m) + 1] += base_[std::size_t(m)];
-      out.j.resize(std::size_t(base_[std::size_t(nt)]));
-      if (kernel) data.resize(out.j.size());
-    }  // implicit barrier: every thread sees the sizes
-    if (t > 0) {
+    for (int m = 2; m < nt; ++m) base_[std::size_t(m) + 1] += base_[std::size_t(m)];
+    // (implicit barrier: every thread sees where its rows go)
+    if (t > 1) {
       const Index at = base_[std::size_t(t)];
       for (Index i = first; i < last; ++i) off[i + 1] += at;
       std::copy(buf.j.begin(), buf.j.begin() + k, out.j.begin() + at);
       if (kernel) std::copy(buf.data.begin(), buf.data.begin() + k, data.begin() + at);
     }
   });
+  out.j.resize(std::size_t(out.offset[std::size_t(rows)]));
+  if (kernel) data.resize(out.j.size());
   rebalance(busy_.data(), team_);  // the filter's rows stand for every particle loop
 }
 

@@ -79,13 +79,14 @@ std::unique_ptr<NeighbourSearch<Dim>> search(const std::string& name) {
   return cspm::test::make<NeighbourSearch, Dim>(name);
 }
 
-/// Same rows; as sets (sorted) unless `exact`, since cell_list lists a row in scan order.
+/// Same rows; as sets (sorted) unless `exact`, since cell_list lists a row in scan order. The
+/// rows may start at different offset[0] (the Verlet filter's are above 0).
 template <int Dim>
 void expect_same_rows(const Neighbours<Dim>& a, const Neighbours<Dim>& b, bool exact = false) {
   ASSERT_EQ(a.offset.size(), b.offset.size());
-  ASSERT_EQ(a.j.size(), b.j.size());
+  ASSERT_EQ(a.entries(), b.entries());
   for (std::size_t i = 0; i + 1 < a.offset.size(); ++i) {
-    ASSERT_EQ(a.offset[i + 1], b.offset[i + 1]) << "row " << i;
+    ASSERT_EQ(a.offset[i + 1] - a.offset[0], b.offset[i + 1] - b.offset[0]) << "row " << i;
     std::vector<Index> ra(a.j.begin() + a.offset[i], a.j.begin() + a.offset[i + 1]),
         rb(b.j.begin() + b.offset[i], b.j.begin() + b.offset[i + 1]);
     if (!exact) {
@@ -309,7 +310,7 @@ struct DropSome : cspm::PairFilter {
 
 // The Verlet list's update (candidates reused while the particles move less than the skin
 // allows, then searched again) gives the rows of a fresh search, through a pair filter, and
-// the same pair data as compute_pairs bit for bit, on 1 and on 3 threads alike.
+// the same pair data as compute_pairs bit for bit, on 1, 2 and 3 threads alike.
 TEST(VerletList, SameRowsAndPairDataAsAFreshSearch) {
   auto cl = search<2>("cell_list");
   const auto kernel = cspm::test::make<cspm::Kernel, 2>("cubic_spline");
@@ -337,7 +338,7 @@ TEST(VerletList, SameRowsAndPairDataAsAFreshSearch) {
       kept.offset.push_back(Index(kept.j.size()));
     }
     kept.compute_pairs(l.x, l.h, *kernel, cspm::PairData::gradients);
-    for (const int nt : {1, 3}) {
+    for (const int nt : {1, 2, 3}) {
       omp_set_num_threads(nt);
       Neighbours<2> got;
       verlet.update(*cl, l.x, l.h, kSupport, skin, rows, 0, got, &drop, kernel.get(),
@@ -361,7 +362,7 @@ TEST(VerletList, SameRowsAndPairDataAsAFreshSearch) {
       for (Index i = 0; i < l.x.cols(); i += 97) l.x(0, i) += 3 * l.h[i];
   }
   cspm::reset_balance();
-  EXPECT_EQ(verlet.updates(), 8 * 3);
+  EXPECT_EQ(verlet.updates(), 8 * 4);
   EXPECT_GT(verlet.builds(), 2);                 // the big moves searched again
   EXPECT_LT(verlet.builds(), verlet.updates());  // the small ones did not
 }

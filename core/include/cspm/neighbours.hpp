@@ -24,6 +24,8 @@ void check_neighbour_points(Index points, const char* who);
 
 /// Row i (i < rows()) lists every j != i among all points with |x_i - x_j| < support * h_ij,
 /// h_ij = (h_i + h_j) / 2, in an order that depends on the positions only (never on threads).
+/// The rows are consecutive from offset[0], which the Verlet filter leaves above 0 (entries
+/// before it are unused): loop over [offset[i], offset[i+1]), never from 0.
 template <int Dim>
 struct Neighbours {
   std::vector<Index> offset;       // row i is [offset[i], offset[i+1])
@@ -33,7 +35,7 @@ struct Neighbours {
   const Points<Dim>* x = nullptr;  // the positions of the last compute_pairs
 
   Index rows() const { return offset.empty() ? 0 : Index(offset.size()) - 1; }
-  Index entries() const { return Index(j.size()); }
+  Index entries() const { return offset.empty() ? 0 : offset.back() - offset.front(); }
 
   /// x_i - x_j of entry e of row i, from the positions given to the last compute_pairs (they
   /// must still exist). Computed, not stored: recomputing is cheaper than the memory traffic.
