@@ -184,10 +184,11 @@ class Simulation : public System<Dim> {
         dt_max_ = std::max(dt_max_, dt);
         ctx_.t = t;
         ctx_.dt = dt;
-        if (last_good.shaped_like(ps_, ps_.size()))
-          last_good.copy_from(ps_, ps_.size());
-        else
-          last_good = ps_;
+        if (!last_good.shaped_like(ps_, ps_.size())) {  // arrays on huge pages (big_vector.hpp)
+          last_good.fields = ps_.fields;
+          last_good.size_for_overwrite(ps_.size());
+        }
+        last_good.copy_from(ps_, ps_.size());
         last_good.n_owned = ps_.n_owned;
         t0 = Clock::now();
         parallel_for(ps_.n_owned, [&](Index i) { ps_.flags[i] &= ~kFlagBoundary; });

@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <cspm/approximation.hpp>
+#include <cspm/big_vector.hpp>
 #include <cspm/parallel.hpp>
 #include <cspm/plugin.hpp>
 #include <vector>
@@ -12,6 +13,8 @@ namespace {
 
 template <int Dim>
 class Cspm : public Approximation<Dim> {
+  using V8 = double __attribute__((vector_size(64)));
+
  public:
   explicit Cspm(const Params& p) : min_rcond_(p.real("min_rcond")) {}
 
@@ -50,7 +53,6 @@ class Cspm : public Approximation<Dim> {
   /// path (x_j - x_i = -(x_i - x_j) exactly), so the same figures, at half of the instructions
   /// (17 per entry with AVX-512).
   void gradients_2d(const Particles<2>& ps, const Neighbours<2>& nb, Rates<2>& out) {
-    using V8 = double __attribute__((vector_size(64)));
     if (records_.size() < std::size_t(ps.size())) records_.resize(std::size_t(ps.size()));
     V8* rec = records_.data();
     solve_rows(
@@ -134,7 +136,7 @@ class Cspm : public Approximation<Dim> {
 
   double min_rcond_;
   std::vector<double> volume_;  // V_j = m_j / rho_j of all points, once per evaluation
-  std::vector<double __attribute__((vector_size(64)))> records_;  // 2D: (x, v, p, V, 0, 0)
+  BigVector<V8> records_;       // 2D: (x, v, p, V, 0, 0) (huge pages: 67 MB at 10^6)
   long fallbacks_ = 0, max_fallbacks_ = 0, calls_ = 0;
 };
 

@@ -109,7 +109,7 @@ void check_all_pairs_definition() {
     std::vector<NeighbourIndex> j;
     definition_rows(l, offset, j);
     // Squared distances against r: equal except within an ulp of the cut (none in practice).
-    EXPECT_EQ(nb.offset, offset) << "seed " << seed;
+    EXPECT_EQ(std::vector<Index>(nb.offset.begin(), nb.offset.end()), offset) << "seed " << seed;
     EXPECT_EQ(std::vector<NeighbourIndex>(nb.j.begin(), nb.j.end()), j) << "seed " << seed;
     EXPECT_EQ(nb.rows(), 400);
     // Rows ascending, no self, and symmetric (the criterion is).

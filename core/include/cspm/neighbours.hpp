@@ -28,7 +28,7 @@ void check_neighbour_points(Index points, const char* who);
 /// before it are unused): loop over [offset[i], offset[i+1]), never from 0.
 template <int Dim>
 struct Neighbours {
-  std::vector<Index> offset;       // row i is [offset[i], offset[i+1])
+  BigVector<Index> offset;         // row i is [offset[i], offset[i+1])
   BigVector<NeighbourIndex> j;     // neighbour index per entry
   BigVector<double> dwdr_r;        // dW/dr(r_ij, h_ij) / r_ij (0 at r = 0) (PairData::gradients)
   BigVector<double> w;             // W(r_ij, h_ij) (PairData::values)
