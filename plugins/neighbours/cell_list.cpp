@@ -27,7 +27,7 @@ using cspm::Index;
 /// of the bounding box (with a border of one) number at most 2 N, each is its own bucket of a
 /// row-major grid: the cells of a row are then contiguous in the sorted order, so a particle's
 /// adjacent cells are 3^(Dim-1) runs of memory (at 10^5 particles the hashed table's scattered
-/// cells made the search 1.4x slower). Otherwise cells are hashed into a table of about 2 N
+/// cells made the search 1.5-2x slower). Otherwise cells are hashed into a table of about 2 N
 /// buckets, so far-away particles cost neither time nor memory.
 /// Each row is in scan order (adjacent cells, then ascending index within a cell): it depends on
 /// the positions only. One pass fills per-thread buffers that are then concatenated. Buffers
@@ -196,14 +196,14 @@ class CellList : public cspm::NeighbourSearch<Dim> {
   /// The grid of the box [lo, hi] (cell coordinates from 1, a border of empty cells around)
   /// if it has at most 2 n cells, else a hashed table of 2^bits >= 2 n buckets.
   void choose_table(Index n, const double* lo, const double* hi) {
-    double cells = 1;
-    for (int d = 0; d < Dim; ++d) cells *= std::floor((hi[d] - lo[d]) * inv_cell_) + 3;
+    double cells = 1, extent[Dim];
+    for (int d = 0; d < Dim; ++d) cells *= extent[d] = std::floor((hi[d] - lo[d]) * inv_cell_) + 3;
     dense_ = cells <= double(2 * n);
     if (dense_) {
       std::size_t stride = 1;
       for (int d = 0; d < Dim; ++d) {
         stride_[d] = stride;
-        stride *= std::size_t(std::floor((hi[d] - lo[d]) * inv_cell_)) + 3;
+        stride *= std::size_t(extent[d]);
       }
       table_ = stride;
       return;
