@@ -73,9 +73,11 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
     Index* off = out.offset.data();
     const double start = omp_get_wtime();
     const Index first = chunk_begin(rows, t, nt), last = chunk_begin(rows, t + 1, nt);
-    // Thread 0 writes its rows backward, so that they end at `mid` (its candidate count), and
-    // thread 1 forward from there: on up to 2 threads nothing is copied, and out.offset[0] is
-    // where thread 0's rows begin. Threads t > 1 fill buffers of their own, appended below.
+    // In a team, thread 0 writes its rows backward, so that they end at `mid` (its candidate
+    // count), and thread 1 forward from there: on 2 threads nothing is copied, and out.offset[0]
+    // is where thread 0's rows begin. Threads t > 1 fill buffers of their own, appended below.
+    // Alone, a thread writes forward from 0 (backward took 2-3 % more time).
+    const bool backward = t == 0 && nt > 1;
     const Index mid = co[chunk_begin(rows, 1, nt)] - co[0];
     Buffer& buf = buffers_[std::size_t(t)];
     if (t > 1) {
@@ -101,9 +103,9 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
     };
     // Every candidate is written and kept only if it passes (k moves then): no branch per
     // candidate. Backward, k is the end of what is written and each row still ascends.
-    Index k = t > 1 ? 0 : mid;
+    Index k = t > 1 || nt == 1 ? 0 : mid;
     const auto row = [&](Index i, auto filtered) {
-      if (t == 0) {
+      if (backward) {
         off[i + 1] = k;
         for (Index e = co[i + 1] - 1; e >= co[i]; --e) {
           to[k - 1] = cj[e];  // k > e - co[0] >= 0: in range
@@ -125,7 +127,7 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
       }
       const Index k_before = k;
       for (Index n = 0; n < end - b; ++n) {
-        const Index i = t == 0 ? end - 1 - n : b + n;
+        const Index i = backward ? end - 1 - n : b + n;
         if (filter && applies[i - b])
           row(i, std::true_type{});
         else
@@ -140,7 +142,7 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
       }
     };
     // Blocks of whole rows of about kPairBlock candidates, as in compute_pairs.
-    if (t == 0) {
+    if (backward) {
       for (Index end = last; end > first;) {
         Index b = end - 1;
         while (b > first && co[end] - co[b - 1] <= kPairBlock) --b;
@@ -149,6 +151,7 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
       }
       off[0] = k;
     } else {
+      if (nt == 1) off[0] = 0;
       for (Index b = first; b < last;) {
         Index end = b + 1;
         while (end < last && co[end + 1] - co[b] <= kPairBlock) ++end;
