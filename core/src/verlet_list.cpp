@@ -104,20 +104,24 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
     // Every candidate is written and kept only if it passes (k moves then): no branch per
     // candidate. Backward, k is the end of what is written and each row still ascends.
     Index k = t > 1 || nt == 1 ? 0 : mid;
+    // (Locals: through the reference k and co[i + 1] were stored and reloaded per candidate.)
     const auto row = [&](Index i, auto filtered) {
+      Index at = k;
+      const Index e0 = co[i], e1 = co[i + 1];
       if (backward) {
-        off[i + 1] = k;
-        for (Index e = co[i + 1] - 1; e >= co[i]; --e) {
-          to[k - 1] = cj[e];  // k > e - co[0] >= 0: in range
-          k -= keep(i, cj[e], filtered);
+        off[i + 1] = at;
+        for (Index e = e1 - 1; e >= e0; --e) {
+          to[at - 1] = cj[e];  // at > e - co[0] >= 0: in range
+          at -= keep(i, cj[e], filtered);
         }
       } else {
-        for (Index e = co[i]; e < co[i + 1]; ++e) {
-          to[k] = cj[e];
-          k += keep(i, cj[e], filtered);
+        for (Index e = e0; e < e1; ++e) {
+          to[at] = cj[e];
+          at += keep(i, cj[e], filtered);
         }
-        off[i + 1] = k;
+        off[i + 1] = at;
       }
+      k = at;
     };
     // Rows [b, end), then their pair data while their points are still in L1.
     const auto block = [&](Index b, Index end) {
