@@ -16,7 +16,7 @@ class Cspm : public Approximation<Dim> {
   using V8 = double __attribute__((vector_size(64)));
 
  public:
-  explicit Cspm(const Params& p) : min_rcond_(p.real("min_rcond")) {}
+  explicit Cspm(const Params& p) : max_cond_(1.0 / p.real("min_rcond")) {}
 
   void gradients(const Particles<Dim>& ps, const Neighbours<Dim>& nb, Rates<Dim>& out) override {
 #ifdef __AVX__  // with SSE2 alone the 8-wide vectors take 4 instructions each: no gain
@@ -118,23 +118,24 @@ class Cspm : public Approximation<Dim> {
   }
 
  private:
-  /// Inverse of M if its reciprocal condition number (infinity norm) is at least min_rcond.
+  /// Inverse of M if its reciprocal condition number (infinity norm) is at least min_rcond:
+  /// cond = |M| |M^-1| at most 1 / min_rcond (a product, not a division per row).
   bool invert(const Mat<Dim>& m, Mat<Dim>& inv) const {
     if constexpr (Dim == 1) {  // the same figures as below without Eigen's general path
       const double m00 = m(0, 0);
       if (!std::isfinite(m00) || m00 == 0.0) return false;
       inv(0, 0) = 1.0 / m00;
-      return 1.0 / (std::abs(m00) * std::abs(inv(0, 0))) >= min_rcond_;
+      return std::abs(m00) * std::abs(inv(0, 0)) <= max_cond_;
     }
     const double det = m.determinant();
     if (!std::isfinite(det) || det == 0.0) return false;
     inv = m.inverse();
     const double norm = m.cwiseAbs().rowwise().sum().maxCoeff();
     const double inv_norm = inv.cwiseAbs().rowwise().sum().maxCoeff();
-    return 1.0 / (norm * inv_norm) >= min_rcond_;
+    return norm * inv_norm <= max_cond_;
   }
 
-  double min_rcond_;
+  double max_cond_;             // 1 / min_rcond (infinite for 0)
   std::vector<double> volume_;  // V_j = m_j / rho_j of all points, once per evaluation
   BigVector<V8> records_;       // 2D: (x, v, p, V, 0, 0) (huge pages: 67 MB at 10^6)
   long fallbacks_ = 0, max_fallbacks_ = 0, calls_ = 0;
