@@ -103,13 +103,14 @@ class Simulation : public System<Dim> {
   }
 
   void close(Particles<Dim>& ps) override {
-    const Index n = ps.n_owned;
-    model_.eos->update(ps, 0, n);
-    if (s_.variable_h)
-      parallel_for(n, [&](Index i) {
-        const double ratio = rho0_[i] / ps.rho[i];  // h = h0 ratio^(1/Dim)
-        ps.h[i] = h0_[i] * (Dim == 1 ? ratio : Dim == 2 ? std::sqrt(ratio) : std::cbrt(ratio));
-      });
+    parallel_chunks(ps.n_owned, [&](Index b, Index e) {  // one region: 2 cost 2x the time
+      model_.eos->update(ps, b, e);
+      if (s_.variable_h)
+        for (Index i = b; i < e; ++i) {
+          const double ratio = rho0_[i] / ps.rho[i];  // h = h0 ratio^(1/Dim)
+          ps.h[i] = h0_[i] * (Dim == 1 ? ratio : Dim == 2 ? std::sqrt(ratio) : std::cbrt(ratio));
+        }
+    });
   }
 
   double time_step() const {

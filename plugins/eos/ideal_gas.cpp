@@ -2,7 +2,6 @@
 // c = sqrt(gamma p / rho) (Eq. 30); u = p / ((gamma - 1) rho) is its inverse.
 #include <cmath>
 #include <cspm/eos.hpp>
-#include <cspm/parallel.hpp>
 #include <cspm/registry.hpp>
 
 namespace {
@@ -26,11 +25,10 @@ class IdealGas : public cspm::EquationOfState<Dim> {
     double* p = ps.p.data();
     double* c = ps.c.data();
     const double gg = gamma_ * gm1_;
-    cspm::parallel_for(end - begin, [&](cspm::Index k) {
-      const cspm::Index i = begin + k;
+    for (cspm::Index i = begin; i < end; ++i) {
       p[i] = gm1_ * rho[i] * u[i];
       c[i] = std::sqrt(gg * u[i]);
-    });
+    }
   }
 
  private:

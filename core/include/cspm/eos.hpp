@@ -17,7 +17,8 @@ class EquationOfState {
   /// gamma when the gas is ideal (exact solutions need it), nothing otherwise.
   virtual std::optional<double> ideal_gamma() const { return std::nullopt; }
 
-  /// p and c of particles [begin, end) from rho and u.
+  /// p and c of particles [begin, end) from rho and u, on the calling thread: the core calls it
+  /// from each thread of a region for that thread's particles (no region inside, please).
   virtual void update(Particles<Dim>& ps, Index begin, Index end) const {
     for (Index i = begin; i < end; ++i) {
       ps.p[i] = pressure(ps.rho[i], ps.u[i]);
