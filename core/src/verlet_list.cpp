@@ -92,12 +92,11 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
     thread_local Index applies_size = 0;
     // Whether candidate j of row i is a neighbour: the criterion of neighbours.hpp, then (if
     // `filtered`) the filter's.
-    const auto keep = [&](Index i, NeighbourIndex j, auto filtered) {
-      const double* xi = xs + Dim * i;
+    const auto keep = [=](Index i, const double* xi, double hi, NeighbourIndex j, auto filtered) {
       const double* xj = xs + Dim * Index(j);
       double d2 = 0;
       for (int d = 0; d < Dim; ++d) d2 += (xi[d] - xj[d]) * (xi[d] - xj[d]);
-      const double reach = half * (hs[i] + hs[j]);
+      const double reach = half * (hi + hs[j]);
       if constexpr (filtered) return d2 < reach * reach && filter->keep(i, j);
       return d2 < reach * reach;
     };
@@ -105,19 +104,21 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
     // candidate. Backward, k is the end of what is written and each row still ascends.
     Index k = t > 1 || nt == 1 ? 0 : mid;
     // (Locals: through the reference k and co[i + 1] were stored and reloaded per candidate.)
-    const auto row = [&](Index i, auto filtered) {
+    const auto row = [=, &k](Index i, auto filtered) {
       Index at = k;
       const Index e0 = co[i], e1 = co[i + 1];
+      const double* xi = xs + Dim * i;
+      const double hi = hs[i];
       if (backward) {
         off[i + 1] = at;
         for (Index e = e1 - 1; e >= e0; --e) {
           to[at - 1] = cj[e];  // at > e - co[0] >= 0: in range
-          at -= keep(i, cj[e], filtered);
+          at -= keep(i, xi, hi, cj[e], filtered);
         }
       } else {
         for (Index e = e0; e < e1; ++e) {
           to[at] = cj[e];
-          at += keep(i, cj[e], filtered);
+          at += keep(i, xi, hi, cj[e], filtered);
         }
         off[i + 1] = at;
       }

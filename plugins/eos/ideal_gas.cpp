@@ -24,9 +24,9 @@ class IdealGas : public cspm::EquationOfState<Dim> {
     const double* u = ps.u.data();
     double* p = ps.p.data();
     double* c = ps.c.data();
-    const double gg = gamma_ * gm1_;
+    const double gm1 = gm1_, gg = gamma_ * gm1_;  // locals: a store to p could alias a member
     for (cspm::Index i = begin; i < end; ++i) {
-      p[i] = gm1_ * rho[i] * u[i];
+      p[i] = gm1 * rho[i] * u[i];
       c[i] = std::sqrt(gg * u[i]);
     }
   }
