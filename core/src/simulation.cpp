@@ -103,7 +103,8 @@ class Simulation : public System<Dim> {
   }
 
   void close(Particles<Dim>& ps) override {
-    parallel_chunks(ps.n_owned, [&](Index b, Index e) {  // one region: 2 cost 2x the time
+    // One region for both (two regions took 2.8x the one-thread time on 2 threads).
+    parallel_chunks(ps.n_owned, [&](Index b, Index e) {
       model_.eos->update(ps, b, e);
       if (s_.variable_h)
         for (Index i = b; i < e; ++i) {
