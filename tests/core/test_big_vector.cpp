@@ -65,7 +65,10 @@ TEST(BigVector, MappedBlocksGetHugePagesWhereTheKernelOffersThem) {
   std::getline(mode, modes);
   if (modes.find("[never]") != std::string::npos || modes.empty())
     GTEST_SKIP() << "transparent huge pages are off here: " << modes;
-  BigVector<double> v(4 * kHugeBytes / sizeof(double), 1.0);  // 16 MiB, every page written
+#ifdef __SANITIZE_ADDRESS__
+  GTEST_SKIP() << "AddressSanitizer builds map no block themselves (big_vector.hpp)";
+#endif
+  BigVector<double> v((std::size_t(16) << 20) / sizeof(double), 1.0);  // 16 MiB, all written
   EXPECT_GT(huge_kb_of(v.data()), 0) << "no huge page in the 16 MiB block (THP: " << modes << ")";
 }
 

@@ -144,9 +144,15 @@ TEST(ShockTube, NoStabilizerIsDetectedUnstable) {
 
 TEST(ShockTube, KilledRunLeavesOnlyCompleteFrames) {
   const std::string dir = test::scratch_dir("tube_killed");
-  // A long run with a frame every step-ish, killed hard while writing.
-  test::run_command("timeout -s KILL 1.5 " + std::string(CSPM_PROGRAM) + " run " + kDecks +
-                    "shock_tube_1d.ini -o " + dir +
+  // A long run with a frame every step-ish, killed hard while writing (later under a sanitizer:
+  // its start-up alone can take 1.5 s).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  const std::string after = "6";
+#else
+  const std::string after = "1.5";
+#endif
+  test::run_command("timeout -s KILL " + after + " " + std::string(CSPM_PROGRAM) + " run " +
+                    kDecks + "shock_tube_1d.ini -o " + dir +
                     " --no-progress -q --threads 1 --set simulation.t_end=1000"
                     " --set output.interval=0.0005 --set scene.particles=3200,800"
                     " --set simulation.dt=0.00004");
