@@ -34,8 +34,7 @@ void pair_pass(Neighbours<Dim>& nb, const Points<Dim>& x, const Scalars& h,
     thread_local std::vector<double> scratch;  // grown to the largest block once per thread
     const Index last = chunk_begin(rows, t + 1, nt);
     for (Index first = chunk_begin(rows, t, nt); first < last;) {
-      Index end = first + 1;
-      while (end < last && off[end + 1] - off[first] <= kPairBlock) ++end;
+      const Index end = pair_block_end(off, first, last);
       const Index b = off[first], len = off[end] - b;
       if (scratch.size() < std::size_t(4 * len)) scratch.resize(std::size_t(4 * len));
       double *r2 = scratch.data(), *hh = r2 + len;

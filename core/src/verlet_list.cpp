@@ -146,11 +146,10 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
         pair_data(*kernel, what, r2, hh, len, hh + len, pd + k0);
       }
     };
-    // Blocks of whole rows of about kPairBlock candidates, as in compute_pairs.
+    // Blocks of whole rows of at most kPairBlock candidates, as in compute_pairs.
     if (backward) {
       for (Index end = last; end > first;) {
-        Index b = end - 1;
-        while (b > first && co[end] - co[b - 1] <= kPairBlock) --b;
+        const Index b = pair_block_begin(co, end, first);
         block(b, end);
         end = b;
       }
@@ -158,8 +157,7 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
     } else {
       if (nt == 1) off[0] = 0;
       for (Index b = first; b < last;) {
-        Index end = b + 1;
-        while (end < last && co[end + 1] - co[b] <= kPairBlock) ++end;
+        const Index end = pair_block_end(co, b, last);
         block(b, end);
         b = end;
       }

@@ -53,6 +53,19 @@ struct Neighbours {
 /// Entries are given pair data in blocks of whole rows of about this many entries: their r_ij
 /// and h_ij in per-thread scratch, then one kernel call per block.
 inline constexpr Index kPairBlock = 256;
+/// The end of the block that starts at row b (rows up to `last`, row i's entries from off[i]):
+/// whole rows, at least one, of at most kPairBlock entries together.
+inline Index pair_block_end(const Index* off, Index b, Index last) {
+  Index end = b + 1;
+  while (end < last && off[end + 1] - off[b] <= kPairBlock) ++end;
+  return end;
+}
+/// The same walking backward: the start of the block that ends at row `end` (rows from `first`).
+inline Index pair_block_begin(const Index* off, Index end, Index first) {
+  Index b = end - 1;
+  while (b > first && off[end] - off[b - 1] <= kPairBlock) --b;
+  return b;
+}
 
 /// r_ij^2 and h_ij of the entries of rows [first, end) into r2 and hij from index 0: row i's
 /// entries are js[e] for e up to row_end[i], the first row's from `begin`. The gather half of
