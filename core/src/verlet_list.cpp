@@ -11,6 +11,13 @@
 
 namespace cspm {
 
+/// Whether the filter stores every candidate's r_ij^2 and h_ij as it tests it (the kept ones
+/// are then the pair geometry), or the kept ones' are computed again after the block. The 10^4
+/// explosion took 8.7 % less with the first, the 3200-particle tube 2.6 % more (three stores per
+/// candidate where the 1D test itself is a few instructions): so 1D computes again.
+template <int Dim>
+constexpr bool kGeometryInFilter = Dim > 1;
+
 template <int Dim>
 bool VerletList<Dim>::valid(const Points<Dim>& x, const Scalars& h, double support, double skin,
                             Index rows, long layout) const {
@@ -86,64 +93,84 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
     }
     NeighbourIndex* to = t > 1 ? buf.j.data() : out.j.data();
     double* pd = t > 1 ? buf.data.data() : data.data();
-    thread_local std::vector<double> scratch;  // r^2 and h_ij of a block, then the kernel's
+    thread_local std::vector<double>
+        scratch;  // r^2 and h_ij of a block's candidates, then the kernel's
     // The rows of a block the filter is for (bool, not char: a char store could alias anything).
     thread_local std::unique_ptr<bool[]> applies;
     thread_local Index applies_size = 0;
-    // Whether candidate j of row i is a neighbour: the criterion of neighbours.hpp, then (if
-    // `filtered`) the filter's.
-    const auto keep = [=](Index i, const double* xi, double hi, NeighbourIndex j, auto filtered) {
-      const double* xj = xs + Dim * Index(j);
-      double d2 = 0;
-      for (int d = 0; d < Dim; ++d) d2 += (xi[d] - xj[d]) * (xi[d] - xj[d]);
-      const double reach = half * (hi + hs[j]);
-      if constexpr (filtered) return d2 < reach * reach && filter->keep(i, j);
-      return d2 < reach * reach;
-    };
     // Every candidate is written and kept only if it passes (k moves then): no branch per
     // candidate. Backward, k is the end of what is written and each row still ascends.
     Index k = t > 1 || nt == 1 ? 0 : mid;
-    // (Locals: through the reference k and co[i + 1] were stored and reloaded per candidate.)
-    const auto row = [=, &k](Index i, auto filtered) {
+    // Row i, its candidates' r_ij^2 and h_ij to r2[at - origin] and hh[at - origin] for entry
+    // `at` whether kept or not: the kept ones are the block's pair geometry (as pair_geometry
+    // computes it), so it is not computed twice. Everything the loops read is a local of the
+    // call: the stores to r2 and hh could alias anything else of type double (the captures,
+    // x_i), which would then be reloaded per candidate; through the reference k and co[i + 1]
+    // were stored and reloaded per candidate.
+    const auto row = [=, &k](Index i, double* r2, double* hh, Index origin, auto filtered) {
+      const double* xl = xs;
+      const double* hl = hs;
+      const double hf = half;
+      double xi[Dim];
+      for (int d = 0; d < Dim; ++d) xi[d] = xl[Dim * i + d];
+      const double hi = hl[i];
+      // Whether candidate j is a neighbour: the criterion of neighbours.hpp, then (if
+      // `filtered`) the filter's.
+      const auto keep = [&](NeighbourIndex j, Index s) {
+        const double* xj = xl + Dim * Index(j);
+        double d2 = 0;
+        for (int d = 0; d < Dim; ++d) d2 += (xi[d] - xj[d]) * (xi[d] - xj[d]);
+        const double hsum = hi + hl[j];
+        if constexpr (kGeometryInFilter<Dim>) {
+          r2[s] = d2;
+          hh[s] = 0.5 * hsum;
+        }
+        const double reach = hf * hsum;
+        if constexpr (filtered) return d2 < reach * reach && filter->keep(i, j);
+        return d2 < reach * reach;
+      };
       Index at = k;
       const Index e0 = co[i], e1 = co[i + 1];
-      const double* xi = xs + Dim * i;
-      const double hi = hs[i];
+      NeighbourIndex* tl = to;
       if (backward) {
         off[i + 1] = at;
         for (Index e = e1 - 1; e >= e0; --e) {
-          to[at - 1] = cj[e];  // at > e - co[0] >= 0: in range
-          at -= keep(i, xi, hi, cj[e], filtered);
+          tl[at - 1] = cj[e];  // at > e - co[0] >= 0: in range
+          at -= keep(cj[e], at - 1 - origin);
         }
       } else {
         for (Index e = e0; e < e1; ++e) {
-          to[at] = cj[e];
-          at += keep(i, xi, hi, cj[e], filtered);
+          tl[at] = cj[e];
+          at += keep(cj[e], at - origin);
         }
         off[i + 1] = at;
       }
       k = at;
     };
-    // Rows [b, end), then their pair data while their points are still in L1.
+    // Rows [b, end), their geometry in scratch, then their pair data while their points are
+    // still in L1.
     const auto block = [&](Index b, Index end) {
       if (filter) {
         if (applies_size < end - b) applies.reset(new bool[std::size_t(applies_size = end - b)]);
         filter->applies(b, end, applies.get());
       }
-      const Index k_before = k;
+      const Index k_before = k, cands = co[end] - co[b];
+      if (scratch.size() < std::size_t(4 * cands)) scratch.resize(std::size_t(4 * cands));
+      double *r2 = scratch.data(), *hh = r2 + cands;
+      const Index origin = backward ? k_before - cands : k_before;  // written: [origin, + cands)
       for (Index n = 0; n < end - b; ++n) {
         const Index i = backward ? end - 1 - n : b + n;
         if (filter && applies[i - b])
-          row(i, std::true_type{});
+          row(i, r2, hh, origin, std::true_type{});
         else
-          row(i, std::false_type{});
+          row(i, r2, hh, origin, std::false_type{});
       }
       if (kernel) {
         const Index k0 = std::min(k, k_before), len = std::max(k, k_before) - k0;
-        if (scratch.size() < std::size_t(4 * len)) scratch.resize(std::size_t(4 * len));
-        double *r2 = scratch.data(), *hh = r2 + len;
-        pair_geometry<Dim>(xs, hs, off + 1, to, b, end, k0, r2, hh);
-        pair_data(*kernel, what, r2, hh, len, hh + len, pd + k0);
+        if constexpr (!kGeometryInFilter<Dim>)
+          pair_geometry<Dim>(xs, hs, off + 1, to, b, end, k0, r2 + (k0 - origin),
+                             hh + (k0 - origin));
+        pair_data(*kernel, what, r2 + (k0 - origin), hh + (k0 - origin), len, hh + cands, pd + k0);
       }
     };
     // Blocks of whole rows of at most kPairBlock candidates, as in compute_pairs.
