@@ -88,13 +88,21 @@ class Simulation : public System<Dim> {
     timer_.add("approximation", t0);
     t0 = Clock::now();
     for (auto& b : model_.boundaries) b->modify_gradients(ps, nb_, out, ctx_);
-    const Index n = ps.n_owned;
-    parallel_for(n, [&](Index i) {
-      const double div = out.grad_v[std::size_t(i)].trace();
-      out.div_v[i] = div;
-      out.drho[i] = -ps.rho[i] * div;
-      out.du[i] = -ps.p[i] / ps.rho[i] * div;
-      out.dv.col(i) = -out.grad_p.col(i) / ps.rho[i];
+    // Eq. 1-3 from the gradients. Through restrict pointers: the arrays cannot alias, and
+    // the compiler may then vectorise the divisions (they were scalar: 7 % of the 1D tube).
+    parallel_chunks(ps.n_owned, [&](Index b, Index e) {
+      const Mat<Dim>* gv = out.grad_v.data();
+      const double *gp = out.grad_p.data(), *rho = ps.rho.data(), *p = ps.p.data();
+      double* __restrict div_v = out.div_v.data(), * __restrict drho = out.drho.data();
+      double* __restrict du = out.du.data(), * __restrict dv = out.dv.data();
+#pragma omp simd
+      for (Index i = b; i < e; ++i) {
+        const double div = gv[i].trace();
+        div_v[i] = div;
+        drho[i] = -rho[i] * div;
+        du[i] = -p[i] / rho[i] * div;
+        for (int d = 0; d < Dim; ++d) dv[Dim * i + d] = -gp[Dim * i + d] / rho[i];
+      }
     });
     for (auto& st : model_.stabilizers) st->add_rates(ps, nb_, out, ctx_);
     timer_.add("rates", t0);
