@@ -47,6 +47,11 @@ add_test(NAME Scripts.PlotRun
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_plot_run.sh $<TARGET_FILE:cspm>
           ${CMAKE_CURRENT_BINARY_DIR}/scratch/plot_run)
 set_tests_properties(Scripts.PlotRun PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+# The benchmark scripts (share/scripts/thread_scaling.sh, ab_bench.sh): one short round each;
+# skipped (77) without 2 cores.
+add_test(NAME Scripts.BenchScripts
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_bench_scripts.sh $<TARGET_FILE:cspm>)
+set_tests_properties(Scripts.BenchScripts PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 # The ParaView script needs pvpython (python3-paraview conflicts with libvtk9-dev, so it is not
 # installed here): at least it must compile.
 add_test(NAME Scripts.ParaViewStateCompiles
