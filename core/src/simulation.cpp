@@ -124,9 +124,22 @@ class Simulation : public System<Dim> {
 
   double time_step() const {
     if (s_.dt) return *s_.dt;
+    // h_i / (c_i + |v_i|) for a block at a time, in a loop that vectorises (the division and
+    // the square root were scalar in the chain of minima), then their minimum in order.
     const auto smallest = [&](Index b, Index e) {
-      double dt = INFINITY;
-      for (Index i = b; i < e; ++i) dt = std::min(dt, ps_.h[i] / (ps_.c[i] + ps_.v.col(i).norm()));
+      constexpr Index kBlock = 256;
+      double dt = INFINITY, q[kBlock];
+      const double *h = ps_.h.data(), *c = ps_.c.data(), *v = ps_.v.data();
+      for (Index k0 = b; k0 < e; k0 += kBlock) {
+        const Index len = std::min(kBlock, e - k0);
+        for (Index k = 0; k < len; ++k) {
+          const Index i = k0 + k;
+          double v2 = 0;
+          for (int d = 0; d < Dim; ++d) v2 += v[Dim * i + d] * v[Dim * i + d];
+          q[k] = h[i] / (c[i] + std::sqrt(v2));
+        }
+        for (Index k = 0; k < len; ++k) dt = std::min(dt, q[k]);
+      }
       return dt;
     };
     return *s_.cfl * parallel_reduce(ps_.n_owned, double(INFINITY), smallest,

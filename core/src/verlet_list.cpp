@@ -28,11 +28,15 @@ bool VerletList<Dim>::valid(const Points<Dim>& x, const Scalars& h, double suppo
   // margin for the rounding of the squared-distance criterion.
   const Index n = x.cols();
   const double half = 0.5 * 0.999 * support;
-  const auto count = [&](Index b, Index e) {
-    long violations = 0;
+  const auto count = [&, xs = x.data(), x0 = x0_.data(), hs = h.data(), h0 = h0_.data()](Index b,
+                                                                                         Index e) {
+    long violations = 0;  // locals, no branch: 3.8 % of the 1D tube before, 1 % after
     for (Index i = b; i < e; ++i) {
-      const double allowed = half * ((1 + skin) * h0_[i] - h[i]);
-      violations += !(allowed > 0 && (x.col(i) - x0_.col(i)).squaredNorm() <= allowed * allowed);
+      const double allowed = half * ((1 + skin) * h0[i] - hs[i]);
+      double d2 = 0;
+      for (int d = 0; d < Dim; ++d)
+        d2 += (xs[Dim * i + d] - x0[Dim * i + d]) * (xs[Dim * i + d] - x0[Dim * i + d]);
+      violations += long(!(allowed > 0) | !(d2 <= allowed * allowed));
     }
     return violations;
   };
