@@ -1,6 +1,7 @@
 // CSPM gradients (METHOD.md section 4, Eq. 24-27): (grad f)_i = M_i^-1 b_i with the correction
 // matrix M_i solved in any dimension; an ill-conditioned M_i falls back to M_i = I (counted).
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <cspm/approximation.hpp>
 #include <cspm/big_vector.hpp>
@@ -14,12 +15,17 @@ namespace {
 template <int Dim>
 class Cspm : public Approximation<Dim> {
   using V8 = double __attribute__((vector_size(64)));
+  using V4 = double __attribute__((vector_size(32)));
 
  public:
   explicit Cspm(const Params& p) : max_cond_(1.0 / p.real("min_rcond")) {}
 
   void gradients(const Particles<Dim>& ps, const Neighbours<Dim>& nb, Rates<Dim>& out) override {
 #ifdef __AVX__  // with SSE2 alone the 8-wide vectors take 4 instructions each: no gain
+    if constexpr (Dim == 1) {
+      gradients_1d(ps, nb, out);
+      return;
+    }
     if constexpr (Dim == 2) {
       gradients_2d(ps, nb, out);
       return;
@@ -27,7 +33,10 @@ class Cspm : public Approximation<Dim> {
 #endif
     volume_.resize(std::size_t(ps.size()));
     solve_rows(
-        ps, out, [&](Index j) { volume_[std::size_t(j)] = ps.volume(j); },
+        ps, out,
+        [&](Index b, Index e) {
+          with_volumes(ps, b, e, [&](Index j, double vol) { volume_[std::size_t(j)] = vol; });
+        },
         [&](Index i, Mat<Dim>& m, Vec<Dim>& bp, Mat<Dim>& bv) {
           // M(k, l) = sum_j (x_j - x_i)_l g_k V_j ; b = sum_j (f_j - f_i) g V_j  (dx = x_i - x_j)
           m.setZero();
@@ -46,6 +55,35 @@ class Cspm : public Approximation<Dim> {
         });
   }
 
+  /// The same sums in 1D with one 4-wide vector per entry: per point a 32-byte record
+  /// P = (x, v, p, V), d = P_j - P_i, and gv d_0, gv d_1, gv d_2 are M, b_v and b_p (as in
+  /// gradients_2d: the same operations in the same order as the general path). The tube's rows
+  /// hold about 4 entries, so the general path's per-entry loads were most of its time.
+  void gradients_1d(const Particles<1>& ps, const Neighbours<1>& nb, Rates<1>& out) {
+    if (records4_.size() < std::size_t(ps.size())) records4_.resize(std::size_t(ps.size()));
+    V4* rec = records4_.data();
+    solve_rows(
+        ps, out,
+        [&](Index b, Index e) {
+          with_volumes(ps, b, e, [&](Index j, double vol) {
+            rec[j] = V4{ps.x(0, j), ps.v(0, j), ps.p[j], vol};
+          });
+        },
+        [&](Index i, Mat<1>& m, Vec<1>& bp, Mat<1>& bv) {
+          const V4 pi = rec[i];
+          V4 acc = {};
+          for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
+            const V4 pj = rec[nb.j[std::size_t(e)]];
+            const V4 d = pj - pi;
+            const double gv = -d[0] * nb.dwdr_r[std::size_t(e)] * pj[3];
+            acc += gv * d;
+          }
+          m(0, 0) = acc[0];
+          bv(0, 0) = acc[1];
+          bp(0) = acc[2];
+        });
+  }
+
   /// The same sums in 2D with one 8-wide vector per entry. Per point a 64-byte record
   /// P = (x, v, p, V, 0, 0), so d = P_j - P_i holds x_j - x_i, v_j - v_i and p_j - p_i at once;
   /// with gv = (x_i - x_j) dW/dr / r V_j, the products gv_k d_l (l < 4) are the entries of M
@@ -57,8 +95,10 @@ class Cspm : public Approximation<Dim> {
     V8* rec = records_.data();
     solve_rows(
         ps, out,
-        [&](Index j) {
-          rec[j] = V8{ps.x(0, j), ps.x(1, j), ps.v(0, j), ps.v(1, j), ps.p[j], ps.volume(j), 0, 0};
+        [&](Index b, Index e) {
+          with_volumes(ps, b, e, [&](Index j, double vol) {
+            rec[j] = V8{ps.x(0, j), ps.x(1, j), ps.v(0, j), ps.v(1, j), ps.p[j], vol, 0, 0};
+          });
         },
         [&](Index i, Mat<2>& m, Vec<2>& bp, Mat<2>& bv) {
           const V8 pi = rec[i];
@@ -78,7 +118,22 @@ class Cspm : public Approximation<Dim> {
         });
   }
 
-  /// What both paths share: pack(j) for every point, then for every owned row i its sums
+  /// put(j, V_j) for every point j in [b, e), V_j = m_j / rho_j: the divisions of a block in a
+  /// loop of their own, which vectorises (one per point between the stores of a record, they
+  /// were a fifth of the 1D gradients).
+  template <class Put>
+  static void with_volumes(const Particles<Dim>& ps, Index b, Index e, Put&& put) {
+    constexpr Index kBlock = 256;
+    double vol[kBlock];
+    const double *m = ps.m.data(), *rho = ps.rho.data();
+    for (Index j0 = b; j0 < e; j0 += kBlock) {
+      const Index len = std::min(kBlock, e - j0);
+      for (Index k = 0; k < len; ++k) vol[k] = m[j0 + k] / rho[j0 + k];
+      for (Index k = 0; k < len; ++k) put(j0 + k, vol[k]);
+    }
+  }
+
+  /// What both paths share: pack(b, e) for the thread's points, then for every owned row i its sums
   /// (M_i, b_p, b_v) and grad p_i = M_i^-1 b_p, grad v_i = M_i^-1 b_v, or the sums themselves
   /// where M_i is ill-conditioned (a fallback, counted).
   template <class Pack, class Sums>
@@ -86,8 +141,7 @@ class Cspm : public Approximation<Dim> {
     const Index n = ps.n_owned, all = ps.size();
     long fallbacks = 0;
     parallel_region([&](int t, int nt) {
-      for (Index j = chunk_begin(all, t, nt), last = chunk_begin(all, t + 1, nt); j < last; ++j)
-        pack(j);
+      pack(chunk_begin(all, t, nt), chunk_begin(all, t + 1, nt));
 #pragma omp barrier
       long mine = 0;  // fallbacks of this thread's rows
       for (Index i = chunk_begin(n, t, nt), last = chunk_begin(n, t + 1, nt); i < last; ++i) {
@@ -138,6 +192,7 @@ class Cspm : public Approximation<Dim> {
   double max_cond_;             // 1 / min_rcond (infinite for 0)
   std::vector<double> volume_;  // V_j = m_j / rho_j of all points, once per evaluation
   BigVector<V8> records_;       // 2D: (x, v, p, V, 0, 0) (huge pages: 67 MB at 10^6)
+  BigVector<V4> records4_;      // 1D: (x, v, p, V)
   long fallbacks_ = 0, max_fallbacks_ = 0, calls_ = 0;
 };
 
