@@ -2,6 +2,7 @@
 // (particle, position, reason) does not depend on the thread count.
 #include "monitor.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cspm/parallel.hpp>
 #include <sstream>
@@ -21,15 +22,31 @@ std::optional<Instability<Dim>> StabilityMonitor<Dim>::check(const Particles<Dim
                                                              const std::vector<Wall<Dim>>& walls,
                                                              double t0, double t1) const {
   const Index n = ps.n_owned;
-  const auto first_bad = [&](Index b, Index e) {  // the first particle in [b, e) that fails
-    for (Index i = b; i < e; ++i) {
-      const bool ok = ps.x.col(i).allFinite() && ps.v.col(i).allFinite() &&
-                      std::isfinite(ps.rho[i]) && std::isfinite(ps.u[i]) && ps.rho[i] > 0 &&
-                      ps.p[i] > 0 && ps.v.col(i).norm() <= speed_limit_;
-      bool inside = true;
+  // The first particle in [b, e) that fails, a block at a time: the state's tests without a
+  // branch (they vectorise), the walls' only when there are walls, then the first failure.
+  const double *xs = ps.x.data(), *vs = ps.v.data(), *rho = ps.rho.data(), *u = ps.u.data();
+  const double* p = ps.p.data();
+  const double limit = speed_limit_;
+  const auto first_bad = [&](Index b, Index e) {
+    constexpr Index kBlock = 256;
+    bool ok[kBlock];
+    for (Index i0 = b; i0 < e; i0 += kBlock) {
+      const Index len = std::min(kBlock, e - i0);
+      for (Index k = 0; k < len; ++k) {
+        const Index i = i0 + k;
+        bool good = std::isfinite(rho[i]) & std::isfinite(u[i]) & (rho[i] > 0) & (p[i] > 0);
+        double v2 = 0;
+        for (int d = 0; d < Dim; ++d) {
+          good &= std::isfinite(xs[Dim * i + d]) & std::isfinite(vs[Dim * i + d]);
+          v2 += vs[Dim * i + d] * vs[Dim * i + d];
+        }
+        ok[k] = good & (std::sqrt(v2) <= limit);
+      }
       for (const auto& w : walls)
-        if (w.crossed(before.col(i), t0, ps.x.col(i), t1)) inside = false;
-      if (!ok || !inside) return i;
+        for (Index k = 0; k < len; ++k)
+          ok[k] = ok[k] && !w.crossed(before.col(i0 + k), t0, ps.x.col(i0 + k), t1);
+      for (Index k = 0; k < len; ++k)
+        if (!ok[k]) return i0 + k;
     }
     return n;
   };
