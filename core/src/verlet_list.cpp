@@ -97,20 +97,20 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
     }
     NeighbourIndex* to = t > 1 ? buf.j.data() : out.j.data();
     double* pd = t > 1 ? buf.data.data() : data.data();
-    thread_local std::vector<double>
-        scratch;  // r^2 and h_ij of a block's candidates, then the kernel's
+    // r^2 and h_ij of a block's candidates, then the kernel's scratch.
+    thread_local std::vector<double> scratch;
     // The rows of a block the filter is for (bool, not char: a char store could alias anything).
     thread_local std::unique_ptr<bool[]> applies;
     thread_local Index applies_size = 0;
     // Every candidate is written and kept only if it passes (k moves then): no branch per
     // candidate. Backward, k is the end of what is written and each row still ascends.
     Index k = t > 1 || nt == 1 ? 0 : mid;
-    // Row i, its candidates' r_ij^2 and h_ij to r2[at - origin] and hh[at - origin] for entry
-    // `at` whether kept or not: the kept ones are the block's pair geometry (as pair_geometry
-    // computes it), so it is not computed twice. Everything the loops read is a local of the
-    // call: the stores to r2 and hh could alias anything else of type double (the captures,
-    // x_i), which would then be reloaded per candidate; through the reference k and co[i + 1]
-    // were stored and reloaded per candidate.
+    // Row i. In 2D and 3D (kGeometryInFilter) its candidates' r_ij^2 and h_ij go to
+    // r2[at - origin] and hh[at - origin] for entry `at`, kept or not: the kept ones are the
+    // block's pair geometry (as pair_geometry computes it), so it is not computed twice. Everything
+    // the loops read is a local of the call: the stores to r2 and hh could alias anything else of
+    // type double (the captures, x_i), which would then be reloaded per candidate; through the
+    // reference k and co[i + 1] were stored and reloaded per candidate.
     const auto row = [=, &k](Index i, double* r2, double* hh, Index origin, auto filtered) {
       const double* xl = xs;
       const double* hl = hs;

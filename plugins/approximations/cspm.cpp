@@ -133,8 +133,8 @@ class Cspm : public Approximation<Dim> {
     }
   }
 
-  /// What both paths share: pack(b, e) for the thread's points, then for every owned row i its sums
-  /// (M_i, b_p, b_v) and grad p_i = M_i^-1 b_p, grad v_i = M_i^-1 b_v, or the sums themselves
+  /// What the paths share: pack(b, e) for the thread's points, then for every owned row i its
+  /// sums (M_i, b_p, b_v) and grad p_i = M_i^-1 b_p, grad v_i = M_i^-1 b_v, or the sums themselves
   /// where M_i is ill-conditioned (a fallback, counted).
   template <class Pack, class Sums>
   void solve_rows(const Particles<Dim>& ps, Rates<Dim>& out, Pack&& pack, Sums&& sums) {
