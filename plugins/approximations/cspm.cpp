@@ -60,28 +60,23 @@ class Cspm : public Approximation<Dim> {
   /// gradients_2d: the same operations in the same order as the general path). The tube's rows
   /// hold about 4 entries, so the general path's per-entry loads were most of its time.
   void gradients_1d(const Particles<1>& ps, const Neighbours<1>& nb, Rates<1>& out) {
-    if (records4_.size() < std::size_t(ps.size())) records4_.resize(std::size_t(ps.size()));
-    V4* rec = records4_.data();
-    solve_rows(
-        ps, out,
-        [&](Index b, Index e) {
-          with_volumes(ps, b, e, [&](Index j, double vol) {
-            rec[j] = V4{ps.x(0, j), ps.v(0, j), ps.p[j], vol};
-          });
-        },
-        [&](Index i, Mat<1>& m, Vec<1>& bp, Mat<1>& bv) {
-          const V4 pi = rec[i];
-          V4 acc = {};
-          for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
-            const V4 pj = rec[nb.j[std::size_t(e)]];
-            const V4 d = pj - pi;
-            const double gv = -d[0] * nb.dwdr_r[std::size_t(e)] * pj[3];
-            acc += gv * d;
-          }
-          m(0, 0) = acc[0];
-          bv(0, 0) = acc[1];
-          bp(0) = acc[2];
-        });
+    const auto pack = packer(ps, records4_, [&](Index j, double vol) {
+      return V4{ps.x(0, j), ps.v(0, j), ps.p[j], vol};
+    });
+    const V4* rec = records4_.data();
+    solve_rows(ps, out, pack, [&](Index i, Mat<1>& m, Vec<1>& bp, Mat<1>& bv) {
+      const V4 pi = rec[i];
+      V4 acc = {};
+      for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
+        const V4 pj = rec[nb.j[std::size_t(e)]];
+        const V4 d = pj - pi;
+        const double gv = -d[0] * nb.dwdr_r[std::size_t(e)] * pj[3];
+        acc += gv * d;
+      }
+      m(0, 0) = acc[0];
+      bv(0, 0) = acc[1];
+      bp(0) = acc[2];
+    });
   }
 
   /// The same sums in 2D with one 8-wide vector per entry. Per point a 64-byte record
@@ -91,31 +86,26 @@ class Cspm : public Approximation<Dim> {
   /// path (x_j - x_i = -(x_i - x_j) exactly), so the same figures, at half of the instructions
   /// (17 per entry with AVX-512).
   void gradients_2d(const Particles<2>& ps, const Neighbours<2>& nb, Rates<2>& out) {
-    if (records_.size() < std::size_t(ps.size())) records_.resize(std::size_t(ps.size()));
-    V8* rec = records_.data();
-    solve_rows(
-        ps, out,
-        [&](Index b, Index e) {
-          with_volumes(ps, b, e, [&](Index j, double vol) {
-            rec[j] = V8{ps.x(0, j), ps.x(1, j), ps.v(0, j), ps.v(1, j), ps.p[j], vol, 0, 0};
-          });
-        },
-        [&](Index i, Mat<2>& m, Vec<2>& bp, Mat<2>& bv) {
-          const V8 pi = rec[i];
-          V8 acc = {}, accp = {};  // (gv_0 d_0..3, gv_1 d_0..3); gv_0 d_4 in lane 0, gv_1 d_4 in 4
-          for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
-            const V8 pj = rec[nb.j[std::size_t(e)]];
-            const V8 d = pj - pi;
-            const V8 dx = -__builtin_shufflevector(d, d, 0, 0, 0, 0, 1, 1, 1, 1);
-            const V8 vol = __builtin_shufflevector(pj, pj, 5, 5, 5, 5, 5, 5, 5, 5);
-            const V8 gv = dx * nb.dwdr_r[std::size_t(e)] * vol;
-            acc += gv * __builtin_shufflevector(d, d, 0, 1, 2, 3, 0, 1, 2, 3);
-            accp += gv * __builtin_shufflevector(d, d, 4, 4, 4, 4, 4, 4, 4, 4);
-          }
-          m << acc[0], acc[1], acc[4], acc[5];
-          bv << acc[2], acc[3], acc[6], acc[7];
-          bp << accp[0], accp[4];
-        });
+    const auto pack = packer(ps, records_, [&](Index j, double vol) {
+      return V8{ps.x(0, j), ps.x(1, j), ps.v(0, j), ps.v(1, j), ps.p[j], vol, 0, 0};
+    });
+    const V8* rec = records_.data();
+    solve_rows(ps, out, pack, [&](Index i, Mat<2>& m, Vec<2>& bp, Mat<2>& bv) {
+      const V8 pi = rec[i];
+      V8 acc = {}, accp = {};  // (gv_0 d_0..3, gv_1 d_0..3); gv_0 d_4 in lane 0, gv_1 d_4 in 4
+      for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
+        const V8 pj = rec[nb.j[std::size_t(e)]];
+        const V8 d = pj - pi;
+        const V8 dx = -__builtin_shufflevector(d, d, 0, 0, 0, 0, 1, 1, 1, 1);
+        const V8 vol = __builtin_shufflevector(pj, pj, 5, 5, 5, 5, 5, 5, 5, 5);
+        const V8 gv = dx * nb.dwdr_r[std::size_t(e)] * vol;
+        acc += gv * __builtin_shufflevector(d, d, 0, 1, 2, 3, 0, 1, 2, 3);
+        accp += gv * __builtin_shufflevector(d, d, 4, 4, 4, 4, 4, 4, 4, 4);
+      }
+      m << acc[0], acc[1], acc[4], acc[5];
+      bv << acc[2], acc[3], acc[6], acc[7];
+      bp << accp[0], accp[4];
+    });
   }
 
   /// put(j, V_j) for every point j in [b, e), V_j = m_j / rho_j: the divisions of a block in a
@@ -131,6 +121,16 @@ class Cspm : public Approximation<Dim> {
       for (Index k = 0; k < len; ++k) vol[k] = m[j0 + k] / rho[j0 + k];
       for (Index k = 0; k < len; ++k) put(j0 + k, vol[k]);
     }
+  }
+
+  /// The pack(b, e) of solve_rows for a record path: sizes `store` to every point, then
+  /// store[j] = make(j, V_j) for the thread's points.
+  template <class V, class Make>
+  static auto packer(const Particles<Dim>& ps, BigVector<V>& store, Make make) {
+    if (store.size() < std::size_t(ps.size())) store.resize(std::size_t(ps.size()));
+    return [&ps, rec = store.data(), make](Index b, Index e) {
+      with_volumes(ps, b, e, [&](Index j, double vol) { rec[j] = make(j, vol); });
+    };
   }
 
   /// What the paths share: pack(b, e) for the thread's points, then for every owned row i its
