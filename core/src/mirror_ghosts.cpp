@@ -14,7 +14,21 @@ template <int Dim>
 const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
                                                const std::vector<Wall<Dim>>& walls, double t,
                                                double support) {
+  return make(ps, nullptr, walls, t, support);
+}
+
+template <int Dim>
+void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t,
+                               double support) {
+  make(ps, &ps, walls, t, support);
+}
+
+template <int Dim>
+const Particles<Dim>& MirrorGhosts<Dim>::make(const Particles<Dim>& ps, Particles<Dim>* in_place,
+                                              const std::vector<Wall<Dim>>& walls, double t,
+                                              double support) {
   const Index n = ps.n_owned;
+  Particles<Dim>& out = in_place ? *in_place : ext_;
   shifts_.resize(walls.size());
   plates_.clear();
   for (std::size_t w = 0; w < walls.size(); ++w) {
@@ -24,6 +38,7 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
   if (!enabled_ || walls.empty()) {
     source_.clear();
     wall_.clear();
+    if (in_place) in_place->resize_ghosts(0);
     return ps;
   }
   const int threads = omp_get_max_threads();
@@ -31,7 +46,8 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
   Index g = 0;
   // One region: each thread scans its contiguous share of the particles wall by wall (so the
   // ghosts come wall by wall, particles ascending within each, once the threads' lists are
-  // joined in order), then copies its share of the owned particles and of the ghosts.
+  // joined in order), then copies its share of the owned particles (not in place) and of the
+  // ghosts.
   parallel_region([&](int th, int nth) {  // (t is the time here)
     Scan& mine = scans_[std::size_t(th)];
     mine.source.clear();
@@ -80,34 +96,36 @@ const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
       }
       g = Index(source_.size());
       // The owned particles first, then the ghosts; ext_ has the fields of ps.
-      if (g > 0 && !ext_.shaped_like(ps, n + g)) {
+      if (in_place) {
+        in_place->resize_ghosts(g);
+      } else if (g > 0 && !ext_.shaped_like(ps, n + g)) {
         ext_.fields = ps.fields;
         ext_.size_for_overwrite(n + g);  // every entry is written below
       }
     }  // implicit barrier: every thread sees the ghosts
     if (g == 0) return;
-    ext_.copy_range(ps, b, e);
+    if (!in_place) ext_.copy_range(ps, b, e);
     for (Index k = chunk_begin(g, th, nth), last = chunk_begin(g, th + 1, nth); k < last; ++k) {
       const Index i = source_[std::size_t(k)], gi = n + k;
       const Wall<Dim>& wall = walls[wall_[std::size_t(k)]];
       const Vec<Dim>& nrm = wall.normal;
       const double d = wall.distance(ps.x.col(i), t);
       const Vec<Dim> vb = wall.velocity_at(t);
-      ext_.x.col(gi) = ps.x.col(i) - 2 * d * nrm;
-      ext_.v.col(gi) = ps.v.col(i) - 2 * (ps.v.col(i) - vb).dot(nrm) * nrm;
+      out.x.col(gi) = ps.x.col(i) - 2 * d * nrm;
+      out.v.col(gi) = ps.v.col(i) - 2 * (ps.v.col(i) - vb).dot(nrm) * nrm;
       // From ps, not from ext_: another thread may not have copied particle i yet.
-      for (auto [to, from] : {std::pair{&ext_.m, &ps.m},
-                              {&ext_.rho, &ps.rho},
-                              {&ext_.u, &ps.u},
-                              {&ext_.p, &ps.p},
-                              {&ext_.c, &ps.c},
-                              {&ext_.h, &ps.h}})
+      for (auto [to, from] : {std::pair{&out.m, &ps.m},
+                              {&out.rho, &ps.rho},
+                              {&out.u, &ps.u},
+                              {&out.p, &ps.p},
+                              {&out.c, &ps.c},
+                              {&out.h, &ps.h}})
         (*to)[gi] = (*from)[i];
-      ext_.flags[gi] = kFlagGhost;
-      for (auto& [name, f] : ext_.fields) f[gi] = ps.fields.at(name)[i];
+      out.flags[gi] = kFlagGhost;
+      for (auto& [name, f] : out.fields) f[gi] = ps.fields.at(name)[i];
     }
   });
-  if (g == 0) return ps;
+  if (g == 0 || in_place) return ps;
   ext_.n_owned = n;
   return ext_;
 }
@@ -152,14 +170,25 @@ bool MirrorGhosts<Dim>::PlateFilter::keep(Index i, Index j) const {
 template <int Dim>
 const Particles<Dim>& WallNeighbours<Dim>::candidates(const Particles<Dim>& owned, double t,
                                                       double scale) {
+  const Particles<Dim>& ps = ghosts_.build(owned, walls_, t, scale * kernel_.support());
+  search(ps, t, scale);
+  return ps;
+}
+
+template <int Dim>
+void WallNeighbours<Dim>::candidates_in_place(Particles<Dim>& ps, double t) {
+  ghosts_.append(ps, walls_, t, kernel_.support());
+  search(ps, t, 1.0);
+}
+
+template <int Dim>
+void WallNeighbours<Dim>::search(const Particles<Dim>& ps, double t, double scale) {
   const double support = kernel_.support();
-  const Particles<Dim>& ps = ghosts_.build(owned, walls_, t, scale * support);
   const Scalars& h = scale == 1 ? ps.h : (h_ = scale * ps.h);
   plates_.emplace(ghosts_, ps, walls_, t, scale * support);
   verlet_.prepare(search_, ps.x, h, support, skin_, ps.n_owned, ghosts_.layout());
   ps_ = &ps;
   h_used_ = &h;
-  return ps;
 }
 
 template <int Dim>

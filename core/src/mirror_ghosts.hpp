@@ -30,6 +30,9 @@ class MirrorGhosts {
   /// particles followed by their ghosts.
   const Particles<Dim>& build(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls,
                               double t, double support);
+  /// The same ghosts appended to ps itself, rows [n_owned, size()) (resized to fit, the owned
+  /// ones kept): nothing of the owned particles is copied.
+  void append(Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t, double support);
   /// Changes whenever the list of ghosts (sources and walls) does: the point set's identity.
   long layout() const { return layout_; }
 
@@ -58,6 +61,10 @@ class MirrorGhosts {
   };
 
  private:
+  /// build (in_place null: into ext_) or append (in_place = &ps).
+  const Particles<Dim>& make(const Particles<Dim>& ps, Particles<Dim>* in_place,
+                             const std::vector<Wall<Dim>>& walls, double t, double support);
+
   bool enabled_;
   std::vector<Index> last_source_;  // the ghost list of the previous build
   std::vector<std::size_t> last_wall_;
@@ -90,6 +97,9 @@ class WallNeighbours : public WallAwareSearch<Dim> {
   /// The search half: the ghosts of `owned` at t and the Verlet candidates (searched again if
   /// needed); returns the particles with their ghosts, valid until the next call.
   const Particles<Dim>& candidates(const Particles<Dim>& owned, double t, double scale);
+  /// candidates with the ghosts appended to ps itself (MirrorGhosts::append), scale 1: ps with
+  /// its ghosts, until ps.resize_ghosts(0).
+  void candidates_in_place(Particles<Dim>& ps, double t);
   /// The pair half, after candidates: the exact rows, through the plate filter, with their
   /// pair data.
   void pairs(PairData what, Neighbours<Dim>& out);
@@ -100,6 +110,9 @@ class WallNeighbours : public WallAwareSearch<Dim> {
   NeighbourSearch<Dim>& search_;
   const Kernel<Dim>& kernel_;
   double skin_;
+  /// The Verlet candidates and the plate filter of ps, with its ghosts, at t.
+  void search(const Particles<Dim>& ps, double t, double scale);
+
   const std::vector<Wall<Dim>>& walls_;
   VerletList<Dim> verlet_;
   Scalars h_;

@@ -75,9 +75,15 @@ class Simulation : public System<Dim> {
   Index particles() const { return ps_.n_owned; }
 
   // System: rates at state ps.
-  void rates(const Particles<Dim>& owned, Rates<Dim>& out) override {
+  void rates(Particles<Dim>& ps, Rates<Dim>& out) override {
     auto t0 = Clock::now();
-    const Particles<Dim>& ps = rate_search_->candidates(owned, ctx_.t, 1.0);
+    // The ghosts go into ps itself for the call: copying the owned particles next to them
+    // took 32 us per evaluation of the 10^4 explosion on one thread, 27-42 us on each of two.
+    struct Ghosts {
+      Particles<Dim>& ps;
+      ~Ghosts() { ps.resize_ghosts(0); }
+    } ghosts{ps};
+    rate_search_->candidates_in_place(ps, ctx_.t);
     timer_.add("neighbours", t0);
     t0 = Clock::now();
     rate_search_->pairs(PairData::gradients, nb_);  // the cutoff test and the kernel per pair

@@ -43,6 +43,20 @@ void resize_big(A& a, Index rows, Index cols) {
   a.resize(rows, cols);
   advise_huge_pages(a.data(), sizeof(typename A::Scalar) * std::size_t(a.size()));
 }
+/// a.conservativeResize(rows, cols): the values of the common part kept, huge pages asked for
+/// when the block moved. Through realloc, in place where the block can grow or shrink: for a
+/// vector only with the one-argument form (the two-argument one copies into a new block).
+template <class A>
+void conservative_resize_big(A& a, Index rows, Index cols) {
+  if (a.rows() == rows && a.cols() == cols) return;
+  const void* before = a.data();
+  if constexpr (A::IsVectorAtCompileTime)
+    a.conservativeResize(rows * cols);
+  else
+    a.conservativeResize(rows, cols);
+  if (a.data() != before)
+    advise_huge_pages(a.data(), sizeof(typename A::Scalar) * std::size_t(a.size()));
+}
 /// resize_big, then every value 0 (Eigen's setZero(rows, cols)).
 template <class A>
 void zero_big(A& a, Index rows, Index cols) {

@@ -54,6 +54,17 @@ struct Particles {
     n_owned = n;
   }
 
+  /// n_owned + g entries in every array, the owned ones kept: room for g ghosts (values
+  /// undefined), or none (g = 0).
+  void resize_ghosts(Index g) {
+    const Index n = n_owned + g;
+    conservative_resize_big(x, Dim, n);
+    conservative_resize_big(v, Dim, n);
+    for (Scalars* s : {&m, &rho, &u, &p, &c, &h}) conservative_resize_big(*s, n, 1);
+    conservative_resize_big(flags, n, 1);
+    for (auto& f : fields) conservative_resize_big(f.second, n, 1);
+  }
+
   /// Returns the named extra field, creating it (zero) if absent.
   Scalars& require_field(const std::string& name) {
     auto [it, inserted] = fields.try_emplace(name);
