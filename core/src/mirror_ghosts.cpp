@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cspm/parallel.hpp>
+#include <cstdint>
+#include <cstring>
 
 namespace cspm {
 
@@ -56,21 +58,55 @@ const Particles<Dim>& MirrorGhosts<Dim>::make(const Particles<Dim>& ps, Particle
     const double* xs = ps.x.data();
     const double* hs = ps.h.data();
     for (std::size_t w = 0; w < walls.size(); ++w) {
-      const Wall<Dim> wall = walls[w];  // a local: nothing of it is reloaded in the loop
-      const Vec<Dim> shift = shifts_[w];
-      // Blocks of particles: every index is written and kept only if it passes (no branch
-      // per particle), then the block's kept ones are appended.
+      // Locals: nothing of the wall is reloaded in the loops.
+      const Wall<Dim>& wall = walls[w];
+      double point[Dim], shift[Dim], normal[Dim];
+      for (int k = 0; k < Dim; ++k) {
+        point[k] = wall.point[k];
+        shift[k] = shifts_[w][k];
+        normal[k] = wall.normal[k];
+      }
+      const bool two_sided = wall.two_sided;
+      const double half = wall.half_extent;
+      // Blocks of particles: whether each passes (Wall::distance_at and covers_at, with no
+      // branch: the loop vectorises; with the branches of && it took 5 % of the 10^4 explosion),
+      // then the indices of those that do, appended.
       constexpr Index kBlock = 256;
+      bool pass[kBlock];
       Index block[kBlock];
-      for (Index i0 = b; i0 < e; i0 += kBlock) {
-        const Index i1 = std::min(e, i0 + kBlock);
-        int k = 0;
-        for (Index i = i0; i < i1; ++i) {
-          const Vec<Dim> y = Eigen::Map<const Vec<Dim>>(xs + Dim * i);
+      const auto test = [&](Index i0, Index len, auto finite) {
+#pragma omp simd
+        for (Index q = 0; q < len; ++q) {
+          const Index i = i0 + q;
+          double r[Dim], d = 0;
+          for (int k = 0; k < Dim; ++k) r[k] = xs[Dim * i + k] - point[k] - shift[k];
+          for (int k = 0; k < Dim; ++k) d += normal[k] * r[k];
           const double reach = support * hs[i];
-          const double d = wall.distance_at(y, shift);
-          block[k] = i;
-          k += (d >= 0 || wall.two_sided) && std::abs(d) < reach && wall.covers_at(y, shift, reach);
+          bool ok = ((d >= 0) | two_sided) & (std::abs(d) < reach);
+          if constexpr (finite) {
+            double lat2 = 0;
+            for (int k = 0; k < Dim; ++k) lat2 += (r[k] - d * normal[k]) * (r[k] - d * normal[k]);
+            ok &= std::sqrt(lat2) <= half + reach;
+          }
+          pass[q] = ok;
+        }
+      };
+      for (Index i0 = b; i0 < e; i0 += kBlock) {
+        const Index len = std::min(e - i0, kBlock);
+        if (std::isinf(half))
+          test(i0, len, std::false_type{});
+        else
+          test(i0, len, std::true_type{});
+        std::fill(pass + len, pass + (len + 7) / 8 * 8, false);
+        int k = 0;
+        for (Index q0 = 0; q0 < len; q0 += 8) {  // 8 at a time: most pass nowhere near a wall
+          std::uint64_t any;
+          std::memcpy(&any, pass + q0, sizeof any);
+          if (!any) continue;
+          for (Index q = q0; q < q0 + 8; ++q) {
+            block[k] = i0 + q;
+            k += pass[q];
+          }
         }
         mine.source.insert(mine.source.end(), block, block + k);
       }

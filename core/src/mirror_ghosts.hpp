@@ -72,7 +72,10 @@ class MirrorGhosts {
   Particles<Dim> ext_;
   std::vector<Vec<Dim>> shifts_;     // wall displacements at the build's t
   std::vector<std::size_t> plates_;  // the two-sided walls
-  struct Scan {                      // one thread's ghosts: wall w's are [end[w - 1], end[w])
+  // One thread's ghosts: wall w's are [end[w - 1], end[w]). A cache line of its own: with two
+  // in one line, each append moved it between the cores (the 10^4 explosion's ghost build took
+  // longer on two threads than on one).
+  struct alignas(64) Scan {
     std::vector<Index> source;
     std::vector<std::size_t> end;
   };

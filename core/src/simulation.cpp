@@ -77,12 +77,9 @@ class Simulation : public System<Dim> {
   // System: rates at state ps.
   void rates(Particles<Dim>& ps, Rates<Dim>& out) override {
     auto t0 = Clock::now();
-    // The ghosts go into ps itself for the call: copying the owned particles next to them
-    // took 32 us per evaluation of the 10^4 explosion on one thread, 27-42 us on each of two.
-    struct Ghosts {
-      Particles<Dim>& ps;
-      ~Ghosts() { ps.resize_ghosts(0); }
-    } ghosts{ps};
+    // The ghosts go into ps itself, until the step ends: copying the owned particles next to
+    // them took 32 us per evaluation of the 10^4 explosion on one thread, 27-42 us on each of
+    // two.
     rate_search_->candidates_in_place(ps, ctx_.t);
     timer_.add("neighbours", t0);
     t0 = Clock::now();
@@ -223,6 +220,7 @@ class Simulation : public System<Dim> {
         parallel_for(ps_.n_owned, [&](Index i) { ps_.flags[i] &= ~kFlagBoundary; });
         try {
           model_.integrator->step(ps_, dt, *this);
+          ps_.resize_ghosts(0);  // the rates' ghosts
         } catch (const NumericalBreakdown& e) {
           ps_ = std::move(last_good);
           instability = Instability<Dim>{std::string(e.what()) + " in step " +

@@ -13,8 +13,8 @@ class System {
  public:
   virtual ~System() = default;
   /// Rates of all owned particles at the state `ps` (neighbours, approximation, boundaries,
-  /// stabilizers). May update flags, never the state; the ghosts it appends for the call
-  /// (rows beyond n_owned) are gone when it returns.
+  /// stabilizers). May update flags, never the state. It appends the mirror ghosts to ps (rows
+  /// beyond n_owned, so the arrays may move), and the run removes them when the step ends.
   virtual void rates(Particles<Dim>& ps, Rates<Dim>& out) = 0;
   /// Closes the state after rho and u changed: p and c from the EOS, h from the density.
   virtual void close(Particles<Dim>& ps) = 0;

@@ -55,7 +55,7 @@ struct Particles {
   }
 
   /// n_owned + g entries in every array, the owned ones kept: room for g ghosts (values
-  /// undefined), or none (g = 0).
+  /// undefined), or none (g = 0). Through realloc: in place when the block can grow.
   void resize_ghosts(Index g) {
     const Index n = n_owned + g;
     conservative_resize_big(x, Dim, n);
