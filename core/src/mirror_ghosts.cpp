@@ -13,24 +13,9 @@
 namespace cspm {
 
 template <int Dim>
-const Particles<Dim>& MirrorGhosts<Dim>::build(const Particles<Dim>& ps,
-                                               const std::vector<Wall<Dim>>& walls, double t,
-                                               double support) {
-  return make(ps, nullptr, walls, t, support);
-}
-
-template <int Dim>
 void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t,
                                double support) {
-  make(ps, &ps, walls, t, support);
-}
-
-template <int Dim>
-const Particles<Dim>& MirrorGhosts<Dim>::make(const Particles<Dim>& ps, Particles<Dim>* in_place,
-                                              const std::vector<Wall<Dim>>& walls, double t,
-                                              double support) {
   const Index n = ps.n_owned;
-  Particles<Dim>& out = in_place ? *in_place : ext_;
   shifts_.resize(walls.size());
   plates_.clear();
   for (std::size_t w = 0; w < walls.size(); ++w) {
@@ -40,16 +25,15 @@ const Particles<Dim>& MirrorGhosts<Dim>::make(const Particles<Dim>& ps, Particle
   if (!enabled_ || walls.empty()) {
     source_.clear();
     wall_.clear();
-    if (in_place) in_place->resize_ghosts(0);
-    return ps;
+    ps.resize_ghosts(0);
+    return;
   }
   const int threads = omp_get_max_threads();
   if (scans_.size() < std::size_t(threads)) scans_.resize(std::size_t(threads));
   Index g = 0;
   // One region: each thread scans its contiguous share of the particles wall by wall (so the
   // ghosts come wall by wall, particles ascending within each, once the threads' lists are
-  // joined in order), then copies its share of the owned particles (not in place) and of the
-  // ghosts.
+  // joined in order), then writes its share of the ghosts.
   parallel_region([&](int th, int nth) {  // (t is the time here)
     Scan& mine = scans_[std::size_t(th)];
     mine.source.clear();
@@ -131,39 +115,21 @@ const Particles<Dim>& MirrorGhosts<Dim>::make(const Particles<Dim>& ps, Particle
         ++layout_;
       }
       g = Index(source_.size());
-      // The owned particles first, then the ghosts; ext_ has the fields of ps.
-      if (in_place) {
-        in_place->resize_ghosts(g);
-      } else if (g > 0 && !ext_.shaped_like(ps, n + g)) {
-        ext_.fields = ps.fields;
-        ext_.size_for_overwrite(n + g);  // every entry is written below
-      }
-    }  // implicit barrier: every thread sees the ghosts
-    if (g == 0) return;
-    if (!in_place) ext_.copy_range(ps, b, e);
+      ps.resize_ghosts(g);  // the owned particles first, then the ghosts
+    }                       // implicit barrier: every thread sees the ghosts
     for (Index k = chunk_begin(g, th, nth), last = chunk_begin(g, th + 1, nth); k < last; ++k) {
       const Index i = source_[std::size_t(k)], gi = n + k;
       const Wall<Dim>& wall = walls[wall_[std::size_t(k)]];
       const Vec<Dim>& nrm = wall.normal;
       const double d = wall.distance(ps.x.col(i), t);
       const Vec<Dim> vb = wall.velocity_at(t);
-      out.x.col(gi) = ps.x.col(i) - 2 * d * nrm;
-      out.v.col(gi) = ps.v.col(i) - 2 * (ps.v.col(i) - vb).dot(nrm) * nrm;
-      // From ps, not from ext_: another thread may not have copied particle i yet.
-      for (auto [to, from] : {std::pair{&out.m, &ps.m},
-                              {&out.rho, &ps.rho},
-                              {&out.u, &ps.u},
-                              {&out.p, &ps.p},
-                              {&out.c, &ps.c},
-                              {&out.h, &ps.h}})
-        (*to)[gi] = (*from)[i];
-      out.flags[gi] = kFlagGhost;
-      for (auto& [name, f] : out.fields) f[gi] = ps.fields.at(name)[i];
+      ps.x.col(gi) = ps.x.col(i) - 2 * d * nrm;
+      ps.v.col(gi) = ps.v.col(i) - 2 * (ps.v.col(i) - vb).dot(nrm) * nrm;
+      for (Scalars* f : {&ps.m, &ps.rho, &ps.u, &ps.p, &ps.c, &ps.h}) (*f)[gi] = (*f)[i];
+      ps.flags[gi] = kFlagGhost;
+      for (auto& [name, f] : ps.fields) f[gi] = f[i];
     }
   });
-  if (g == 0 || in_place) return ps;
-  ext_.n_owned = n;
-  return ext_;
 }
 
 template <int Dim>
@@ -204,21 +170,8 @@ bool MirrorGhosts<Dim>::PlateFilter::keep(Index i, Index j) const {
 }
 
 template <int Dim>
-const Particles<Dim>& WallNeighbours<Dim>::candidates(const Particles<Dim>& owned, double t,
-                                                      double scale) {
-  const Particles<Dim>& ps = ghosts_.build(owned, walls_, t, scale * kernel_.support());
-  search(ps, t, scale);
-  return ps;
-}
-
-template <int Dim>
-void WallNeighbours<Dim>::candidates_in_place(Particles<Dim>& ps, double t) {
-  ghosts_.append(ps, walls_, t, kernel_.support());
-  search(ps, t, 1.0);
-}
-
-template <int Dim>
-void WallNeighbours<Dim>::search(const Particles<Dim>& ps, double t, double scale) {
+void WallNeighbours<Dim>::candidates(Particles<Dim>& ps, double t, double scale) {
+  ghosts_.append(ps, walls_, t, scale * kernel_.support());
   const double support = kernel_.support();
   const Scalars& h = scale == 1 ? ps.h : (h_ = scale * ps.h);
   plates_.emplace(ghosts_, ps, walls_, t, scale * support);
@@ -234,12 +187,10 @@ void WallNeighbours<Dim>::pairs(PairData what, Neighbours<Dim>& out) {
 }
 
 template <int Dim>
-const Particles<Dim>& WallNeighbours<Dim>::build(const Particles<Dim>& owned, double t,
-                                                 double scale, PairData what,
-                                                 Neighbours<Dim>& out) {
-  const Particles<Dim>& ps = candidates(owned, t, scale);
+void WallNeighbours<Dim>::build(Particles<Dim>& ps, double t, double scale, PairData what,
+                                Neighbours<Dim>& out) {
+  candidates(ps, t, scale);
   pairs(what, out);
-  return ps;
 }
 
 template class MirrorGhosts<1>;

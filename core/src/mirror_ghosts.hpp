@@ -26,12 +26,9 @@ class MirrorGhosts {
   /// enabled = false: no ghosts (the plate filter still applies); [simulation] mirror_ghosts.
   explicit MirrorGhosts(bool enabled = true) : enabled_(enabled) {}
 
-  /// ps itself when disabled or no particle is within support x h of a wall, else the owned
-  /// particles followed by their ghosts.
-  const Particles<Dim>& build(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls,
-                              double t, double support);
-  /// The same ghosts appended to ps itself, rows [n_owned, size()) (resized to fit, the owned
-  /// ones kept): nothing of the owned particles is copied.
+  /// The ghosts of ps's owned particles appended to ps, rows [n_owned, size()) (resized to
+  /// fit, the owned ones kept; none when disabled or no particle is within support x h of a
+  /// wall): nothing of the owned particles is copied.
   void append(Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t, double support);
   /// Changes whenever the list of ghosts (sources and walls) does: the point set's identity.
   long layout() const { return layout_; }
@@ -61,15 +58,10 @@ class MirrorGhosts {
   };
 
  private:
-  /// build (in_place null: into ext_) or append (in_place = &ps).
-  const Particles<Dim>& make(const Particles<Dim>& ps, Particles<Dim>* in_place,
-                             const std::vector<Wall<Dim>>& walls, double t, double support);
-
   bool enabled_;
   std::vector<Index> last_source_;  // the ghost list of the previous build
   std::vector<std::size_t> last_wall_;
   long layout_ = 0;
-  Particles<Dim> ext_;
   std::vector<Vec<Dim>> shifts_;     // wall displacements at the build's t
   std::vector<std::size_t> plates_;  // the two-sided walls
   // One thread's ghosts: wall w's are [end[w - 1], end[w]). A cache line of its own: with two
@@ -95,14 +87,12 @@ class WallNeighbours : public WallAwareSearch<Dim> {
                  const std::vector<Wall<Dim>>& walls)
       : ghosts_(ghosts), search_(search), kernel_(kernel), skin_(skin), walls_(walls) {}
   /// candidates, then pairs.
-  const Particles<Dim>& build(const Particles<Dim>& owned, double t, double scale, PairData what,
-                              Neighbours<Dim>& out) override;
-  /// The search half: the ghosts of `owned` at t and the Verlet candidates (searched again if
-  /// needed); returns the particles with their ghosts, valid until the next call.
-  const Particles<Dim>& candidates(const Particles<Dim>& owned, double t, double scale);
-  /// candidates with the ghosts appended to ps itself (MirrorGhosts::append), scale 1: ps with
-  /// its ghosts, until ps.resize_ghosts(0).
-  void candidates_in_place(Particles<Dim>& ps, double t);
+  void build(Particles<Dim>& ps, double t, double scale, PairData what,
+             Neighbours<Dim>& out) override;
+  /// The search half: the ghosts of ps's owned particles at t appended to ps
+  /// (MirrorGhosts::append) and the Verlet candidates (searched again if needed), with
+  /// smoothing lengths scale x h.
+  void candidates(Particles<Dim>& ps, double t, double scale);
   /// The pair half, after candidates: the exact rows, through the plate filter, with their
   /// pair data.
   void pairs(PairData what, Neighbours<Dim>& out);
@@ -113,9 +103,6 @@ class WallNeighbours : public WallAwareSearch<Dim> {
   NeighbourSearch<Dim>& search_;
   const Kernel<Dim>& kernel_;
   double skin_;
-  /// The Verlet candidates and the plate filter of ps, with its ghosts, at t.
-  void search(const Particles<Dim>& ps, double t, double scale);
-
   const std::vector<Wall<Dim>>& walls_;
   VerletList<Dim> verlet_;
   Scalars h_;

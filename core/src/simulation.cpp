@@ -80,7 +80,7 @@ class Simulation : public System<Dim> {
     // The ghosts go into ps itself, until the step ends: copying the owned particles next to
     // them took 32 us per evaluation of the 10^4 explosion on one thread, 27-42 us on each of
     // two.
-    rate_search_->candidates_in_place(ps, ctx_.t);
+    rate_search_->candidates(ps, ctx_.t, 1.0);
     timer_.add("neighbours", t0);
     t0 = Clock::now();
     rate_search_->pairs(PairData::gradients, nb_);  // the cutoff test and the kernel per pair
@@ -231,7 +231,10 @@ class Simulation : public System<Dim> {
         timer_.add("integrate", t0);
         // Stabilizers first, so the wall conditions have the last word.
         t0 = Clock::now();
-        for (auto& st : model_.stabilizers) st->after_step(ps_, ctx_);
+        for (auto& st : model_.stabilizers) {
+          st->after_step(ps_, ctx_);
+          ps_.resize_ghosts(0);  // of its own neighbour set, if any
+        }
         timer_.add("smoothing", t0);
         t0 = Clock::now();
         for (auto& b : model_.boundaries) b->after_step(ps_, ctx_);

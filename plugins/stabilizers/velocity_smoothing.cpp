@@ -31,10 +31,8 @@ class VelocitySmoothing : public Stabilizer<Dim> {
     const Index n = ps.n_owned;
     // With the walls as in the rates (mirror ghosts, nothing through a plate) when the run
     // provides them, so a wall particle's average is not one-sided; at the end of the step.
-    const Particles<Dim>& all =
-        ctx.wall_search
-            ? ctx.wall_search->build(ps, ctx.t + ctx.dt, h_factor_, PairData::values, nb_)
-            : ps;
+    if (ctx.wall_search)  // the ghosts go into ps
+      ctx.wall_search->build(ps, ctx.t + ctx.dt, h_factor_, PairData::values, nb_);
     // h' of ps's points (the wall search scales its own)
     resize_big(h_, ps.size(), 1);
     parallel_chunks(ps.size(), [&](Index b, Index e) {
@@ -48,13 +46,13 @@ class VelocitySmoothing : public Stabilizer<Dim> {
     resize_big(w0_, n, 1);
     resize_big(dw0_, n, 1);
     resize_big(v_new_, Dim, n);
-    volume_.resize(std::size_t(all.size()));
+    volume_.resize(std::size_t(ps.size()));
     double max_change = 0;
     parallel_region([&](int t, int nt) {
       const Index b = chunk_begin(n, t, nt), e = chunk_begin(n, t + 1, nt);
-      for (Index j = chunk_begin(all.size(), t, nt), last = chunk_begin(all.size(), t + 1, nt);
+      for (Index j = chunk_begin(ps.size(), t, nt), last = chunk_begin(ps.size(), t + 1, nt);
            j < last; ++j)
-        volume_[std::size_t(j)] = all.volume(j);
+        volume_[std::size_t(j)] = ps.volume(j);
       // Self terms W'(0, h'_i) of the thread's particles.
       kernel.evaluate(zeros_.data() + b, h_.data() + b, w0_.data() + b, dw0_.data() + b, e - b);
 #pragma omp barrier
@@ -66,7 +64,7 @@ class VelocitySmoothing : public Stabilizer<Dim> {
         for (Index e = nb_.offset[std::size_t(i)]; e < nb_.offset[std::size_t(i) + 1]; ++e) {
           const Index j = nb_.j[std::size_t(e)];
           const double wv = nb_.w[std::size_t(e)] * volume_[std::size_t(j)];
-          num += wv * all.v.col(j);
+          num += wv * ps.v.col(j);
           den += wv;
         }
         v_new_.col(i) = num / den;

@@ -1,5 +1,5 @@
 // Tests of the ghost rows in the particle store: Particles::resize_ghosts keeps the owned
-// particles, and MirrorGhosts::append writes the same ghosts into the store as build copies.
+// particles, and MirrorGhosts::append writes the mirror image of each particle near a wall.
 #include <gtest/gtest.h>
 
 #include <cspm/particles.hpp>
@@ -58,7 +58,7 @@ TEST(Particles, ResizeGhostsKeepsTheOwnedParticles) {
   }
 }
 
-TEST(MirrorGhosts, AppendWritesTheGhostsBuildCopies) {
+TEST(MirrorGhosts, AppendsTheMirrorImageOfEveryParticleNearAWall) {
   const Index n = 2000;
   std::vector<Wall<2>> walls(2);
   walls[0].name = "left";  // infinite, at x = 0
@@ -71,24 +71,42 @@ TEST(MirrorGhosts, AppendWritesTheGhostsBuildCopies) {
   walls[1].velocity << 0.5, 0;
   walls[1].start_time = 0;
   const double t = 0.1, support = 2;
-  Particles<2> owned = line_of(n);
-  MirrorGhosts<2> copying, in_place;
-  const Particles<2>& built = copying.build(owned, walls, t, support);
-  const Index g = built.size() - n;
-  ASSERT_GT(g, 0);
+  const Particles<2> owned = line_of(n);
   Particles<2> ps = line_of(n);
-  in_place.append(ps, walls, t, support);
-  ASSERT_EQ(ps.size(), n + g);
+  MirrorGhosts<2> ghosts;
+  ghosts.append(ps, walls, t, support);
   EXPECT_EQ(ps.n_owned, n);
-  EXPECT_EQ(ps.x, built.x);
-  EXPECT_EQ(ps.v, built.v);
-  EXPECT_EQ(ps.rho, built.rho);
-  EXPECT_EQ(ps.h, built.h);
-  EXPECT_EQ(ps.flags, built.flags);
-  EXPECT_EQ(ps.fields.at("tracer"), built.fields.at("tracer"));
-  EXPECT_EQ(ps.flags[n], kFlagGhost);
-  // Without walls, append leaves no ghost rows.
-  in_place.append(ps, {}, t, support);
+  EXPECT_EQ(ps.x.leftCols(n), owned.x);  // the owned particles are left alone
+  EXPECT_EQ(ps.v.leftCols(n), owned.v);
+  // Wall by wall, ascending: each particle within support h of a face it is on (either face
+  // of the plate) and over the wall, mirrored through it.
+  Index gi = n;
+  for (const Wall<2>& w : walls)
+    for (Index i = 0; i < n; ++i) {
+      const Vec<2> y = owned.x.col(i);
+      const double d = w.distance(y, t), reach = support * owned.h[i];
+      if (!((d >= 0 || w.two_sided) && std::abs(d) < reach && w.covers(y, t, reach))) continue;
+      ASSERT_LT(gi, ps.size()) << "too few ghosts";
+      EXPECT_NEAR((ps.x.col(gi) - (y - 2 * d * w.normal)).norm(), 0, 1e-15) << gi;
+      const Vec<2> vb = w.velocity_at(t), vi = owned.v.col(i);
+      EXPECT_NEAR((ps.v.col(gi) - (vi - 2 * (vi - vb).dot(w.normal) * w.normal)).norm(), 0, 1e-12);
+      EXPECT_EQ(ps.m[gi], owned.m[i]);
+      EXPECT_EQ(ps.rho[gi], owned.rho[i]);
+      EXPECT_EQ(ps.u[gi], owned.u[i]);
+      EXPECT_EQ(ps.p[gi], owned.p[i]);
+      EXPECT_EQ(ps.c[gi], owned.c[i]);
+      EXPECT_EQ(ps.h[gi], owned.h[i]);
+      EXPECT_EQ(ps.fields.at("tracer")[gi], owned.fields.at("tracer")[i]);
+      EXPECT_EQ(ps.flags[gi], kFlagGhost);
+      ++gi;
+    }
+  EXPECT_GT(gi, n + 3);  // both walls have ghosts
+  EXPECT_EQ(ps.size(), gi) << "too many ghosts";
+  // Again with the ghosts in place: the same rows; without walls: none.
+  const Points<2> x = ps.x;
+  ghosts.append(ps, walls, t, support);
+  EXPECT_EQ(ps.x, x);
+  ghosts.append(ps, {}, t, support);
   EXPECT_EQ(ps.size(), n);
 }
 

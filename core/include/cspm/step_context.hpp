@@ -18,12 +18,13 @@ template <int Dim>
 class WallAwareSearch {
  public:
   virtual ~WallAwareSearch() = default;
-  /// Rows (offset, j) of the particles `owned` (at time t) among themselves and their ghosts,
-  /// all with smoothing length scale x h, with the pair data `what` of the run's kernel (as
-  /// Neighbours::compute_pairs with scale x h); returns those particles, ghosts beyond
-  /// owned.n_owned (valid until the next call).
-  virtual const Particles<Dim>& build(const Particles<Dim>& owned, double t, double scale,
-                                      PairData what, Neighbours<Dim>& out) = 0;
+  /// Appends the ghosts of ps's owned particles (at time t) to ps, rows beyond ps.n_owned (the
+  /// arrays may move; the run removes the rows after the stabilizer or treatment), and puts
+  /// into out the rows (offset, j) of the owned particles among them all, with smoothing length
+  /// scale x h and the pair data `what` of the run's kernel (as Neighbours::compute_pairs with
+  /// scale x h).
+  virtual void build(Particles<Dim>& ps, double t, double scale, PairData what,
+                     Neighbours<Dim>& out) = 0;
 };
 
 template <int Dim>
