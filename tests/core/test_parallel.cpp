@@ -1,8 +1,10 @@
-// Tests of the thread split of parallel.hpp: chunk_begin covers [0, n) in order for any team,
-// and rebalance moves work toward the faster thread, within its bounds.
+// Tests of the thread splits of parallel.hpp: chunk_begin covers [0, n) in order for any team,
+// rebalance moves work toward the faster thread, within its bounds, each Split on its own, and
+// parallel_chunks covers [0, n) once.
 #include <gtest/gtest.h>
 
 #include <cspm/parallel.hpp>
+#include <vector>
 
 namespace {
 
@@ -49,6 +51,36 @@ TEST(ThreadSplit, RebalanceMovesWorkToTheFasterThread) {
   EXPECT_EQ(chunk_begin(1000, 1, 2), before);
   cspm::reset_balance();
   EXPECT_EQ(chunk_begin(1000, 1, 2), 500);
+}
+
+TEST(ThreadSplit, EachSplitMovesOnItsOwnAndResetsWithTheShared) {
+  cspm::reset_balance();
+  cspm::Split a, b;
+  for (int round = 0; round < 30; ++round) {  // thread 1 at half the speed of thread 0
+    const double share0 = double(a.begin(3000, 1, 2)) / 3000;
+    const double seconds[2] = {share0, 2.0 * (1.0 - share0)};
+    a.update(seconds, 2);
+  }
+  EXPECT_NEAR(double(a.begin(3000, 1, 2)), 2000, 5);  // equal times: 2/3 and 1/3
+  EXPECT_EQ(b.begin(3000, 1, 2), 1500);               // b and the shared split did not move
+  EXPECT_EQ(chunk_begin(3000, 1, 2), 1500);
+  cspm::reset_balance();
+  EXPECT_EQ(a.begin(3000, 1, 2), 1500);
+  const double equal_shares[2] = {0.5, 1.0};
+  a.update(equal_shares, 2);  // from equal shares again, half-way to 2/3
+  EXPECT_NEAR(double(a.begin(3000, 1, 2)), 1750, 5);
+  cspm::reset_balance();
+}
+
+TEST(ThreadSplit, ParallelChunksCoverTheRangeOnce) {
+  for (const Index n : {0, 1, 7, 100000}) {
+    std::vector<int> seen(std::size_t(n), 0);
+    for (int round = 0; round < 5; ++round)  // the loop's split may move between rounds
+      cspm::parallel_chunks(n, [&](Index b, Index e) {
+        for (Index i = b; i < e; ++i) ++seen[std::size_t(i)];
+      });
+    for (Index i = 0; i < n; ++i) ASSERT_EQ(seen[std::size_t(i)], 5) << i;
+  }
 }
 
 }  // namespace

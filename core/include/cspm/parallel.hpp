@@ -24,25 +24,59 @@ void parallel_region(F&& body) {
   body(omp_get_thread_num(), omp_get_num_threads());
 }
 
-/// Where thread t of nt starts in [0, n): every parallel loop over particles gives thread t
-/// [chunk_begin(n, t, nt), chunk_begin(n, t + 1, nt)), so each thread keeps working on the
-/// particles whose data it wrote last (reading data another core wrote costs 2.6x more on the
-/// test machine, docs/performance.md). Equal shares n t / nt until rebalance moves them; no
-/// result depends on the split (every loop is elementwise or joined in index order).
+/// A split of [0, n) among the nt threads of a team: contiguous ranges in thread order, equal
+/// shares n t / nt until update moves them toward equal busy times. On a host that runs one
+/// core slower than the other, equal shares leave the fast core waiting; and the cores need not
+/// differ alike in every loop (on the test machine, at the split that equalised the Verlet
+/// filter, core 1 took 33-95 % longer than core 0 in the loops that stream the particle arrays).
+class Split {
+ public:
+  /// Where thread t of nt starts.
+  Index begin(Index n, int t, int nt) const;
+  /// Moves the split toward equal times, from the busy seconds[t] of each thread t of nt in a
+  /// loop split by begin (call between regions).
+  void update(const double* seconds, int nt);
+
+ private:
+  std::vector<double> start_;  // thread t's start as a fraction of [0, 1]; empty: equal shares
+  std::vector<double> speed_;  // update's scratch
+  long generation_ = 0;        // of reset_balance: older ones are equal shares
+};
+
+/// Where thread t of nt starts in [0, n) in the shared split: the pair loops (the Verlet filter,
+/// CSPM, the ghosts, smoothing) give thread t [chunk_begin(n, t, nt), chunk_begin(n, t + 1, nt)),
+/// so each thread keeps working on the rows whose pairs it wrote (reading data another core
+/// wrote costs 2.6x more on the test machine, docs/performance.md). No result depends on the
+/// split (every loop is elementwise or joined in index order).
 Index chunk_begin(Index n, int t, int nt);
-/// Moves the split toward equal times, from the busy seconds[t] of each thread t of nt in a
-/// loop split by chunk_begin (call between regions; the Verlet filter does, per evaluation).
-/// On a host that runs one core slower than the other, equal shares leave the fast core
-/// waiting.
+/// Split::update of the shared split (the Verlet filter calls it, per evaluation).
 void rebalance(const double* seconds, int nt);
-/// Back to equal shares.
+/// Back to equal shares: the shared split and every loop's own.
 void reset_balance();
 
-/// Calls f(begin, end) once per thread, for the contiguous ranges of [0, n) of chunk_begin, in
-/// parallel (elementwise work only).
+/// Calls f(begin, end) once per thread, for contiguous ranges of [0, n) in thread order, in
+/// parallel (elementwise work only). Each such loop (each F) has a split of its own, balanced
+/// by its own busy times: the 10^5 explosion on 2 threads took 2 % less than with the shared
+/// split.
 template <class F>
 void parallel_chunks(Index n, F&& f) {
-  parallel_region([&](int t, int nt) { f(chunk_begin(n, t, nt), chunk_begin(n, t + 1, nt)); });
+  if (omp_get_max_threads() == 1) {
+    f(Index(0), n);
+    return;
+  }
+  static Split split;  // this loop's (one per F)
+  constexpr int kTimed = 64;
+  double busy[kTimed];
+  int team = 0;
+#pragma omp parallel
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const double start = omp_get_wtime();
+    f(split.begin(n, t, nt), split.begin(n, t + 1, nt));
+    if (nt <= kTimed) busy[t] = omp_get_wtime() - start;
+    if (t == 0) team = nt;
+  }
+  if (team <= kTimed) split.update(busy, team);
 }
 
 /// f(i) for every i in [0, n), over the ranges of parallel_chunks.
