@@ -145,11 +145,12 @@ int bench(const cspm::Deck& deck, int repeat, int threads) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Arrays sized by the particles with their mirror ghosts (the ghost copy, the Verlet list's
-  // reference positions) are reallocated whenever the ghost count changes. glibc maps a block
-  // above 128 KiB anew and unmaps it when freed, so every such resize paid its page faults
-  // again (in the 10^4 explosion 7 % of the ghost builds took 7x the others). Blocks up to
-  // 32 MiB stay in the heap instead, which is never trimmed (BigVector maps its own).
+  // Arrays sized by the particles with their mirror ghosts (the particle arrays themselves,
+  // the Verlet list's reference positions) are reallocated whenever the ghost count changes.
+  // glibc maps a block above 128 KiB anew and unmaps it when freed, so every such resize paid
+  // its page faults again (in the 10^4 explosion 7 % of the ghost builds took 7x the others).
+  // Blocks up to 32 MiB stay in the heap instead, which is never trimmed (BigVector maps its
+  // own).
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   auto logger = spdlog::stderr_color_mt("cspm");

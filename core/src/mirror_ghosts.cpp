@@ -171,8 +171,8 @@ bool MirrorGhosts<Dim>::PlateFilter::keep(Index i, Index j) const {
 
 template <int Dim>
 void WallNeighbours<Dim>::candidates(Particles<Dim>& ps, double t, double scale) {
-  ghosts_.append(ps, walls_, t, scale * kernel_.support());
   const double support = kernel_.support();
+  ghosts_.append(ps, walls_, t, scale * support);
   const Scalars& h = scale == 1 ? ps.h : (h_ = scale * ps.h);
   plates_.emplace(ghosts_, ps, walls_, t, scale * support);
   verlet_.prepare(search_, ps.x, h, support, skin_, ps.n_owned, ghosts_.layout());

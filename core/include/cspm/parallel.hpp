@@ -60,23 +60,21 @@ void reset_balance();
 /// split.
 template <class F>
 void parallel_chunks(Index n, F&& f) {
-  if (omp_get_max_threads() == 1) {
-    f(Index(0), n);
-    return;
-  }
   static Split split;  // this loop's (one per F)
   constexpr int kTimed = 64;
   double busy[kTimed];
-  int team = 0;
-#pragma omp parallel
-  {
-    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+  int team = 1;
+  parallel_region([&](int t, int nt) {
+    if (nt == 1) {  // alone: nothing to balance
+      f(Index(0), n);
+      return;
+    }
     const double start = omp_get_wtime();
     f(split.begin(n, t, nt), split.begin(n, t + 1, nt));
     if (nt <= kTimed) busy[t] = omp_get_wtime() - start;
     if (t == 0) team = nt;
-  }
-  if (team <= kTimed) split.update(busy, team);
+  });
+  if (team > 1 && team <= kTimed) split.update(busy, team);
 }
 
 /// f(i) for every i in [0, n), over the ranges of parallel_chunks.
