@@ -14,7 +14,7 @@ namespace cspm {
 
 template <int Dim>
 void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t,
-                               double support) {
+                               double support, double margin, bool renew) {
   const Index n = ps.n_owned;
   shifts_.resize(walls.size());
   plates_.clear();
@@ -22,9 +22,12 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
     shifts_[w] = walls[w].shift(t);
     if (walls[w].two_sided) plates_.push_back(w);
   }
+  renewed_ = false;
   if (!enabled_ || walls.empty()) {
     source_.clear();
     wall_.clear();
+    spare_.clear();
+    rows_for_ = -1;
     ps.resize_ghosts(0);
     return;
   }
@@ -36,8 +39,10 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
   // joined in order), then writes its share of the ghosts.
   parallel_region([&](int th, int nth) {  // (t is the time here)
     Scan& mine = scans_[std::size_t(th)];
-    mine.source.clear();
-    mine.end.clear();
+    for (typename Scan::List* l : {&mine.needed, &mine.wide}) {
+      l->source.clear();
+      l->end.clear();
+    }
     const Index b = chunk_begin(n, th, nth), e = chunk_begin(n, th + 1, nth);
     const double* xs = ps.x.data();
     const double* hs = ps.h.data();
@@ -51,13 +56,14 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
         normal[k] = wall.normal[k];
       }
       const bool two_sided = wall.two_sided;
-      const double half = wall.half_extent;
-      // Blocks of particles: whether each passes (Wall::distance_at and covers_at, with no
-      // branch: the loop vectorises; with the branches of && it took 5 % of the 10^4 explosion),
-      // then the indices of those that do, appended.
+      const double half = wall.half_extent, widen = 1 + margin;
+      // Blocks of particles: whether each is within support x h of the wall (Wall::distance_at
+      // and covers_at), and within that x (1 + margin), with no branch: the loop vectorises
+      // (with the branches of && it took 5 % of the 10^4 explosion); then the indices of those
+      // that are, appended.
       constexpr Index kBlock = 256;
-      bool pass[kBlock];
-      Index block[kBlock];
+      bool need[kBlock], wide[kBlock];
+      Index block[kBlock], wide_block[kBlock];
       const auto test = [&](Index i0, Index len, auto finite) {
 #pragma omp simd
         for (Index q = 0; q < len; ++q) {
@@ -65,14 +71,18 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
           double r[Dim], d = 0;
           for (int k = 0; k < Dim; ++k) r[k] = xs[Dim * i + k] - point[k] - shift[k];
           for (int k = 0; k < Dim; ++k) d += normal[k] * r[k];
-          const double reach = support * hs[i];
-          bool ok = ((d >= 0) | two_sided) & (std::abs(d) < reach);
+          const double reach = support * hs[i], far = widen * reach;
+          const bool face = (d >= 0) | two_sided;
+          bool ok = face & (std::abs(d) < reach), ok_wide = face & (std::abs(d) < far);
           if constexpr (finite) {
             double lat2 = 0;
             for (int k = 0; k < Dim; ++k) lat2 += (r[k] - d * normal[k]) * (r[k] - d * normal[k]);
-            ok &= std::sqrt(lat2) <= half + reach;
+            const double lat = std::sqrt(lat2);
+            ok &= lat <= half + reach;
+            ok_wide &= lat <= half + far;
           }
-          pass[q] = ok;
+          need[q] = ok;
+          wide[q] = ok_wide;
         }
       };
       for (Index i0 = b; i0 < e; i0 += kBlock) {
@@ -81,38 +91,65 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
           test(i0, len, std::false_type{});
         else
           test(i0, len, std::true_type{});
-        std::fill(pass + len, pass + (len + 7) / 8 * 8, false);
-        int k = 0;
+        std::fill(need + len, need + (len + 7) / 8 * 8, false);
+        std::fill(wide + len, wide + (len + 7) / 8 * 8, false);
+        int k = 0, kw = 0;
         for (Index q0 = 0; q0 < len; q0 += 8) {  // 8 at a time: most pass nowhere near a wall
-          std::uint64_t any;
-          std::memcpy(&any, pass + q0, sizeof any);
+          std::uint64_t any;                     // (needed implies wide)
+          std::memcpy(&any, wide + q0, sizeof any);
           if (!any) continue;
           for (Index q = q0; q < q0 + 8; ++q) {
-            block[k] = i0 + q;
-            k += pass[q];
+            block[k] = wide_block[kw] = i0 + q;
+            k += need[q];
+            kw += wide[q];
           }
         }
-        mine.source.insert(mine.source.end(), block, block + k);
+        mine.needed.source.insert(mine.needed.source.end(), block, block + k);
+        mine.wide.source.insert(mine.wide.source.end(), wide_block, wide_block + kw);
       }
-      mine.end.push_back(mine.source.size());
+      mine.needed.end.push_back(mine.needed.source.size());
+      mine.wide.end.push_back(mine.wide.source.size());
     }
 #pragma omp barrier
 #pragma omp single
     {
-      source_.clear();
-      wall_.clear();
-      for (std::size_t w = 0; w < walls.size(); ++w)
-        for (int m = 0; m < nth; ++m) {
-          const Scan& sc = scans_[std::size_t(m)];
-          const auto from = sc.source.begin() + std::ptrdiff_t(w > 0 ? sc.end[w - 1] : 0),
-                     to = sc.source.begin() + std::ptrdiff_t(sc.end[w]);
-          source_.insert(source_.end(), from, to);
-          wall_.insert(wall_.end(), std::size_t(to - from), w);
+      // One of the threads' lists, joined wall by wall in thread order: particles ascend
+      // within each wall.
+      const auto join = [&](typename Scan::List Scan::*list, std::vector<Index>& source,
+                            std::vector<std::size_t>& wall) {
+        source.clear();
+        wall.clear();
+        for (std::size_t w = 0; w < walls.size(); ++w)
+          for (int m = 0; m < nth; ++m) {
+            const typename Scan::List& l = scans_[std::size_t(m)].*list;
+            const auto from = l.source.begin() + std::ptrdiff_t(w > 0 ? l.end[w - 1] : 0),
+                       to = l.source.begin() + std::ptrdiff_t(l.end[w]);
+            source.insert(source.end(), from, to);
+            wall.insert(wall.end(), std::size_t(to - from), w);
+          }
+      };
+      join(&Scan::needed, needed_source_, needed_wall_);
+      // The rows stay while they hold every ghost needed now; the others are spare. Both lists
+      // ascend by wall, then particle.
+      const auto mark_spare = [&] {  // whether every needed ghost has a row
+        spare_.clear();
+        std::size_t k = 0;
+        for (std::size_t r = 0; r < source_.size(); ++r) {
+          if (k < needed_source_.size() && source_[r] == needed_source_[k] &&
+              wall_[r] == needed_wall_[k])
+            ++k;
+          else
+            spare_.push_back(Index(r));
         }
-      if (source_ != last_source_ || wall_ != last_wall_) {
-        last_source_ = source_;
-        last_wall_ = wall_;
+        return k == needed_source_.size();
+      };
+      if (renew || n != rows_for_ || walls.size() != walls_for_ || !mark_spare()) {
+        join(&Scan::wide, source_, wall_);
+        rows_for_ = n;
+        walls_for_ = walls.size();
+        renewed_ = true;
         ++layout_;
+        mark_spare();
       }
       g = Index(source_.size());
       ps.resize_ghosts(g);  // the owned particles first, then the ghosts
@@ -130,6 +167,11 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
       for (auto& [name, f] : ps.fields) f[gi] = f[i];
     }
   });
+}
+
+template <int Dim>
+void MirrorGhosts<Dim>::hide_spare(Particles<Dim>& ps) const {
+  for (const Index r : spare_) ps.x.col(ps.n_owned + r).setConstant(INFINITY);
 }
 
 template <int Dim>
@@ -172,12 +214,20 @@ bool MirrorGhosts<Dim>::PlateFilter::keep(Index i, Index j) const {
 template <int Dim>
 void WallNeighbours<Dim>::candidates(Particles<Dim>& ps, double t, double scale) {
   const double support = kernel_.support();
-  ghosts_.append(ps, walls_, t, scale * support);
-  const Scalars& h = scale == 1 ? ps.h : (h_ = scale * ps.h);
+  ghosts_.append(ps, walls_, t, scale * support, skin_);
+  const auto lengths = [&]() -> const Scalars& { return scale == 1 ? ps.h : (h_ = scale * ps.h); };
+  const Scalars* h = &lengths();
+  // A search is due: the ghost rows too are chosen again, with their full margin.
+  if (!ghosts_.renewed() &&
+      !verlet_.valid(ps.x, *h, support, skin_, ps.n_owned, ghosts_.layout())) {
+    ghosts_.append(ps, walls_, t, scale * support, skin_, true);
+    h = &lengths();
+  }
+  verlet_.prepare(search_, ps.x, *h, support, skin_, ps.n_owned, ghosts_.layout());
+  ghosts_.hide_spare(ps);
   plates_.emplace(ghosts_, ps, walls_, t, scale * support);
-  verlet_.prepare(search_, ps.x, h, support, skin_, ps.n_owned, ghosts_.layout());
   ps_ = &ps;
-  h_used_ = &h;
+  h_used_ = h;
 }
 
 template <int Dim>

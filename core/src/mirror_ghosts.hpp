@@ -28,9 +28,20 @@ class MirrorGhosts {
 
   /// The ghosts of ps's owned particles appended to ps, rows [n_owned, size()) (resized to
   /// fit, the owned ones kept; none when disabled or no particle is within support x h of a
-  /// wall): nothing of the owned particles is copied.
-  void append(Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t, double support);
-  /// Changes whenever the list of ghosts (sources and walls) does: the point set's identity.
+  /// wall): nothing of the owned particles is copied. The rows are a list of (particle, wall)
+  /// kept from call to call while it holds every particle within support x h of a wall; chosen
+  /// again (renew, or a particle needs a ghost it has no row for), it takes every particle
+  /// within support x h x (1 + margin). So the rows, and the neighbour candidates among them,
+  /// change far less often than the ghosts needed (the 10^4 explosion: 12 of its 18 Verlet
+  /// builds came from a changed ghost list). Rows not needed at t are spare (hide_spare).
+  void append(Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t, double support,
+              double margin = 0, bool renew = false);
+  /// Puts the spare rows at infinity, so that no pair reaches them: call after the neighbour
+  /// candidates are searched (among real positions, for the later calls that need them).
+  void hide_spare(Particles<Dim>& ps) const;
+  /// Whether the last append chose the rows again.
+  bool renewed() const { return renewed_; }
+  /// Changes whenever the rows (sources and walls) do: the point set's identity.
   long layout() const { return layout_; }
 
   /// A two-sided (finite) wall is a solid plate inside the gas: particles on opposite faces do
@@ -59,21 +70,28 @@ class MirrorGhosts {
 
  private:
   bool enabled_;
-  std::vector<Index> last_source_;  // the ghost list of the previous build
-  std::vector<std::size_t> last_wall_;
   long layout_ = 0;
+  bool renewed_ = false;
+  Index rows_for_ = -1;  // n_owned and wall count when the rows were chosen
+  std::size_t walls_for_ = 0;
   std::vector<Vec<Dim>> shifts_;     // wall displacements at the build's t
   std::vector<std::size_t> plates_;  // the two-sided walls
-  // One thread's ghosts: wall w's are [end[w - 1], end[w]). A cache line of its own: with two
-  // in one line, each append moved it between the cores (the 10^4 explosion's ghost build took
-  // longer on two threads than on one).
+  // One thread's ghosts needed, and within the margin: wall w's are [end[w - 1], end[w]). A
+  // cache line of its own: with two in one line, each append moved it between the cores (the
+  // 10^4 explosion's ghost build took longer on two threads than on one).
   struct alignas(64) Scan {
-    std::vector<Index> source;
-    std::vector<std::size_t> end;
+    struct List {
+      std::vector<Index> source;
+      std::vector<std::size_t> end;
+    };
+    List needed, wide;
   };
   std::vector<Scan> scans_;
-  std::vector<Index> source_;      // ghost k mirrors owned particle source_[k]
-  std::vector<std::size_t> wall_;  // through walls[wall_[k]]
+  std::vector<Index> source_;         // ghost row k mirrors owned particle source_[k]
+  std::vector<std::size_t> wall_;     // through walls[wall_[k]]
+  std::vector<Index> spare_;          // the rows not needed at the last append's t
+  std::vector<Index> needed_source_;  // the ghosts needed at that t
+  std::vector<std::size_t> needed_wall_;
 };
 
 /// The run's neighbours with the walls applied: the ghosts and the plate filter over the run's

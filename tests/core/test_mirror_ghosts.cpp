@@ -1,11 +1,17 @@
 // Tests of the ghost rows in the particle store: Particles::resize_ghosts keeps the owned
-// particles, and MirrorGhosts::append writes the mirror image of each particle near a wall.
+// particles, MirrorGhosts::append writes the mirror image of each particle near a wall and keeps
+// its rows, within a margin, while they hold every ghost needed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cspm/particles.hpp>
+#include <random>
 #include <vector>
 
 #include "../../core/src/mirror_ghosts.hpp"
+#include "support.hpp"
 
 namespace cspm {
 namespace {
@@ -108,6 +114,113 @@ TEST(MirrorGhosts, AppendsTheMirrorImageOfEveryParticleNearAWall) {
   EXPECT_EQ(ps.x, x);
   ghosts.append(ps, {}, t, support);
   EXPECT_EQ(ps.size(), n);
+}
+
+/// The owned particle each ghost row of ps mirrors (line_of's tracer is -i).
+std::vector<Index> sources(const Particles<2>& ps) {
+  std::vector<Index> s;
+  for (Index gi = ps.n_owned; gi < ps.size(); ++gi) s.push_back(Index(-ps.fields.at("tracer")[gi]));
+  return s;
+}
+
+TEST(MirrorGhosts, KeepsItsRowsWhileTheyHoldEveryGhostNeeded) {
+  const Index n = 200;
+  std::vector<Wall<2>> walls(1);  // infinite, at x = 0
+  walls[0].normal << 1, 0;
+  // x_i = (i + 0.5) / n, h = 1.5 / n: within support x h = 3 / n of the wall are particles
+  // 0-2, within that x (1 + margin) = 6 / n particles 0-5.
+  const double support = 2, margin = 1;
+  Particles<2> ps = line_of(n);
+  MirrorGhosts<2> ghosts;
+  ghosts.append(ps, walls, 0, support, margin);
+  EXPECT_TRUE(ghosts.renewed());
+  EXPECT_EQ(sources(ps), (std::vector<Index>{0, 1, 2, 3, 4, 5}));
+  const long layout = ghosts.layout();
+  ghosts.hide_spare(ps);  // 3-5 are not needed: no pair may reach them
+  for (Index k = 0; k < 6; ++k) {
+    const Vec<2> y = ps.x.col(k), image(-y[0], y[1]);
+    if (k < 3)
+      EXPECT_NEAR((ps.x.col(n + k) - image).norm(), 0, 1e-15) << k;
+    else
+      EXPECT_TRUE(std::isinf(ps.x(0, n + k)) && std::isinf(ps.x(1, n + k))) << k;
+  }
+  // Away from the wall by 1 / n: 0 and 1 needed, the rows kept (and written again).
+  ps.resize_ghosts(0);
+  ps.x.row(0).array() += 1.0 / n;
+  ghosts.append(ps, walls, 0, support, margin);
+  EXPECT_FALSE(ghosts.renewed());
+  EXPECT_EQ(ghosts.layout(), layout);
+  EXPECT_EQ(sources(ps), (std::vector<Index>{0, 1, 2, 3, 4, 5}));
+  EXPECT_NEAR(ps.x(0, n + 5), -ps.x(0, 5), 1e-15);  // spare, but at its image until hidden
+  // Particle 7 next to the wall needs a ghost it has no row for: new rows, from the margin.
+  ps.x(0, 7) = 0.5 / n;
+  ghosts.append(ps, walls, 0, support, margin);
+  EXPECT_TRUE(ghosts.renewed());
+  EXPECT_NE(ghosts.layout(), layout);
+  EXPECT_EQ(sources(ps), (std::vector<Index>{0, 1, 2, 3, 4, 7}));
+  // renew: chosen again, though nothing moved.
+  const long before = ghosts.layout();
+  ghosts.append(ps, walls, 0, support, margin, true);
+  EXPECT_TRUE(ghosts.renewed());
+  EXPECT_NE(ghosts.layout(), before);
+}
+
+/// Row i of nb as (x_j, y_j, dW/dr / r) of each neighbour, sorted: ghosts compared by position,
+/// since two lists of ghost rows number them differently.
+std::vector<std::array<double, 3>> row(const Neighbours<2>& nb, const Points<2>& x, Index i) {
+  std::vector<std::array<double, 3>> r;
+  for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
+    const Index j = nb.j[std::size_t(e)];
+    r.push_back({x(0, j), x(1, j), nb.dwdr_r[std::size_t(e)]});
+  }
+  std::sort(r.begin(), r.end());
+  return r;
+}
+
+// The ghost rows kept within the margin and the Verlet candidates among them give the pairs of a
+// full search with the ghosts needed at every call, bit for bit: h varies by a factor 3, so a
+// spare ghost row (beyond support x h_i of its wall) is within support x h_ij of neighbours j of
+// larger h, and would add pairs if it were not hidden.
+TEST(WallNeighbours, WithASkinThePairsOfAFullSearch) {
+  const Index n = 1500;
+  std::vector<Wall<2>> walls(2);
+  walls[0].normal << 1, 0;     // infinite, at x = 0
+  walls[1].point << 0.6, 0.5;  // a plate across the square
+  walls[1].normal << -1, 0;
+  walls[1].half_extent = 0.2;
+  walls[1].two_sided = true;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0), factor(0.5, 1.5), kick(-1.0, 1.0);
+  Particles<2> a;
+  a.resize(n);
+  for (Index i = 0; i < n; ++i) {
+    a.x.col(i) << unit(rng), unit(rng);
+    a.h[i] = 1.2 / std::sqrt(double(n)) * factor(rng);
+  }
+  Particles<2> b = a;
+  const auto kernel = test::make<Kernel, 2>("cubic_spline");
+  auto search_a = test::make<NeighbourSearch, 2>("cell_list");
+  auto search_b = test::make<NeighbourSearch, 2>("cell_list");
+  const double skin = 0.2;
+  WallNeighbours<2> kept(true, *search_a, *kernel, skin, walls);
+  WallNeighbours<2> full(true, *search_b, *kernel, 0.0, walls);
+  const int calls = 10;
+  for (int call = 0; call < calls; ++call) {
+    SCOPED_TRACE("call " + std::to_string(call));
+    Neighbours<2> na, nb;
+    kept.build(a, 0.0, 1.0, PairData::gradients, na);
+    full.build(b, 0.0, 1.0, PairData::gradients, nb);
+    for (Index i = 0; i < n; ++i) ASSERT_EQ(row(na, a.x, i), row(nb, b.x, i)) << "row " << i;
+    a.resize_ghosts(0);
+    b.resize_ghosts(0);
+    for (Index i = 0; i < n; ++i) {  // moves of up to a twentieth of what the skin allows
+      const Vec<2> d(kick(rng), kick(rng));
+      a.x.col(i) += 0.05 * 0.5 * skin * kernel->support() * a.h[i] * d;
+    }
+    b.x = a.x;
+  }
+  EXPECT_EQ(full.verlet().builds(), calls);
+  EXPECT_LT(kept.verlet().builds(), calls / 2);
 }
 
 }  // namespace

@@ -143,6 +143,36 @@ TEST(Explosion, OneAndTwoThreadsGiveIdenticalResults2D) {
   EXPECT_TRUE(fa == fb) << "final.csv differs between 1 and 2 threads";
 }
 
+// The Verlet skin and the ghost rows' margin only save searches: the finite-wall explosion
+// (ghosts on both faces of the plate, the plate filter, velocity smoothing's own set; variable
+// h, so that a ghost row kept beyond support x h_i could still reach a neighbour j of larger
+// h_j) with the default skin ends where a full search at every evaluation does. The pairs come in
+// another order, so the sums differ by round-off: measured 8.9e-16 after 150 evaluations;
+// 1e-11 leaves room for its growth, while a missed or extra pair (a ghost or neighbour the
+// candidates lack, a spare ghost row that is not hidden) moves a particle's density by about 1e-3.
+TEST(Explosion, VerletSkinGivesTheResultsOfAFullSearch) {
+  const std::string a = test::scratch_dir("explosion_skin"),
+                    b = test::scratch_dir("explosion_noskin");
+  const std::string args =
+      "--set scene.spacing=0.05 --set simulation.t_end=0.05 --set output.times= "
+      "--set output.frames=false --set stabilizers.list=initial_smoothing,velocity_smoothing "
+      "--set simulation.smoothing_length=variable ";
+  ASSERT_EQ(run("explosion_2d_finite_wall.ini", a, args), 0);
+  ASSERT_EQ(run("explosion_2d_finite_wall.ini", b, args + "--set simulation.neighbour_skin=0"), 0);
+  const pt::ptree sa = summary(a), sb = summary(b);
+  const double evaluations = sa.get<double>("statistics.neighbour_list_updates");
+  EXPECT_EQ(sb.get<double>("statistics.neighbour_searches"), evaluations);
+  EXPECT_LT(sa.get<double>("statistics.neighbour_searches"), 0.1 * evaluations);
+  const auto ra = read_csv(a + "/final.csv"), rb = read_csv(b + "/final.csv");
+  ASSERT_EQ(ra.size(), rb.size());
+  ASSERT_GT(ra.size(), 1000u);
+  double worst = 0;
+  for (std::size_t i = 0; i < ra.size(); ++i)
+    for (std::size_t f = 0; f < ra[i].size(); ++f)
+      worst = std::max(worst, std::abs(ra[i][f] - rb[i][f]) / std::max(1.0, std::abs(rb[i][f])));
+  EXPECT_LT(worst, 1e-11);
+}
+
 struct WallCase {
   std::string scene, boundary;
 };

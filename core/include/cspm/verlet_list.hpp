@@ -37,6 +37,9 @@ class VerletList {
   /// valid, else searched again.
   void prepare(NeighbourSearch<Dim>& search, const Points<Dim>& x, const Scalars& h, double support,
                double skin, Index rows, long layout);
+  /// Whether the candidates hold every pair of these points (prepare keeps them).
+  bool valid(const Points<Dim>& x, const Scalars& h, double support, double skin, Index rows,
+             long layout) const;
   /// Rows (offset, j) of the candidates within support x h_ij into out, without the pairs
   /// `filter` (if any) drops; with a kernel also their pair data `what` (out.x = &x).
   void filter(const Points<Dim>& x, const Scalars& h, double support, Neighbours<Dim>& out,
@@ -47,9 +50,6 @@ class VerletList {
   long updates() const { return updates_; }
 
  private:
-  bool valid(const Points<Dim>& x, const Scalars& h, double support, double skin, Index rows,
-             long layout) const;
-
   Neighbours<Dim> candidates_;  // rows within support (1 + skin) h_ij at the last build
   Points<Dim> x0_;              // positions and smoothing lengths at the last build
   Scalars h0_;
