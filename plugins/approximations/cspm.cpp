@@ -1,5 +1,7 @@
 // CSPM gradients (METHOD.md section 4, Eq. 24-27): (grad f)_i = M_i^-1 b_i with the correction
 // matrix M_i solved in any dimension; an ill-conditioned M_i falls back to M_i = I (counted).
+#include <omp.h>
+
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -140,11 +142,15 @@ class Cspm : public Approximation<Dim> {
   void solve_rows(const Particles<Dim>& ps, Rates<Dim>& out, Pack&& pack, Sums&& sums) {
     const Index n = ps.n_owned, all = ps.size();
     long fallbacks = 0;
+    constexpr int kTimed = 64;
+    double busy[kTimed];
+    int team = 1;
     parallel_region([&](int t, int nt) {
       pack(chunk_begin(all, t, nt), chunk_begin(all, t + 1, nt));
 #pragma omp barrier
+      const double start = omp_get_wtime();
       long mine = 0;  // fallbacks of this thread's rows
-      for (Index i = chunk_begin(n, t, nt), last = chunk_begin(n, t + 1, nt); i < last; ++i) {
+      for (Index i = split_.begin(n, t, nt), last = split_.begin(n, t + 1, nt); i < last; ++i) {
         Mat<Dim> m, bv, inv;
         Vec<Dim> bp;
         sums(i, m, bp, bv);
@@ -157,9 +163,12 @@ class Cspm : public Approximation<Dim> {
           out.grad_v[std::size_t(i)] = bv;
         }
       }
+      if (nt <= kTimed) busy[t] = omp_get_wtime() - start;
+      if (t == 0) team = nt;
 #pragma omp atomic
       fallbacks += mine;
     });
+    if (team > 1 && team <= kTimed) split_.update(busy, team);
     fallbacks_ += fallbacks;
     max_fallbacks_ = std::max(max_fallbacks_, fallbacks);
     calls_ += 1;
@@ -194,6 +203,9 @@ class Cspm : public Approximation<Dim> {
   BigVector<V8> records_;       // 2D: (x, v, p, V, 0, 0) (huge pages: 67 MB at 10^6)
   BigVector<V4> records4_;      // 1D: (x, v, p, V)
   long fallbacks_ = 0, max_fallbacks_ = 0, calls_ = 0;
+  // The rows' split, balanced by their own times: at the Verlet filter's, whose rows next to
+  // the plate cost more (its filter), core 1 took 9 % longer here than core 0.
+  Split split_;
 };
 
 }  // namespace
