@@ -13,8 +13,17 @@
 namespace cspm {
 
 template <int Dim>
+bool MirrorGhosts<Dim>::keepable(const std::vector<Wall<Dim>>& walls, double t, Index n) const {
+  if (!enabled_ || walls.empty() || n != rows_for_ || walls.size() != chosen_shifts_.size())
+    return false;
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    if (walls[w].shift(t) != chosen_shifts_[w]) return false;
+  return true;
+}
+
+template <int Dim>
 void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t,
-                               double support, double margin, bool renew) {
+                               double support, double margin, Rows rows) {
   const Index n = ps.n_owned;
   shifts_.resize(walls.size());
   plates_.clear();
@@ -34,133 +43,32 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
   const int threads = omp_get_max_threads();
   if (scans_.size() < std::size_t(threads)) scans_.resize(std::size_t(threads));
   Index g = 0;
-  // One region: each thread scans its contiguous share of the particles wall by wall (so the
-  // ghosts come wall by wall, particles ascending within each, once the threads' lists are
-  // joined in order), then writes its share of the ghosts.
+  // One region: unless the rows are kept, each thread scans its contiguous share of the
+  // particles wall by wall (so the ghosts come wall by wall, particles ascending within each,
+  // once the threads' lists are joined in order); then each writes its share of the ghosts.
   parallel_region([&](int th, int nth) {  // (t is the time here)
-    Scan& mine = scans_[std::size_t(th)];
-    for (typename Scan::List* l : {&mine.needed, &mine.wide}) {
-      l->source.clear();
-      l->end.clear();
-    }
-    const Index b = chunk_begin(n, th, nth), e = chunk_begin(n, th + 1, nth);
-    const double* xs = ps.x.data();
-    const double* hs = ps.h.data();
-    for (std::size_t w = 0; w < walls.size(); ++w) {
-      // Locals: nothing of the wall is reloaded in the loops.
-      const Wall<Dim>& wall = walls[w];
-      double point[Dim], shift[Dim], normal[Dim];
-      for (int k = 0; k < Dim; ++k) {
-        point[k] = wall.point[k];
-        shift[k] = shifts_[w][k];
-        normal[k] = wall.normal[k];
-      }
-      const bool two_sided = wall.two_sided;
-      const double half = wall.half_extent, widen = 1 + margin;
-      // Blocks of particles: whether each is within support x h of the wall (Wall::distance_at
-      // and covers_at), and within that x (1 + margin), with no branch: the loop vectorises
-      // (with the branches of && it took 5 % of the 10^4 explosion); then the indices of those
-      // that are, appended.
-      constexpr Index kBlock = 256;
-      bool need[kBlock], wide[kBlock];
-      Index block[kBlock], wide_block[kBlock];
-      const auto test = [&](Index i0, Index len, auto finite) {
-#pragma omp simd
-        for (Index q = 0; q < len; ++q) {
-          const Index i = i0 + q;
-          double r[Dim], d = 0;
-          for (int k = 0; k < Dim; ++k) r[k] = xs[Dim * i + k] - point[k] - shift[k];
-          for (int k = 0; k < Dim; ++k) d += normal[k] * r[k];
-          const double reach = support * hs[i], far = widen * reach;
-          const bool face = (d >= 0) | two_sided;
-          bool ok = face & (std::abs(d) < reach), ok_wide = face & (std::abs(d) < far);
-          if constexpr (finite) {
-            double lat2 = 0;
-            for (int k = 0; k < Dim; ++k) lat2 += (r[k] - d * normal[k]) * (r[k] - d * normal[k]);
-            const double lat = std::sqrt(lat2);
-            ok &= lat <= half + reach;
-            ok_wide &= lat <= half + far;
-          }
-          need[q] = ok;
-          wide[q] = ok_wide;
-        }
-      };
-      for (Index i0 = b; i0 < e; i0 += kBlock) {
-        const Index len = std::min(e - i0, kBlock);
-        if (std::isinf(half))
-          test(i0, len, std::false_type{});
-        else
-          test(i0, len, std::true_type{});
-        std::fill(need + len, need + (len + 7) / 8 * 8, false);
-        std::fill(wide + len, wide + (len + 7) / 8 * 8, false);
-        int k = 0, kw = 0;
-        for (Index q0 = 0; q0 < len; q0 += 8) {  // 8 at a time: most pass nowhere near a wall
-          std::uint64_t any;                     // (needed implies wide)
-          std::memcpy(&any, wide + q0, sizeof any);
-          if (!any) continue;
-          for (Index q = q0; q < q0 + 8; ++q) {
-            block[k] = wide_block[kw] = i0 + q;
-            k += need[q];
-            kw += wide[q];
-          }
-        }
-        mine.needed.source.insert(mine.needed.source.end(), block, block + k);
-        mine.wide.source.insert(mine.wide.source.end(), wide_block, wide_block + kw);
-      }
-      mine.needed.end.push_back(mine.needed.source.size());
-      mine.wide.end.push_back(mine.wide.source.size());
-    }
+    if (rows != Rows::keep) {
+      scan(ps, walls, support, margin, th, nth);
 #pragma omp barrier
+    }
 #pragma omp single
     {
-      // One of the threads' lists, joined wall by wall in thread order: particles ascend
-      // within each wall.
-      const auto join = [&](typename Scan::List Scan::*list, std::vector<Index>& source,
-                            std::vector<std::size_t>& wall) {
-        source.clear();
-        wall.clear();
-        for (std::size_t w = 0; w < walls.size(); ++w)
-          for (int m = 0; m < nth; ++m) {
-            const typename Scan::List& l = scans_[std::size_t(m)].*list;
-            const auto from = l.source.begin() + std::ptrdiff_t(w > 0 ? l.end[w - 1] : 0),
-                       to = l.source.begin() + std::ptrdiff_t(l.end[w]);
-            source.insert(source.end(), from, to);
-            wall.insert(wall.end(), std::size_t(to - from), w);
-          }
-      };
-      join(&Scan::needed, needed_source_, needed_wall_);
-      // The rows stay while they hold every ghost needed now; the others are spare. Both lists
-      // ascend by wall, then particle.
-      const auto mark_spare = [&] {  // whether every needed ghost has a row
-        spare_.clear();
-        std::size_t k = 0;
-        for (std::size_t r = 0; r < source_.size(); ++r) {
-          if (k < needed_source_.size() && source_[r] == needed_source_[k] &&
-              wall_[r] == needed_wall_[k])
-            ++k;
-          else
-            spare_.push_back(Index(r));
-        }
-        return k == needed_source_.size();
-      };
-      if (renew || n != rows_for_ || walls.size() != walls_for_ || !mark_spare()) {
-        join(&Scan::wide, source_, wall_);
-        rows_for_ = n;
-        walls_for_ = walls.size();
-        renewed_ = true;
-        ++layout_;
-        mark_spare();
-      }
+      if (rows != Rows::keep) choose(walls, n, nth, rows == Rows::renew);
       g = Index(source_.size());
       ps.resize_ghosts(g);  // the owned particles first, then the ghosts
-    }                       // implicit barrier: every thread sees the ghosts
+      spare_.resize(std::size_t(g));
+    }  // implicit barrier: every thread sees the ghosts
     for (Index k = chunk_begin(g, th, nth), last = chunk_begin(g, th + 1, nth); k < last; ++k) {
       const Index i = source_[std::size_t(k)], gi = n + k;
       const Wall<Dim>& wall = walls[wall_[std::size_t(k)]];
       const Vec<Dim>& nrm = wall.normal;
-      const double d = wall.distance(ps.x.col(i), t);
+      const Vec<Dim> y = ps.x.col(i);
+      const double d = wall.distance(y, t), reach = support * ps.h[i];
+      // Needed at t: within support x h of the face the particle is on, over the wall.
+      spare_[std::size_t(k)] =
+          !((d >= 0 || wall.two_sided) && std::abs(d) < reach && wall.covers(y, t, reach));
       const Vec<Dim> vb = wall.velocity_at(t);
-      ps.x.col(gi) = ps.x.col(i) - 2 * d * nrm;
+      ps.x.col(gi) = y - 2 * d * nrm;
       ps.v.col(gi) = ps.v.col(i) - 2 * (ps.v.col(i) - vb).dot(nrm) * nrm;
       for (Scalars* f : {&ps.m, &ps.rho, &ps.u, &ps.p, &ps.c, &ps.h}) (*f)[gi] = (*f)[i];
       ps.flags[gi] = kFlagGhost;
@@ -170,8 +78,119 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
 }
 
 template <int Dim>
+void MirrorGhosts<Dim>::scan(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls,
+                             double support, double margin, int th, int nth) {
+  Scan& mine = scans_[std::size_t(th)];
+  for (typename Scan::List* l : {&mine.needed, &mine.wide}) {
+    l->source.clear();
+    l->end.clear();
+  }
+  const Index b = chunk_begin(ps.n_owned, th, nth), e = chunk_begin(ps.n_owned, th + 1, nth);
+  const double* xs = ps.x.data();
+  const double* hs = ps.h.data();
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    // Locals: nothing of the wall is reloaded in the loops.
+    const Wall<Dim>& wall = walls[w];
+    double point[Dim], shift[Dim], normal[Dim];
+    for (int k = 0; k < Dim; ++k) {
+      point[k] = wall.point[k];
+      shift[k] = shifts_[w][k];
+      normal[k] = wall.normal[k];
+    }
+    const bool two_sided = wall.two_sided;
+    const double half = wall.half_extent, widen = 1 + margin;
+    // Blocks of particles: whether each is within support x h of the wall (Wall::distance_at
+    // and covers_at), and within that x (1 + margin) on either side, with no branch: the loop
+    // vectorises (with the branches of && it took 5 % of the 10^4 explosion); then the indices
+    // of those that are, appended.
+    constexpr Index kBlock = 256;
+    bool need[kBlock], wide[kBlock];
+    Index block[kBlock], wide_block[kBlock];
+    const auto test = [&](Index i0, Index len, auto finite) {
+#pragma omp simd
+      for (Index q = 0; q < len; ++q) {
+        const Index i = i0 + q;
+        double r[Dim], d = 0;
+        for (int k = 0; k < Dim; ++k) r[k] = xs[Dim * i + k] - point[k] - shift[k];
+        for (int k = 0; k < Dim; ++k) d += normal[k] * r[k];
+        const double reach = support * hs[i], far = widen * reach;
+        bool ok = ((d >= 0) | two_sided) & (std::abs(d) < reach), ok_wide = std::abs(d) < far;
+        if constexpr (finite) {
+          double lat2 = 0;
+          for (int k = 0; k < Dim; ++k) lat2 += (r[k] - d * normal[k]) * (r[k] - d * normal[k]);
+          const double lat = std::sqrt(lat2);
+          ok &= lat <= half + reach;
+          ok_wide &= lat <= half + far;
+        }
+        need[q] = ok;
+        wide[q] = ok_wide;
+      }
+    };
+    for (Index i0 = b; i0 < e; i0 += kBlock) {
+      const Index len = std::min(e - i0, kBlock);
+      if (std::isinf(half))
+        test(i0, len, std::false_type{});
+      else
+        test(i0, len, std::true_type{});
+      std::fill(need + len, need + (len + 7) / 8 * 8, false);
+      std::fill(wide + len, wide + (len + 7) / 8 * 8, false);
+      int k = 0, kw = 0;
+      for (Index q0 = 0; q0 < len; q0 += 8) {  // 8 at a time: most pass nowhere near a wall
+        std::uint64_t any;                     // (needed implies wide)
+        std::memcpy(&any, wide + q0, sizeof any);
+        if (!any) continue;
+        for (Index q = q0; q < q0 + 8; ++q) {
+          block[k] = wide_block[kw] = i0 + q;
+          k += need[q];
+          kw += wide[q];
+        }
+      }
+      mine.needed.source.insert(mine.needed.source.end(), block, block + k);
+      mine.wide.source.insert(mine.wide.source.end(), wide_block, wide_block + kw);
+    }
+    mine.needed.end.push_back(mine.needed.source.size());
+    mine.wide.end.push_back(mine.wide.source.size());
+  }
+}
+
+template <int Dim>
+void MirrorGhosts<Dim>::choose(const std::vector<Wall<Dim>>& walls, Index n, int nth, bool renew) {
+  // One of the threads' lists, joined wall by wall in thread order: particles ascend within
+  // each wall.
+  const auto join = [&](typename Scan::List Scan::*list, std::vector<Index>& source,
+                        std::vector<std::size_t>& wall) {
+    source.clear();
+    wall.clear();
+    for (std::size_t w = 0; w < walls.size(); ++w)
+      for (int m = 0; m < nth; ++m) {
+        const typename Scan::List& l = scans_[std::size_t(m)].*list;
+        const auto from = l.source.begin() + std::ptrdiff_t(w > 0 ? l.end[w - 1] : 0),
+                   to = l.source.begin() + std::ptrdiff_t(l.end[w]);
+        source.insert(source.end(), from, to);
+        wall.insert(wall.end(), std::size_t(to - from), w);
+      }
+  };
+  join(&Scan::needed, needed_source_, needed_wall_);
+  // The rows stay while they hold every ghost needed (both lists ascend by wall, then particle).
+  const auto hold_needed = [&] {
+    std::size_t k = 0;
+    for (std::size_t r = 0; r < source_.size() && k < needed_source_.size(); ++r)
+      k += source_[r] == needed_source_[k] && wall_[r] == needed_wall_[k];
+    return k == needed_source_.size();
+  };
+  if (renew || n != rows_for_ || walls.size() != chosen_shifts_.size() || !hold_needed()) {
+    join(&Scan::wide, source_, wall_);
+    rows_for_ = n;
+    chosen_shifts_ = shifts_;
+    renewed_ = true;
+    ++layout_;
+  }
+}
+
+template <int Dim>
 void MirrorGhosts<Dim>::hide_spare(Particles<Dim>& ps) const {
-  for (const Index r : spare_) ps.x.col(ps.n_owned + r).setConstant(INFINITY);
+  for (std::size_t k = 0; k < spare_.size(); ++k)
+    if (spare_[k]) ps.x.col(ps.n_owned + Index(k)).setConstant(INFINITY);
 }
 
 template <int Dim>
@@ -213,17 +232,27 @@ bool MirrorGhosts<Dim>::PlateFilter::keep(Index i, Index j) const {
 
 template <int Dim>
 void WallNeighbours<Dim>::candidates(Particles<Dim>& ps, double t, double scale) {
+  using Rows = typename MirrorGhosts<Dim>::Rows;
   const double support = kernel_.support();
-  ghosts_.append(ps, walls_, t, scale * support, skin_);
+  const Index n = ps.n_owned;
   const auto lengths = [&]() -> const Scalars& { return scale == 1 ? ps.h : (h_ = scale * ps.h); };
+  // While the owned particles keep the candidates valid and the walls stand where they did when
+  // the ghost rows were chosen (with the candidates), no particle can need a ghost it has no
+  // row for (MirrorGhosts::Rows::keep); and each ghost moved as its particle did.
+  const bool keep = ghosts_.keepable(walls_, t, n) &&
+                    verlet_.valid(ps.x, lengths(), support, skin_, n, ghosts_.layout(), n);
+  ghosts_.append(ps, walls_, t, scale * support, skin_, keep ? Rows::keep : Rows::check);
   const Scalars* h = &lengths();
-  // A search is due: the ghost rows too are chosen again, with their full margin.
-  if (!ghosts_.renewed() &&
-      !verlet_.valid(ps.x, *h, support, skin_, ps.n_owned, ghosts_.layout())) {
-    ghosts_.append(ps, walls_, t, scale * support, skin_, true);
-    h = &lengths();
+  if (keep) {
+    verlet_.reuse();
+  } else {
+    // A search is due: the ghost rows too are chosen again, with their full margin.
+    if (!ghosts_.renewed() && !verlet_.valid(ps.x, *h, support, skin_, n, ghosts_.layout())) {
+      ghosts_.append(ps, walls_, t, scale * support, skin_, Rows::renew);
+      h = &lengths();
+    }
+    verlet_.prepare(search_, ps.x, *h, support, skin_, n, ghosts_.layout());
   }
-  verlet_.prepare(search_, ps.x, *h, support, skin_, ps.n_owned, ghosts_.layout());
   ghosts_.hide_spare(ps);
   plates_.emplace(ghosts_, ps, walls_, t, scale * support);
   ps_ = &ps;

@@ -26,16 +26,26 @@ class MirrorGhosts {
   /// enabled = false: no ghosts (the plate filter still applies); [simulation] mirror_ghosts.
   explicit MirrorGhosts(bool enabled = true) : enabled_(enabled) {}
 
+  /// How append treats the ghost rows: check that they hold every ghost needed (else choose
+  /// them again), renew them (choose again), or keep them without a look at the particles
+  /// (for a caller that knows no particle can need a ghost it has no row for, see keepable).
+  enum class Rows { check, renew, keep };
   /// The ghosts of ps's owned particles appended to ps, rows [n_owned, size()) (resized to
   /// fit, the owned ones kept; none when disabled or no particle is within support x h of a
   /// wall): nothing of the owned particles is copied. The rows are a list of (particle, wall)
-  /// kept from call to call while it holds every particle within support x h of a wall; chosen
-  /// again (renew, or a particle needs a ghost it has no row for), it takes every particle
-  /// within support x h x (1 + margin). So the rows, and the neighbour candidates among them,
-  /// change far less often than the ghosts needed (the 10^4 explosion: 12 of its 18 Verlet
-  /// builds came from a changed ghost list). Rows not needed at t are spare (hide_spare).
+  /// kept from call to call while it holds every particle within support x h of a face of a
+  /// wall; chosen again, it takes every particle within support x h x (1 + margin) of the
+  /// wall, on either side. So the rows, and the neighbour candidates among them, change far
+  /// less often than the ghosts needed (the 10^4 explosion: 12 of its 18 Verlet builds came
+  /// from a changed ghost list). Rows not needed at t are spare (hide_spare).
   void append(Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t, double support,
-              double margin = 0, bool renew = false);
+              double margin = 0, Rows rows = Rows::check);
+  /// Whether Rows::keep may be asked: the rows were chosen for ps's n owned particles and these
+  /// walls, and every wall stands where it stood then (shift(t) the same). With a Verlet list
+  /// built at the same positions (skin = margin) and still valid for the owned particles, each
+  /// moved less than support/2 ((1 + margin) h0 - h): a particle that had no row was at least
+  /// support (1 + margin) h0 from the wall, and is still at least support h from it.
+  bool keepable(const std::vector<Wall<Dim>>& walls, double t, Index n) const;
   /// Puts the spare rows at infinity, so that no pair reaches them: call after the neighbour
   /// candidates are searched (among real positions, for the later calls that need them).
   void hide_spare(Particles<Dim>& ps) const;
@@ -72,10 +82,10 @@ class MirrorGhosts {
   bool enabled_;
   long layout_ = 0;
   bool renewed_ = false;
-  Index rows_for_ = -1;  // n_owned and wall count when the rows were chosen
-  std::size_t walls_for_ = 0;
-  std::vector<Vec<Dim>> shifts_;     // wall displacements at the build's t
-  std::vector<std::size_t> plates_;  // the two-sided walls
+  Index rows_for_ = -1;                  // n_owned when the rows were chosen
+  std::vector<Vec<Dim>> chosen_shifts_;  // the walls' displacements then
+  std::vector<Vec<Dim>> shifts_;         // wall displacements at the build's t
+  std::vector<std::size_t> plates_;      // the two-sided walls
   // One thread's ghosts needed, and within the margin: wall w's are [end[w - 1], end[w]). A
   // cache line of its own: with two in one line, each append moved it between the cores (the
   // 10^4 explosion's ghost build took longer on two threads than on one).
@@ -92,6 +102,12 @@ class MirrorGhosts {
   std::vector<Index> spare_;          // the rows not needed at the last append's t
   std::vector<Index> needed_source_;  // the ghosts needed at that t
   std::vector<std::size_t> needed_wall_;
+
+  /// Thread th's share of the owned particles tested against every wall, into scans_[th].
+  void scan(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double support,
+            double margin, int th, int nth);
+  /// The threads' scans joined; the rows chosen again if renew or they miss a ghost needed.
+  void choose(const std::vector<Wall<Dim>>& walls, Index n, int nth, bool renew);
 };
 
 /// The run's neighbours with the walls applied: the ghosts and the plate filter over the run's

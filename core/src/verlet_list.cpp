@@ -20,13 +20,15 @@ constexpr bool kGeometryInFilter = Dim > 1;
 
 template <int Dim>
 bool VerletList<Dim>::valid(const Points<Dim>& x, const Scalars& h, double support, double skin,
-                            Index rows, long layout) const {
-  if (!(skin > 0) || layout != layout_ || x.cols() != x0_.cols() || candidates_.rows() != rows)
+                            Index rows, long layout, Index points) const {
+  const bool all = points < 0;
+  if (!(skin > 0) || layout != layout_ || candidates_.rows() != rows ||
+      (all ? x.cols() != x0_.cols() : points > x0_.cols() || points > x.cols()))
     return false;
   // A pair (i, j) outside the candidates had r0 >= support (1 + skin) h0_ij, and r >= r0 - d_i -
   // d_j: it stays out while every point moved d_i <= support/2 ((1 + skin) h0_i - h_i). 0.999: a
   // margin for the rounding of the squared-distance criterion.
-  const Index n = x.cols();
+  const Index n = all ? x.cols() : points;
   const double half = 0.5 * 0.999 * support;
   const auto count = [&, xs = x.data(), x0 = x0_.data(), hs = h.data(), h0 = h0_.data()](Index b,
                                                                                          Index e) {

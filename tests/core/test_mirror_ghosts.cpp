@@ -160,9 +160,29 @@ TEST(MirrorGhosts, KeepsItsRowsWhileTheyHoldEveryGhostNeeded) {
   EXPECT_EQ(sources(ps), (std::vector<Index>{0, 1, 2, 3, 4, 7}));
   // renew: chosen again, though nothing moved.
   const long before = ghosts.layout();
-  ghosts.append(ps, walls, 0, support, margin, true);
+  ghosts.append(ps, walls, 0, support, margin, MirrorGhosts<2>::Rows::renew);
   EXPECT_TRUE(ghosts.renewed());
   EXPECT_NE(ghosts.layout(), before);
+  // keep: the same rows without a scan, written again from the particles; the spare ones
+  // (2-4, beyond support x h since the move away) hidden.
+  EXPECT_TRUE(ghosts.keepable(walls, 0, n));
+  ps.resize_ghosts(0);
+  ps.x(1, 7) += 1e-3;
+  ghosts.append(ps, walls, 0, support, margin, MirrorGhosts<2>::Rows::keep);
+  EXPECT_FALSE(ghosts.renewed());
+  EXPECT_EQ(ghosts.layout(), before + 1);
+  EXPECT_EQ(sources(ps), (std::vector<Index>{0, 1, 2, 3, 4, 7}));
+  ghosts.hide_spare(ps);
+  for (const Index k : {0, 1, 5}) {  // rows of particles 0, 1, 7
+    const Index i = sources(ps)[std::size_t(k)];
+    EXPECT_NEAR((ps.x.col(n + k) - Vec<2>(-ps.x(0, i), ps.x(1, i))).norm(), 0, 1e-15) << k;
+  }
+  for (const Index k : {2, 3, 4}) EXPECT_TRUE(std::isinf(ps.x(0, n + k))) << k;
+  // Not once the wall has moved, nor for another particle count.
+  EXPECT_FALSE(ghosts.keepable(walls, 0, n - 1));
+  walls[0].velocity << 0.1, 0;
+  walls[0].start_time = 0;
+  EXPECT_FALSE(ghosts.keepable(walls, 0.5, n));
 }
 
 /// Row i of nb as (x_j, y_j, dW/dr / r) of each neighbour, sorted: ghosts compared by position,
@@ -204,7 +224,7 @@ TEST(WallNeighbours, WithASkinThePairsOfAFullSearch) {
   const double skin = 0.2;
   WallNeighbours<2> kept(true, *search_a, *kernel, skin, walls);
   WallNeighbours<2> full(true, *search_b, *kernel, 0.0, walls);
-  const int calls = 10;
+  const int calls = 16;
   for (int call = 0; call < calls; ++call) {
     SCOPED_TRACE("call " + std::to_string(call));
     Neighbours<2> na, nb;
@@ -213,13 +233,14 @@ TEST(WallNeighbours, WithASkinThePairsOfAFullSearch) {
     for (Index i = 0; i < n; ++i) ASSERT_EQ(row(na, a.x, i), row(nb, b.x, i)) << "row " << i;
     a.resize_ghosts(0);
     b.resize_ghosts(0);
-    for (Index i = 0; i < n; ++i) {  // moves of up to a twentieth of what the skin allows
+    for (Index i = 0; i < n; ++i) {  // moves of up to a quarter of what the skin allows
       const Vec<2> d(kick(rng), kick(rng));
-      a.x.col(i) += 0.05 * 0.5 * skin * kernel->support() * a.h[i] * d;
+      a.x.col(i) += 0.25 * 0.5 * skin * kernel->support() * a.h[i] * d;
     }
     b.x = a.x;
   }
   EXPECT_EQ(full.verlet().builds(), calls);
+  EXPECT_GT(kept.verlet().builds(), 1);  // searched again on the way, not only at the start
   EXPECT_LT(kept.verlet().builds(), calls / 2);
 }
 

@@ -37,9 +37,12 @@ class VerletList {
   /// valid, else searched again.
   void prepare(NeighbourSearch<Dim>& search, const Points<Dim>& x, const Scalars& h, double support,
                double skin, Index rows, long layout);
-  /// Whether the candidates hold every pair of these points (prepare keeps them).
+  /// Whether the candidates hold every pair of these points (prepare keeps them): of the
+  /// points [0, points) only, if given, for a caller that knows the others moved with them.
   bool valid(const Points<Dim>& x, const Scalars& h, double support, double skin, Index rows,
-             long layout) const;
+             long layout, Index points = -1) const;
+  /// Counts an update whose candidates the caller has checked with valid (no prepare).
+  void reuse() { ++updates_; }
   /// Rows (offset, j) of the candidates within support x h_ij into out, without the pairs
   /// `filter` (if any) drops; with a kernel also their pair data `what` (out.x = &x).
   void filter(const Points<Dim>& x, const Scalars& h, double support, Neighbours<Dim>& out,
