@@ -99,7 +99,7 @@ class MirrorGhosts {
   std::vector<Scan> scans_;
   std::vector<Index> source_;         // ghost row k mirrors owned particle source_[k]
   std::vector<std::size_t> wall_;     // through walls[wall_[k]]
-  std::vector<Index> spare_;          // the rows not needed at the last append's t
+  std::vector<char> spare_;           // whether row k was not needed at the last append's t
   std::vector<Index> needed_source_;  // the ghosts needed at that t
   std::vector<std::size_t> needed_wall_;
 
