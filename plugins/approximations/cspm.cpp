@@ -142,9 +142,7 @@ class Cspm : public Approximation<Dim> {
   void solve_rows(const Particles<Dim>& ps, Rates<Dim>& out, Pack&& pack, Sums&& sums) {
     const Index n = ps.n_owned, all = ps.size();
     long fallbacks = 0;
-    constexpr int kTimed = 64;
-    double busy[kTimed];
-    int team = 1;
+    BusyTimes busy;
     parallel_region([&](int t, int nt) {
       pack(chunk_begin(all, t, nt), chunk_begin(all, t + 1, nt));
 #pragma omp barrier
@@ -163,12 +161,11 @@ class Cspm : public Approximation<Dim> {
           out.grad_v[std::size_t(i)] = bv;
         }
       }
-      if (nt <= kTimed) busy[t] = omp_get_wtime() - start;
-      if (t == 0) team = nt;
+      busy.record(t, nt, start);
 #pragma omp atomic
       fallbacks += mine;
     });
-    if (team > 1 && team <= kTimed) split_.update(busy, team);
+    busy.update(split_);
     fallbacks_ += fallbacks;
     max_fallbacks_ = std::max(max_fallbacks_, fallbacks);
     calls_ += 1;

@@ -43,6 +43,25 @@ class Split {
   long generation_ = 0;        // of reset_balance: older ones are equal shares
 };
 
+/// Each thread's busy seconds in one region, for Split::update after it: a loop that balances
+/// its split records them per thread (record), then updates (nothing on one thread).
+class BusyTimes {
+ public:
+  /// Thread t of nt was busy from `start` (omp_get_wtime) until now.
+  void record(int t, int nt, double start) {
+    if (nt <= kMax) seconds_[t] = omp_get_wtime() - start;
+    if (t == 0) team_ = nt;
+  }
+  void update(Split& split) const {
+    if (team_ > 1 && team_ <= kMax) split.update(seconds_, team_);
+  }
+
+ private:
+  static constexpr int kMax = 64;
+  double seconds_[kMax];
+  int team_ = 1;
+};
+
 /// Where thread t of nt starts in [0, n) in the shared split: the pair loops (the Verlet filter,
 /// CSPM, the ghosts, smoothing) give thread t [chunk_begin(n, t, nt), chunk_begin(n, t + 1, nt)),
 /// so each thread keeps working on the rows whose pairs it wrote (reading data another core
@@ -61,9 +80,7 @@ void reset_balance();
 template <class F>
 void parallel_chunks(Index n, F&& f) {
   static Split split;  // this loop's (one per F)
-  constexpr int kTimed = 64;
-  double busy[kTimed];
-  int team = 1;
+  BusyTimes busy;
   parallel_region([&](int t, int nt) {
     if (nt == 1) {  // alone: nothing to balance
       f(Index(0), n);
@@ -71,10 +88,9 @@ void parallel_chunks(Index n, F&& f) {
     }
     const double start = omp_get_wtime();
     f(split.begin(n, t, nt), split.begin(n, t + 1, nt));
-    if (nt <= kTimed) busy[t] = omp_get_wtime() - start;
-    if (t == 0) team = nt;
+    busy.record(t, nt, start);
   });
-  if (team > 1 && team <= kTimed) split.update(busy, team);
+  busy.update(split);
 }
 
 /// f(i) for every i in [0, n), over the ranges of parallel_chunks.
