@@ -20,7 +20,7 @@ Index Split::begin(Index n, int t, int nt) const {
   return std::min(n, Index(double(n) * start_[std::size_t(t)]));
 }
 
-void Split::update(const double* seconds, int nt) {
+void Split::update(const double* seconds, int nt, const double* shares) {
   if (nt < 2) return;
   if (generation_ != g_generation || start_.size() != std::size_t(nt) + 1) {
     generation_ = g_generation;
@@ -32,7 +32,7 @@ void Split::update(const double* seconds, int nt) {
   speed_.resize(std::size_t(nt));
   double total = 0;
   for (int t = 0; t < nt; ++t) {
-    const double s = start_[std::size_t(t) + 1] - start_[std::size_t(t)];
+    const double s = shares ? shares[t] : start_[std::size_t(t) + 1] - start_[std::size_t(t)];
     if (!(seconds[t] > 0)) return;
     speed_[std::size_t(t)] = s / seconds[t];
     total += speed_[std::size_t(t)];
@@ -52,8 +52,8 @@ Index chunk_begin(Index n, int t, int nt) {
   return g_shared.begin(n, t, nt);
 }
 
-void rebalance(const double* seconds, int nt) {
-  g_shared.update(seconds, nt);
+void rebalance(const double* seconds, int nt, const double* shares) {
+  g_shared.update(seconds, nt, shares);
 }
 
 void reset_balance() {

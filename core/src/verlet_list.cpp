@@ -6,6 +6,7 @@
 #include <cspm/big_vector.hpp>
 #include <cspm/parallel.hpp>
 #include <cspm/verlet_list.hpp>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -17,6 +18,19 @@ namespace cspm {
 /// candidate where the 1D test itself is a few instructions): so 1D computes again.
 template <int Dim>
 constexpr bool kGeometryInFilter = Dim > 1;
+
+/// The fewest rows a thread takes at a time on 2 threads (TwoEndedRows): about one block.
+constexpr Index kGrain = 8;
+
+/// Moves the entries [b, e) of out.j (and their pair data) by `shift` places.
+template <int Dim>
+void move_entries(Neighbours<Dim>& out, BigVector<double>& data, bool with_data, Index b, Index e,
+                  Index shift) {
+  if (shift == 0 || b >= e) return;
+  const auto move = [&](auto* p) { std::memmove(p + b + shift, p + b, sizeof(*p) * (e - b)); };
+  move(out.j.data());
+  if (with_data) move(data.data());
+}
 
 template <int Dim>
 bool VerletList<Dim>::valid(const Points<Dim>& x, const Scalars& h, double support, double skin,
@@ -78,6 +92,12 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
   const Index* co = candidates_.offset.data();
   out.j.resize(std::size_t(co[rows] - co[0]));
   if (kernel) data.resize(out.j.size());
+  // On 2 threads, thread t owns the rows of sides_[t] (split at the shared split) and helps
+  // with the other's (TwoEndedRows); own_end and stolen_end are where each one's writes ended.
+  const Index split = chunk_begin(rows, 1, 2);
+  sides_[0].reset(0, split);
+  sides_[1].reset(split, rows);
+  Index own_end[2] = {0, 0}, stolen_end[2] = {0, 0};
   parallel_region([&](int t, int nt) {
     // Locals of the thread: nothing in the loops below is reloaded from the shared frame.
     const double* xs = x.data();
@@ -179,21 +199,38 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
         pair_data(*kernel, what, r2 + (k0 - origin), hh + (k0 - origin), len, hh + cands, pd + k0);
       }
     };
-    // Blocks of whole rows of at most kPairBlock candidates, as in compute_pairs.
-    if (backward) {
-      for (Index end = last; end > first;) {
-        const Index b = pair_block_begin(co, end, first);
-        block(b, end);
-        end = b;
+    // Rows [b, e) in the thread's direction, in blocks of whole rows of at most kPairBlock
+    // candidates, as in compute_pairs.
+    const auto rows_of = [&](Index b, Index e) {
+      if (backward) {
+        for (Index end = e; end > b;) {
+          const Index bb = pair_block_begin(co, end, b);
+          block(bb, end);
+          end = bb;
+        }
+      } else {
+        for (Index i = b; i < e;) {
+          const Index end = pair_block_end(co, i, e);
+          block(i, end);
+          i = end;
+        }
       }
-      off[0] = k;
+    };
+    if (nt == 2) {
+      // Its own rows from the split outward (thread 0 down to 0, thread 1 up to `rows`), then
+      // the other's from the far end, written from that end of the candidates' space (thread 1
+      // forward from 0, thread 0 backward from its end): apart from everything else written,
+      // and moved next to the owner's rows after the region.
+      Index b, e;
+      while (sides_[t].take(backward, kGrain, b, e)) rows_of(b, e);
+      own_end[t] = k;
+      k = backward ? co[rows] - co[0] : 0;
+      while (sides_[1 - t].take(backward, kGrain, b, e)) rows_of(b, e);
+      stolen_end[t] = k;
     } else {
       if (nt == 1) off[0] = 0;
-      for (Index b = first; b < last;) {
-        const Index end = pair_block_end(co, b, last);
-        block(b, end);
-        b = end;
-      }
+      rows_of(first, last);
+      if (backward) off[0] = k;
     }
     base_[std::size_t(t) + 1] = k;  // thread 1: its end; threads > 1: their counts
     busy_[std::size_t(t)] = omp_get_wtime() - start;
@@ -210,9 +247,25 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
       if (kernel) std::copy(buf.data.begin(), buf.data.begin() + k, data.begin() + at);
     }
   });
+  double shares[2];
+  if (team_ == 2) {
+    // The rows [0, m0) thread 1 took end where thread 0's begin, rows [m1, rows) thread 0
+    // took begin where thread 1's end.
+    const Index m0 = sides_[0].met(), m1 = sides_[1].met(), end = co[rows] - co[0];
+    Index* off = out.offset.data();
+    const Index to0 = own_end[0] - stolen_end[1], to1 = own_end[1] - stolen_end[0];
+    move_entries(out, data, kernel != nullptr, 0, stolen_end[1], to0);
+    for (Index i = 1; i <= m0; ++i) off[i] += to0;
+    off[0] = to0;
+    move_entries(out, data, kernel != nullptr, stolen_end[0], end, to1);
+    for (Index i = m1; i < rows; ++i) off[i + 1] += to1;
+    shares[0] = rows > 0 ? double(split - m0 + rows - m1) / double(rows) : 0.5;
+    shares[1] = 1 - shares[0];
+  }
   out.j.resize(std::size_t(out.offset[std::size_t(rows)]));
   if (kernel) data.resize(out.j.size());
-  rebalance(busy_.data(), team_);  // the filter's rows stand for every particle loop
+  // The filter's rows stand for every particle loop.
+  rebalance(busy_.data(), team_, team_ == 2 ? shares : nullptr);
 }
 
 template class VerletList<1>;

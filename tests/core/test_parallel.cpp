@@ -1,9 +1,12 @@
 // Tests of the thread splits of parallel.hpp: chunk_begin covers [0, n) in order for any team,
-// rebalance moves work toward the faster thread, within its bounds, each Split on its own, and
-// parallel_chunks covers [0, n) once.
+// rebalance moves work toward the faster thread, within its bounds, each Split on its own,
+// parallel_chunks covers [0, n) once, and TwoEndedRows hands out every row once.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cspm/parallel.hpp>
+#include <thread>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -80,6 +83,49 @@ TEST(ThreadSplit, ParallelChunksCoverTheRangeOnce) {
         for (Index i = b; i < e; ++i) ++seen[std::size_t(i)];
       });
     for (Index i = 0; i < n; ++i) ASSERT_EQ(seen[std::size_t(i)], 5) << i;
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// Two threads take rows from opposite ends, the high one slowly: every row of [lo, hi) goes to
+// exactly one of them, each one's takes are contiguous from its end, they meet at met(), and no
+// take but a last one is under the grain.
+TEST(TwoEndedRows, EveryRowOnceFromBothEnds) {
+  for (const Index n : {0, 1, 9, 1000, 100000}) {
+    SCOPED_TRACE(n);
+    cspm::TwoEndedRows rows;
+    const Index lo = 5, grain = 8;
+    rows.reset(lo, lo + n);
+    std::vector<std::pair<Index, Index>> got[2];
+    const auto taker = [&](bool high) {
+      Index b, e;
+      while (rows.take(high, grain, b, e)) {
+        got[high].push_back({b, e});
+        if (high) std::this_thread::sleep_for(std::chrono::microseconds(50));
+      }
+    };
+    std::thread a(taker, false), b(taker, true);
+    a.join();
+    b.join();
+    Index low_end = lo, high_begin = lo + n;
+    for (const auto& [b, e] : got[0]) {
+      EXPECT_EQ(b, low_end);
+      EXPECT_TRUE(e - b >= grain || e == lo + n || (!got[1].empty() && e == got[1].back().first));
+      low_end = e;
+    }
+    for (const auto& [b, e] : got[1]) {
+      EXPECT_EQ(e, high_begin);
+      EXPECT_GT(e, b);
+      high_begin = b;
+    }
+    EXPECT_EQ(low_end, high_begin);
+    EXPECT_EQ(rows.met(), low_end);
+    if (n >= 1000) {
+      EXPECT_GT(low_end - lo, n / 2);  // the fast thread took more
+    }
   }
 }
 

@@ -310,7 +310,8 @@ struct DropSome : cspm::PairFilter {
 
 // The Verlet list's update (candidates reused while the particles move less than the skin
 // allows, then searched again) gives the rows of a fresh search, through a pair filter, and
-// the same pair data as compute_pairs bit for bit, on 1, 2 and 3 threads alike.
+// the same pair data as compute_pairs bit for bit, on 1, 2 and 3 threads alike, and on 2 threads
+// whichever thread takes rows of the other's.
 TEST(VerletList, SameRowsAndPairDataAsAFreshSearch) {
   auto cl = search<2>("cell_list");
   const auto kernel = cspm::test::make<cspm::Kernel, 2>("cubic_spline");
@@ -338,13 +339,19 @@ TEST(VerletList, SameRowsAndPairDataAsAFreshSearch) {
       kept.offset.push_back(Index(kept.j.size()));
     }
     kept.compute_pairs(l.x, l.h, *kernel, cspm::PairData::gradients);
-    for (const int nt : {1, 2, 3}) {
+    // On 2 threads also with the split pushed to either bound, so that the thread with a
+    // quarter of the rows takes some of the other's (TwoEndedRows): both directions.
+    for (const double slow : {0.0, 3.0, 1 / 3.0, -1.0}) {
+      const int nt = slow < 0 ? 3 : slow == 0 && call % 2 ? 1 : 2;
+      const double seconds[2] = {slow, 1.0};
+      for (int k = 0; slow > 0 && k < 8; ++k) cspm::rebalance(seconds, 2);
       omp_set_num_threads(nt);
       Neighbours<2> got;
       verlet.update(*cl, l.x, l.h, kSupport, skin, rows, 0, got, &drop, kernel.get(),
                     cspm::PairData::gradients);
       expect_same_rows(kept, got);
-      EXPECT_EQ(pair_map(kept, kept.dwdr_r), pair_map(got, got.dwdr_r)) << nt << " threads";
+      EXPECT_EQ(pair_map(kept, kept.dwdr_r), pair_map(got, got.dwdr_r))
+          << nt << " threads, thread 0 " << slow << " x slower";
       EXPECT_EQ(got.x, &l.x);
     }
     omp_set_num_threads(threads);
@@ -362,7 +369,7 @@ TEST(VerletList, SameRowsAndPairDataAsAFreshSearch) {
       for (Index i = 0; i < l.x.cols(); i += 97) l.x(0, i) += 3 * l.h[i];
   }
   cspm::reset_balance();
-  EXPECT_EQ(verlet.updates(), 8 * 4);
+  EXPECT_EQ(verlet.updates(), 8 * 5);
   EXPECT_GT(verlet.builds(), 2);                 // the big moves searched again
   EXPECT_LT(verlet.builds(), verlet.updates());  // the small ones did not
 }

@@ -5,7 +5,10 @@
 
 #include <omp.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cspm/types.hpp>
+#include <cstdint>
 #include <vector>
 
 namespace cspm {
@@ -34,8 +37,9 @@ class Split {
   /// Where thread t of nt starts.
   Index begin(Index n, int t, int nt) const;
   /// Moves the split toward equal times, from the busy seconds[t] of each thread t of nt in a
-  /// loop split by begin (call between regions).
-  void update(const double* seconds, int nt);
+  /// loop split by begin (call between regions); or, given shares, in a loop where thread t did
+  /// shares[t] of the work (summing to 1) whatever the split said.
+  void update(const double* seconds, int nt, const double* shares = nullptr);
 
  private:
   std::vector<double> start_;  // thread t's start as a fraction of [0, 1]; empty: equal shares
@@ -69,9 +73,49 @@ class BusyTimes {
 /// split (every loop is elementwise or joined in index order).
 Index chunk_begin(Index n, int t, int nt);
 /// Split::update of the shared split (the Verlet filter calls it, per evaluation).
-void rebalance(const double* seconds, int nt);
+void rebalance(const double* seconds, int nt, const double* shares = nullptr);
 /// Back to equal shares: the shared split and every loop's own.
 void reset_balance();
+
+/// Rows [lo, hi) that two threads take from opposite ends, a quarter of what is left (at least
+/// `grain` rows) per take, until the takes meet: the owner of the rows walks them from one end,
+/// and the other thread, done with rows of its own, helps from the far end. One compare-exchange
+/// per take, about 25 per thread and call where a static split leaves one core waiting whenever
+/// the host slows the other for a moment.
+class TwoEndedRows {
+ public:
+  TwoEndedRows() = default;
+  TwoEndedRows(const TwoEndedRows& o) : both_(o.both_.load(std::memory_order_relaxed)) {}
+  TwoEndedRows& operator=(const TwoEndedRows& o) {
+    both_.store(o.both_.load(std::memory_order_relaxed), std::memory_order_relaxed);
+    return *this;
+  }
+  /// Rows [lo, hi) left (0 <= lo <= hi < 2^32); call outside a region, or before a barrier.
+  void reset(Index lo, Index hi) { both_.store(pack(lo, hi), std::memory_order_relaxed); }
+  /// The next rows [b, e) from the low end (high: from the high end); false once none are left.
+  bool take(bool high, Index grain, Index& b, Index& e) {
+    std::uint64_t now = both_.load(std::memory_order_relaxed);
+    for (;;) {
+      const Index lo = Index(now >> 32), hi = Index(now & 0xffffffffu);
+      if (lo >= hi) return false;
+      const Index n = std::min(hi - lo, std::max(grain, (hi - lo) / 4));
+      b = high ? hi - n : lo;
+      e = b + n;
+      // Relaxed: the rows' inputs and outputs are ordered by the region's start and end.
+      if (both_.compare_exchange_weak(now, high ? pack(lo, b) : pack(e, hi),
+                                      std::memory_order_relaxed))
+        return true;
+    }
+  }
+  /// Where the takes met (once none are left).
+  Index met() const { return Index(both_.load(std::memory_order_relaxed) >> 32); }
+
+ private:
+  static std::uint64_t pack(Index lo, Index hi) {
+    return std::uint64_t(lo) << 32 | std::uint64_t(hi);
+  }
+  alignas(64) std::atomic<std::uint64_t> both_{0};  // lo << 32 | hi, a cache line of its own
+};
 
 /// Calls f(begin, end) once per thread, for contiguous ranges of [0, n) in thread order, in
 /// parallel (elementwise work only). Each such loop (each F) has a split of its own, balanced
