@@ -143,29 +143,37 @@ class Cspm : public Approximation<Dim> {
     const Index n = ps.n_owned, all = ps.size();
     long fallbacks = 0;
     BusyTimes busy;
+    rows_.reset(n, split_.begin(n, 1, 2));
     parallel_region([&](int t, int nt) {
       pack(chunk_begin(all, t, nt), chunk_begin(all, t + 1, nt));
 #pragma omp barrier
       const double start = omp_get_wtime();
       long mine = 0;  // fallbacks of this thread's rows
-      for (Index i = split_.begin(n, t, nt), last = split_.begin(n, t + 1, nt); i < last; ++i) {
-        Mat<Dim> m, bv, inv;
-        Vec<Dim> bp;
-        sums(i, m, bp, bv);
-        if (invert(m, inv)) {
-          out.grad_p.col(i) = inv * bp;
-          out.grad_v[std::size_t(i)] = inv * bv;
-        } else {
-          ++mine;
-          out.grad_p.col(i) = bp;
-          out.grad_v[std::size_t(i)] = bv;
+      const auto rows = [&](Index b, Index e) {
+        for (Index i = b; i < e; ++i) {
+          Mat<Dim> m, bv, inv;
+          Vec<Dim> bp;
+          sums(i, m, bp, bv);
+          if (invert(m, inv)) {
+            out.grad_p.col(i) = inv * bp;
+            out.grad_v[std::size_t(i)] = inv * bv;
+          } else {
+            ++mine;
+            out.grad_p.col(i) = bp;
+            out.grad_v[std::size_t(i)] = bv;
+          }
         }
-      }
+      };
+      if (nt == 2)
+        rows_.run(t, 16, rows);
+      else
+        rows(split_.begin(n, t, nt), split_.begin(n, t + 1, nt));
       busy.record(t, nt, start);
 #pragma omp atomic
       fallbacks += mine;
     });
-    busy.update(split_);
+    const double shares[2] = {rows_.share(0), rows_.share(1)};
+    busy.update(split_, shares);
     fallbacks_ += fallbacks;
     max_fallbacks_ = std::max(max_fallbacks_, fallbacks);
     calls_ += 1;
@@ -201,8 +209,10 @@ class Cspm : public Approximation<Dim> {
   BigVector<V4> records4_;      // 1D: (x, v, p, V)
   long fallbacks_ = 0, max_fallbacks_ = 0, calls_ = 0;
   // The rows' split, balanced by their own times: at the Verlet filter's, whose rows next to
-  // the plate cost more (its filter), core 1 took 9 % longer here than core 0.
+  // the plate cost more (its filter), core 1 took 9 % longer here than core 0. On 2 threads
+  // each also helps with the other's rows (rows_).
   Split split_;
+  TwoThreadRows rows_;
 };
 
 }  // namespace

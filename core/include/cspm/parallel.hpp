@@ -56,9 +56,11 @@ class BusyTimes {
     if (nt <= kMax) seconds_[t] = omp_get_wtime() - start;
     if (t == 0) team_ = nt;
   }
-  void update(Split& split) const {
-    if (team_ > 1 && team_ <= kMax) split.update(seconds_, team_);
+  /// shares: as Split::update's (given for a team of 2 only).
+  void update(Split& split, const double* shares = nullptr) const {
+    if (team_ > 1 && team_ <= kMax) split.update(seconds_, team_, team_ == 2 ? shares : nullptr);
   }
+  int team() const { return team_; }
 
  private:
   static constexpr int kMax = 64;
@@ -115,6 +117,36 @@ class TwoEndedRows {
     return std::uint64_t(lo) << 32 | std::uint64_t(hi);
   }
   alignas(64) std::atomic<std::uint64_t> both_{0};  // lo << 32 | hi, a cache line of its own
+};
+
+/// Rows [0, n) of a loop on 2 threads, split at `split`: thread 0 walks [0, split) upward and
+/// thread 1 [split, n) downward, then each helps with the other's rows from the split outward
+/// (the rows either thread may own next time), f(b, e) per take of rows [b, e).
+class TwoThreadRows {
+ public:
+  void reset(Index n, Index split) {
+    side_[0].reset(0, split);
+    side_[1].reset(split, n);
+    n_ = n;
+    split_ = split;
+  }
+  /// For thread t (0 or 1) of the team.
+  template <class F>
+  void run(int t, Index grain, F&& f) {
+    Index b, e;
+    while (side_[t].take(t == 1, grain, b, e)) f(b, e);
+    while (side_[1 - t].take(t == 1, grain, b, e)) f(b, e);
+  }
+  /// Thread t's share of the rows it took (for Split::update), once the loop is done.
+  double share(int t) const {
+    const double zero =
+        n_ > 0 ? double(side_[0].met() + side_[1].met() - split_) / double(n_) : 0.5;
+    return t == 0 ? zero : 1 - zero;
+  }
+
+ private:
+  TwoEndedRows side_[2];
+  Index n_ = 0, split_ = 0;
 };
 
 /// Calls f(begin, end) once per thread, for contiguous ranges of [0, n) in thread order, in
