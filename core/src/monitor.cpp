@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cspm/parallel.hpp>
+#include <cstdint>
+#include <cstring>
 #include <sstream>
 
 namespace cspm {
@@ -29,7 +31,8 @@ std::optional<Instability<Dim>> StabilityMonitor<Dim>::check(const Particles<Dim
   const double limit = speed_limit_;
   const auto first_bad = [&](Index b, Index e) {
     constexpr Index kBlock = 256;
-    bool ok[kBlock];
+    bool ok[kBlock], maybe[kBlock];
+    double d0[kBlock], d1[kBlock];
     for (Index i0 = b; i0 < e; i0 += kBlock) {
       const Index len = std::min(kBlock, e - i0);
       for (Index k = 0; k < len; ++k) {
@@ -42,9 +45,26 @@ std::optional<Instability<Dim>> StabilityMonitor<Dim>::check(const Particles<Dim
         }
         ok[k] = good & (std::sqrt(v2) <= limit);
       }
-      for (const auto& w : walls)
+      // Wall by wall, the exact test only where the signed distances before and after (to the
+      // wall then and now) allow a crossing: 7 % of the 10^4 explosion's step with 5 walls, when
+      // every particle took the exact test.
+      for (const auto& w : walls) {
+        const Vec<Dim> s0 = w.shift(t0), s1 = w.shift(t1);
+        const double tol = std::max(w.screen_tolerance(s0, 0), w.screen_tolerance(s1, 0));
+        w.distances_at(xs + Dim * i0, len, s1, d1);
+        if (w.two_sided) w.distances_at(before.data() + Dim * i0, len, s0, d0);
         for (Index k = 0; k < len; ++k)
-          ok[k] = ok[k] && !w.crossed(before.col(i0 + k), t0, ps.x.col(i0 + k), t1);
+          maybe[k] = w.two_sided
+                         ? !((d0[k] > tol) & (d1[k] > tol)) & !((d0[k] < -tol) & (d1[k] < -tol))
+                         : d1[k] < tol;
+        std::fill(maybe + len, maybe + (len + 7) / 8 * 8, false);
+        for (Index k0 = 0; k0 < len; k0 += 8) {  // 8 at a time: most are nowhere near
+          std::uint64_t any;
+          std::memcpy(&any, maybe + k0, sizeof any);
+          for (Index k = k0; any != 0 && k < std::min(len, k0 + 8); ++k)
+            if (maybe[k] && ok[k]) ok[k] = !w.crossed(before.col(i0 + k), t0, ps.x.col(i0 + k), t1);
+        }
+      }
       for (Index k = 0; k < len; ++k)
         if (!ok[k]) return i0 + k;
     }

@@ -52,6 +52,25 @@ struct Wall {
   bool covers_at(const Vec<Dim>& y, const Vec<Dim>& s, double margin = 0) const {
     return std::isinf(half_extent) || lateral_at(y, s) <= half_extent + margin;
   }
+  /// d[k] = distance_at(y_k, s), up to rounding, for the len points y_k of a Dim x len column-major
+  /// array ys, in one loop that vectorises: to screen many points at once, with screen_tolerance.
+  void distances_at(const double* ys, Index len, const Vec<Dim>& s, double* d) const {
+    double q[Dim], n[Dim];
+    for (int k = 0; k < Dim; ++k) {
+      q[k] = point[k] + s[k];
+      n[k] = normal[k];
+    }
+    for (Index i = 0; i < len; ++i) {
+      double a = 0;
+      for (int k = 0; k < Dim; ++k) a += n[k] * (ys[Dim * i + k] - q[k]);
+      d[i] = a;
+    }
+  }
+  /// A bound on how far distances_at may be from distance_at, for a point within `reach` of
+  /// the wall displaced by s: many times the rounding of either (a few ulps of the coordinates).
+  double screen_tolerance(const Vec<Dim>& s, double reach) const {
+    return 1e-9 * (1 + point.cwiseAbs().sum() + s.cwiseAbs().sum() + std::abs(reach));
+  }
   /// Whether a particle moving from y0 (time t0) to y1 (time t1) went through the wall.
   bool crossed(const Vec<Dim>& y0, double t0, const Vec<Dim>& y1, double t1) const {
     const double d0 = distance(y0, t0), d1 = distance(y1, t1);

@@ -3,10 +3,12 @@
 // spacing dn_i = V_i^(1/D) to it, and its projection falls on the wall (within dn_i of an end).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cspm/parallel.hpp>
 #include <cspm/particles.hpp>
 #include <cspm/wall.hpp>
+#include <cstdint>
 #include <vector>
 
 namespace cspm {
@@ -36,19 +38,45 @@ double local_spacing(const Particles<Dim>& ps, Index i) {
 template <int Dim>
 void find_wall_contacts(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t,
                         double reach, std::vector<WallContact<Dim>>& out) {
-  parallel_collect(ps.n_owned, out, [&](Index i, std::vector<WallContact<Dim>>& found) {
-    const Vec<Dim> y = ps.x.col(i);
-    const double dn = local_spacing(ps, i);
-    for (std::size_t w = 0; w < walls.size(); ++w) {
+  // Blocks of particles, screened wall by wall on their signed distances in loops that
+  // vectorise (bit w of near[k]: particle k may touch wall w); then the exact test where a
+  // particle may. Screening every particle took 2.6 % of the 10^4 explosion with 5 walls.
+  constexpr Index kBlock = 256;
+  constexpr std::size_t kScreened = 32;  // walls past these take the exact test everywhere
+  const Index n = ps.n_owned;
+  parallel_collect((n + kBlock - 1) / kBlock, out, [&](Index block, auto& found) {
+    const Index i0 = block * kBlock, len = std::min(kBlock, n - i0);
+    double dn[kBlock], d[kBlock];
+    std::uint32_t near[kBlock] = {};
+    for (Index k = 0; k < len; ++k) dn[k] = local_spacing(ps, i0 + k);
+    double dn_max = 0;
+#pragma omp simd reduction(max : dn_max)
+    for (Index k = 0; k < len; ++k) dn_max = std::max(dn_max, dn[k]);
+    for (std::size_t w = 0; w < std::min(walls.size(), kScreened); ++w) {
       const Wall<Dim>& wall = walls[w];
-      double d = wall.distance(y, t);
-      Vec<Dim> n = wall.normal;
-      if (wall.two_sided && d < 0) {
-        d = -d;
-        n = -n;
+      const Vec<Dim> s = wall.shift(t);
+      wall.distances_at(ps.x.data() + Dim * i0, len, s, d);
+      const double tol = wall.screen_tolerance(s, reach * dn_max);
+      const std::uint32_t bit = std::uint32_t(1) << w;
+      for (Index k = 0; k < len; ++k)
+        near[k] |= ((wall.two_sided ? std::abs(d[k]) : d[k]) < reach * dn[k] + tol) ? bit : 0;
+    }
+    for (Index k = 0; k < len; ++k) {
+      if (near[k] == 0 && walls.size() <= kScreened) continue;
+      const Index i = i0 + k;
+      const Vec<Dim> y = ps.x.col(i);
+      for (std::size_t w = 0; w < walls.size(); ++w) {
+        if (w < kScreened && !(near[k] >> w & 1)) continue;
+        const Wall<Dim>& wall = walls[w];
+        double dist = wall.distance(y, t);
+        Vec<Dim> nrm = wall.normal;
+        if (wall.two_sided && dist < 0) {
+          dist = -dist;
+          nrm = -nrm;
+        }
+        if (dist >= reach * dn[k] || !wall.covers(y, t, dn[k])) continue;
+        found.push_back({i, int(w), dist, dn[k], nrm, wall.velocity_at(t)});
       }
-      if (d >= reach * dn || !wall.covers(y, t, dn)) continue;
-      found.push_back({i, int(w), d, dn, n, wall.velocity_at(t)});
     }
   });
 }

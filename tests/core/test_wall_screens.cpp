@@ -1,0 +1,140 @@
+// The screened wall loops, find_wall_contacts and StabilityMonitor::check, against the exact
+// per-particle tests they screen for: many particles around fixed, moving and two-sided walls.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cspm/wall_contact.hpp>
+#include <random>
+#include <vector>
+
+#include "../../core/src/monitor.hpp"
+
+namespace {
+
+using cspm::Index;
+using cspm::Particles;
+using cspm::Vec;
+using cspm::Wall;
+
+Wall<2> wall(const char* name, Vec<2> point, Vec<2> normal, double half_extent = INFINITY) {
+  Wall<2> w;
+  w.name = name;
+  w.point = point;
+  w.normal = normal.normalized();
+  w.half_extent = half_extent;
+  return w;
+}
+
+/// A one-sided wall on the left, a top wall moving down from t = 0.1, a two-sided plate and a
+/// slanted finite wall.
+std::vector<Wall<2>> walls() {
+  Wall<2> top = wall("top", {0, 1}, {0, -1});
+  top.velocity = {0, -0.5};
+  top.start_time = 0.1;
+  Wall<2> plate = wall("plate", {0.3, 0}, {-1, 0}, 0.4);
+  plate.two_sided = true;
+  return {wall("left", {-1, 0}, {1, 0}), top, plate, wall("slanted", {0, -1}, {0.6, 0.8}, 0.5)};
+}
+
+/// n particles in [-1.1, 1.1]^2 of spacing about 0.02 (masses vary, so dn_i does), every fifth
+/// one exactly dn_i from the left wall or on the plate's plane (the screens' thresholds).
+Particles<2> cloud(Index n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> pos(-1.1, 1.1), mass(0.5, 2.0);
+  Particles<2> ps;
+  ps.resize(n);
+  for (Index i = 0; i < n; ++i) {
+    ps.x.col(i) = Vec<2>(pos(rng), pos(rng));
+    ps.m[i] = 4e-4 * mass(rng);
+    ps.rho[i] = ps.u[i] = ps.p[i] = ps.c[i] = 1;
+    ps.h[i] = 0.026;
+    const double dn = cspm::local_spacing(ps, i);
+    if (i % 10 == 0) ps.x(0, i) = -1 + dn;
+    if (i % 10 == 5) ps.x(0, i) = 0.3;
+  }
+  return ps;
+}
+
+TEST(WallScreens, ContactsAreThoseOfTheExactTest) {
+  const auto ws = walls();
+  const Particles<2> ps = cloud(3000, 5);
+  for (const double t : {0.0, 0.3})
+    for (const double reach : {0.5, 1.0, 2.0}) {
+      SCOPED_TRACE("t = " + std::to_string(t) + ", reach " + std::to_string(reach));
+      std::vector<cspm::WallContact<2>> got, want;
+      cspm::find_wall_contacts(ps, ws, t, reach, got);
+      for (Index i = 0; i < ps.n_owned; ++i)
+        for (std::size_t w = 0; w < ws.size(); ++w) {
+          const Vec<2> y = ps.x.col(i);
+          const double dn = cspm::local_spacing(ps, i);
+          double d = ws[w].distance(y, t);
+          Vec<2> n = ws[w].normal;
+          if (ws[w].two_sided && d < 0) {
+            d = -d;
+            n = -n;
+          }
+          if (d < reach * dn && ws[w].covers(y, t, dn))
+            want.push_back({i, int(w), d, dn, n, ws[w].velocity_at(t)});
+        }
+      ASSERT_EQ(got.size(), want.size());
+      EXPECT_GT(want.size(), 100u);
+      for (std::size_t k = 0; k < want.size(); ++k) {
+        EXPECT_EQ(got[k].particle, want[k].particle);
+        EXPECT_EQ(got[k].wall, want[k].wall);
+        EXPECT_EQ(got[k].distance, want[k].distance);
+        EXPECT_EQ(got[k].normal, want[k].normal);
+        EXPECT_EQ(got[k].wall_velocity, want[k].wall_velocity);
+      }
+    }
+}
+
+// Every particle inside: no report. Then the lowest-indexed particle behind a wall or through
+// the plate is reported, whichever wall it is, and nothing for a path past the plate's end or
+// a particle exactly on a one-sided wall.
+TEST(WallScreens, MonitorReportsTheFirstParticleThroughAWall) {
+  const auto ws = walls();
+  Particles<2> ps = cloud(2000, 7);
+  for (Index i = 0; i < ps.n_owned; ++i) {      // all inside, away from every wall
+    ps.x(0, i) = -0.9 + 0.05 * double(i % 20);  // columns x = -0.9 ... 0.05, off the plate
+    ps.x(1, i) = -0.2 + 0.0004 * double(i);     // y in [-0.2, 0.6): below the top wall at t1
+  }
+  const cspm::StabilityMonitor<2> monitor(ps, 10);
+  const cspm::Points<2> before = ps.x;
+  const double t0 = 0.45, t1 = 0.5;  // the top wall at y = 0.8
+  EXPECT_FALSE(monitor.check(ps, before, ws, t0, t1));
+  const auto report = [&](Particles<2>& moved) { return monitor.check(moved, before, ws, t0, t1); };
+  {
+    Particles<2> a = ps;
+    a.x(0, 1500) = -1.0001;  // behind the left wall
+    a.x(0, 1900) = -1.0;     // on it: not behind
+    const auto r = report(a);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->particle, 1500);
+    EXPECT_NE(r->reason.find("'left'"), std::string::npos) << r->reason;
+  }
+  {
+    Particles<2> a = ps;
+    a.x(1, 1200) = 0.85;  // above the top wall, which moved down to 0.8
+    a.x(0, 1500) = -1.0001;
+    const auto r = report(a);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->particle, 1200);
+    EXPECT_NE(r->reason.find("'top'"), std::string::npos) << r->reason;
+  }
+  {
+    Particles<2> a = ps;
+    cspm::Points<2> from = before;
+    from.col(700) = Vec<2>(0.29, 0.1);  // through the plate, within its extent
+    a.x.col(700) = Vec<2>(0.31, 0.1);
+    from.col(300) = Vec<2>(0.29, 0.6);  // past its end
+    a.x.col(300) = Vec<2>(0.31, 0.6);
+    auto r = monitor.check(a, from, ws, t0, t1);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->particle, 700);
+    EXPECT_NE(r->reason.find("'plate'"), std::string::npos) << r->reason;
+    a.x.col(700) = from.col(700);
+    EXPECT_FALSE(monitor.check(a, from, ws, t0, t1));
+  }
+}
+
+}  // namespace
