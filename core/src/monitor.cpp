@@ -46,8 +46,8 @@ std::optional<Instability<Dim>> StabilityMonitor<Dim>::check(const Particles<Dim
         ok[k] = good & (std::sqrt(v2) <= limit);
       }
       // Wall by wall, the exact test only where the signed distances before and after (to the
-      // wall then and now) allow a crossing: 7 % of the 10^4 explosion's step with 5 walls, when
-      // every particle took the exact test.
+      // wall then and now) allow a crossing: with every particle taking it, this check was
+      // 2.7 % of the 10^4 explosion's samples on 1 thread (5 walls).
       for (const auto& w : walls) {
         const Vec<Dim> s0 = w.shift(t0), s1 = w.shift(t1);
         const double tol = std::max(w.screen_tolerance(s0, 0), w.screen_tolerance(s1, 0));

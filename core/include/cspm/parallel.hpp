@@ -60,7 +60,6 @@ class BusyTimes {
   void update(Split& split, const double* shares = nullptr) const {
     if (team_ > 1 && team_ <= kMax) split.update(seconds_, team_, team_ == 2 ? shares : nullptr);
   }
-  int team() const { return team_; }
 
  private:
   static constexpr int kMax = 64;
