@@ -2,6 +2,7 @@
 // time, when and where it happened go to summary.json, the time series to wall_pressure.csv.
 #include "wall_probe.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cspm/parallel.hpp>
 #include <cspm/wall_contact.hpp>
@@ -34,14 +35,23 @@ void WallPressureProbe<Dim>::observe(const Particles<Dim>& ps, const std::vector
   };
   for (std::size_t k = 0; k < walls_.size(); ++k) {
     const Wall<Dim>& w = walls[walls_[k]];
+    // The exact test only where screen_near lets a particle through.
     const auto scan = [&](Index b, Index e) {
       Largest best{0.0, -1};
-      for (Index i = b; i < e; ++i) {
-        const Vec<Dim> y = ps.x.col(i);
-        const double dn = local_spacing(ps, i);
-        const double d = w.distance(y, t);
-        if ((w.two_sided ? std::abs(d) : d) >= 2 * dn || !w.covers(y, t, dn)) continue;
-        if (ps.p[i] > best.p) best = {ps.p[i], i};
+      for (Index i0 = b; i0 < e; i0 += kScreenBlock) {
+        const Index len = std::min(kScreenBlock, e - i0);
+        double dn[kScreenBlock];
+        char near[kScreenBlock] = {};
+        const double dn_max = local_spacings(ps, i0, len, dn);
+        screen_near(ps, w, t, 2.0, i0, len, dn, dn_max, char(1), near);
+        for (Index k = 0; k < len; ++k) {
+          if (!near[k]) continue;
+          const Index i = i0 + k;
+          const Vec<Dim> y = ps.x.col(i);
+          const double d = w.distance(y, t);
+          if ((w.two_sided ? std::abs(d) : d) >= 2 * dn[k] || !w.covers(y, t, dn[k])) continue;
+          if (ps.p[i] > best.p) best = {ps.p[i], i};
+        }
       }
       return best;
     };

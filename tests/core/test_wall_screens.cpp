@@ -1,13 +1,16 @@
-// The screened wall loops, find_wall_contacts and StabilityMonitor::check, against the exact
-// per-particle tests they screen for: many particles around fixed, moving and two-sided walls.
+// The screened wall loops, find_wall_contacts, StabilityMonitor::check and the wall pressure
+// probe, against the exact per-particle tests they screen for: many particles around fixed,
+// moving and two-sided walls.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cspm/wall_contact.hpp>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "../../core/src/monitor.hpp"
+#include "../../core/src/wall_probe.hpp"
 
 namespace {
 
@@ -36,8 +39,9 @@ std::vector<Wall<2>> walls() {
   return {wall("left", {-1, 0}, {1, 0}), top, plate, wall("slanted", {0, -1}, {0.6, 0.8}, 0.5)};
 }
 
-/// n particles in [-1.1, 1.1]^2 of spacing about 0.02 (masses vary, so dn_i does), every fifth
-/// one exactly dn_i from the left wall or on the plate's plane (the screens' thresholds).
+/// n particles in [-1.1, 1.1]^2 of spacing about 0.02 (masses vary, so dn_i does), every tenth
+/// one exactly dn_i from the left wall, another 2 dn_i from it, another on the plate's plane (the
+/// screens' thresholds).
 Particles<2> cloud(Index n, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> pos(-1.1, 1.1), mass(0.5, 2.0);
@@ -50,6 +54,7 @@ Particles<2> cloud(Index n, unsigned seed) {
     ps.h[i] = 0.026;
     const double dn = cspm::local_spacing(ps, i);
     if (i % 10 == 0) ps.x(0, i) = -1 + dn;
+    if (i % 10 == 3) ps.x(0, i) = -1 + 2 * dn;
     if (i % 10 == 5) ps.x(0, i) = 0.3;
   }
   return ps;
@@ -86,6 +91,32 @@ TEST(WallScreens, ContactsAreThoseOfTheExactTest) {
         EXPECT_EQ(got[k].wall_velocity, want[k].wall_velocity);
       }
     }
+}
+
+// The probe's largest pressure within 2 dn_i of a wall's face is the exact rule's, wall by wall,
+// with p_i growing with the distance, so that the largest is next to the threshold.
+TEST(WallScreens, ProbeFindsTheLargestPressureNextToEachWall) {
+  Particles<2> ps = cloud(3000, 9);
+  const double t = 0.3;
+  for (std::size_t k = 0; k < walls().size(); ++k) {
+    auto ws = walls();
+    const Wall<2>& w = ws[k];
+    ws[k].probe = true;
+    double want = 0;
+    for (Index i = 0; i < ps.n_owned; ++i) {
+      const Vec<2> y = ps.x.col(i);
+      const double dn = cspm::local_spacing(ps, i), d = w.distance(y, t);
+      const double away = w.two_sided ? std::abs(d) : d;
+      ps.p[i] = 1 + away / dn;
+      if (away < 2 * dn && w.covers(y, t, dn)) want = std::max(want, ps.p[i]);
+    }
+    cspm::WallPressureProbe<2> probe(ws);
+    probe.observe(ps, ws, t);
+    const std::string csv = probe.csv();  // "t,p_max_wallK\n0.3,<p>\n"
+    const double got = std::stod(csv.substr(csv.rfind(',') + 1));
+    EXPECT_GT(want, 2.9) << w.name;  // a particle within 0.1 dn of the threshold
+    EXPECT_EQ(got, want) << w.name;
+  }
 }
 
 // Every particle inside: no report. Then the lowest-indexed particle behind a wall or through

@@ -31,6 +31,34 @@ double local_spacing(const Particles<Dim>& ps, Index i) {
   return std::cbrt(ps.volume(i));
 }
 
+/// The most particles screen_near takes at a time.
+inline constexpr Index kScreenBlock = 256;
+
+/// dn[k] = local_spacing(ps, i0 + k) for k < len; returns the largest.
+template <int Dim>
+double local_spacings(const Particles<Dim>& ps, Index i0, Index len, double* dn) {
+  for (Index k = 0; k < len; ++k) dn[k] = local_spacing(ps, i0 + k);
+  double dn_max = 0;
+#pragma omp simd reduction(max : dn_max)
+  for (Index k = 0; k < len; ++k) dn_max = std::max(dn_max, dn[k]);
+  return dn_max;
+}
+
+/// near[k] |= bit for each particle i0 + k (k < len <= kScreenBlock) that may be closer than
+/// reach x dn[k] to the wall's face it is on at time t, or behind a one-sided wall: every
+/// particle the exact test (Wall::distance) finds, and a few within screen_tolerance more, from
+/// signed distances in a loop that vectorises (dn from local_spacings, dn_max its largest).
+template <int Dim, class Mask>
+void screen_near(const Particles<Dim>& ps, const Wall<Dim>& wall, double t, double reach, Index i0,
+                 Index len, const double* dn, double dn_max, Mask bit, Mask* near) {
+  double d[kScreenBlock];
+  const Vec<Dim> s = wall.shift(t);
+  wall.distances_at(ps.x.data() + Dim * i0, len, s, d);
+  const double tol = wall.screen_tolerance(s, reach * dn_max);
+  for (Index k = 0; k < len; ++k)
+    near[k] |= ((wall.two_sided ? std::abs(d[k]) : d[k]) < reach * dn[k] + tol) ? bit : Mask(0);
+}
+
 /// Contacts of owned particles with the walls at time t: every particle closer than reach x dn_i
 /// to a wall's face it is on, or behind a one-sided wall (any depth; for a two-sided wall the
 /// side is where the particle is, so "behind" is not defined), in particle order. A particle
@@ -38,29 +66,18 @@ double local_spacing(const Particles<Dim>& ps, Index i) {
 template <int Dim>
 void find_wall_contacts(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t,
                         double reach, std::vector<WallContact<Dim>>& out) {
-  // Blocks of particles, screened wall by wall on their signed distances in loops that
-  // vectorise (bit w of near[k]: particle k may touch wall w); then the exact test where a
-  // particle may. Screening every particle took 2.6 % of the 10^4 explosion with 5 walls.
-  constexpr Index kBlock = 256;
+  // Blocks of particles, screened wall by wall (bit w of near[k]: particle k may touch wall w),
+  // then the exact test where a particle may. Every particle through the exact test took 2.6 %
+  // of the 10^4 explosion's samples on 1 thread (5 walls).
   constexpr std::size_t kScreened = 32;  // walls past these take the exact test everywhere
   const Index n = ps.n_owned;
-  parallel_collect((n + kBlock - 1) / kBlock, out, [&](Index block, auto& found) {
-    const Index i0 = block * kBlock, len = std::min(kBlock, n - i0);
-    double dn[kBlock], d[kBlock];
-    std::uint32_t near[kBlock] = {};
-    for (Index k = 0; k < len; ++k) dn[k] = local_spacing(ps, i0 + k);
-    double dn_max = 0;
-#pragma omp simd reduction(max : dn_max)
-    for (Index k = 0; k < len; ++k) dn_max = std::max(dn_max, dn[k]);
-    for (std::size_t w = 0; w < std::min(walls.size(), kScreened); ++w) {
-      const Wall<Dim>& wall = walls[w];
-      const Vec<Dim> s = wall.shift(t);
-      wall.distances_at(ps.x.data() + Dim * i0, len, s, d);
-      const double tol = wall.screen_tolerance(s, reach * dn_max);
-      const std::uint32_t bit = std::uint32_t(1) << w;
-      for (Index k = 0; k < len; ++k)
-        near[k] |= ((wall.two_sided ? std::abs(d[k]) : d[k]) < reach * dn[k] + tol) ? bit : 0;
-    }
+  parallel_collect((n + kScreenBlock - 1) / kScreenBlock, out, [&](Index block, auto& found) {
+    const Index i0 = block * kScreenBlock, len = std::min(kScreenBlock, n - i0);
+    double dn[kScreenBlock];
+    std::uint32_t near[kScreenBlock] = {};
+    const double dn_max = local_spacings(ps, i0, len, dn);
+    for (std::size_t w = 0; w < std::min(walls.size(), kScreened); ++w)
+      screen_near(ps, walls[w], t, reach, i0, len, dn, dn_max, std::uint32_t(1) << w, near);
     for (Index k = 0; k < len; ++k) {
       if (near[k] == 0 && walls.size() <= kScreened) continue;
       const Index i = i0 + k;
