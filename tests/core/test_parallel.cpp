@@ -92,7 +92,8 @@ namespace {
 
 // Two threads take rows from opposite ends, the high one slowly: every row of [lo, hi) goes to
 // exactly one of them, each one's takes are contiguous from its end, they meet at met(), and no
-// take but a last one is under the grain.
+// take but a last one is under the grain. (Which takes more depends on the scheduler: under
+// load, one may start late.)
 TEST(TwoEndedRows, EveryRowOnceFromBothEnds) {
   for (const Index n : {0, 1, 9, 1000, 100000}) {
     SCOPED_TRACE(n);
@@ -123,9 +124,6 @@ TEST(TwoEndedRows, EveryRowOnceFromBothEnds) {
     }
     EXPECT_EQ(low_end, high_begin);
     EXPECT_EQ(rows.met(), low_end);
-    if (n >= 1000) {
-      EXPECT_GT(low_end - lo, n / 2);  // the fast thread took more
-    }
   }
 }
 
