@@ -44,12 +44,12 @@ void WallPressureProbe<Dim>::observe(const Particles<Dim>& ps, const std::vector
         char near[kScreenBlock] = {};
         const double dn_max = local_spacings(ps, i0, len, dn);
         screen_near(ps, w, t, 2.0, i0, len, dn, dn_max, char(1), near);
-        for (Index k = 0; k < len; ++k) {
-          if (!near[k]) continue;
-          const Index i = i0 + k;
+        for (Index q = 0; q < len; ++q) {
+          if (!near[q]) continue;
+          const Index i = i0 + q;
           const Vec<Dim> y = ps.x.col(i);
           const double d = w.distance(y, t);
-          if ((w.two_sided ? std::abs(d) : d) >= 2 * dn[k] || !w.covers(y, t, dn[k])) continue;
+          if ((w.two_sided ? std::abs(d) : d) >= 2 * dn[q] || !w.covers(y, t, dn[q])) continue;
           if (ps.p[i] > best.p) best = {ps.p[i], i};
         }
       }

@@ -86,10 +86,6 @@ TEST(ThreadSplit, ParallelChunksCoverTheRangeOnce) {
   }
 }
 
-}  // namespace
-
-namespace {
-
 // Two threads take rows from opposite ends, the high one slowly: every row of [lo, hi) goes to
 // exactly one of them, each one's takes are contiguous from its end, they meet at met(), and no
 // take but a last one is under the grain. (Which takes more depends on the scheduler: under
