@@ -19,7 +19,7 @@ namespace cspm {
 template <int Dim>
 constexpr bool kGeometryInFilter = Dim > 1;
 
-/// The fewest rows a thread takes at a time on 2 threads (TwoEndedRows): about one block.
+/// The fewest rows a thread takes at a time on 2 threads (TwoThreadRows): about one block.
 constexpr Index kGrain = 8;
 
 /// Moves the entries [b, e) of out.j (and their pair data) by `shift` places.
@@ -92,11 +92,9 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
   const Index* co = candidates_.offset.data();
   out.j.resize(std::size_t(co[rows] - co[0]));
   if (kernel) data.resize(out.j.size());
-  // On 2 threads, thread t owns the rows of sides_[t] (split at the shared split) and helps
-  // with the other's (TwoEndedRows); own_end and stolen_end are where each one's writes ended.
-  const Index split = chunk_begin(rows, 1, 2);
-  sides_[0].reset(0, split);
-  sides_[1].reset(split, rows);
+  // On 2 threads each thread takes its own rows, then helps with the other's (rows_, split at
+  // the shared split); own_end and stolen_end are where each one's writes ended.
+  rows_.reset(rows, chunk_begin(rows, 1, 2));
   Index own_end[2] = {0, 0}, stolen_end[2] = {0, 0};
   parallel_region([&](int t, int nt) {
     // Locals of the thread: nothing in the loops below is reloaded from the shared frame.
@@ -221,11 +219,10 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
       // the other's from the far end, written from that end of the candidates' space (thread 1
       // forward from 0, thread 0 backward from its end): apart from everything else written,
       // and moved next to the owner's rows after the region.
-      Index b, e;
-      while (sides_[t].take(backward, kGrain, b, e)) rows_of(b, e);
-      own_end[t] = k;
-      k = backward ? co[rows] - co[0] : 0;
-      while (sides_[1 - t].take(backward, kGrain, b, e)) rows_of(b, e);
+      rows_.run(t, kGrain, rows_of, [&] {
+        own_end[t] = k;
+        k = backward ? co[rows] - co[0] : 0;
+      });
       stolen_end[t] = k;
     } else {
       if (nt == 1) off[0] = 0;
@@ -251,7 +248,7 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
   if (team_ == 2) {
     // The rows [0, m0) thread 1 took end where thread 0's begin, rows [m1, rows) thread 0
     // took begin where thread 1's end.
-    const Index m0 = sides_[0].met(), m1 = sides_[1].met(), end = co[rows] - co[0];
+    const Index m0 = rows_.met(0), m1 = rows_.met(1), end = co[rows] - co[0];
     Index* off = out.offset.data();
     const Index to0 = own_end[0] - stolen_end[1], to1 = own_end[1] - stolen_end[0];
     move_entries(out, data, kernel != nullptr, 0, stolen_end[1], to0);
@@ -259,8 +256,8 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
     off[0] = to0;
     move_entries(out, data, kernel != nullptr, stolen_end[0], end, to1);
     for (Index i = m1; i < rows; ++i) off[i + 1] += to1;
-    shares[0] = rows > 0 ? double(split - m0 + rows - m1) / double(rows) : 0.5;
-    shares[1] = 1 - shares[0];
+    shares[0] = rows_.share(0);
+    shares[1] = rows_.share(1);
   }
   out.j.resize(std::size_t(out.offset[std::size_t(rows)]));
   if (kernel) data.resize(out.j.size());

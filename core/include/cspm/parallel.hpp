@@ -118,32 +118,42 @@ class TwoEndedRows {
   alignas(64) std::atomic<std::uint64_t> both_{0};  // lo << 32 | hi, a cache line of its own
 };
 
-/// Rows [0, n) of a loop on 2 threads, split at `split`: thread 0 walks [0, split) upward and
-/// thread 1 [split, n) downward, then each helps with the other's rows from the split outward
-/// (the rows either thread may own next time), f(b, e) per take of rows [b, e).
+/// Rows [0, n) of a loop on 2 threads, split at `split`: thread 0 owns [0, split) and thread 1
+/// [split, n). Inward (the default), each walks its own rows toward the split, then helps with
+/// the other's from the split outward (the rows either thread may own next time); outward, each
+/// walks its own away from the split, then helps from the other's far end (the Verlet filter,
+/// whose rows' layout grows from the split). f(b, e) per take of rows [b, e).
 class TwoThreadRows {
  public:
+  explicit TwoThreadRows(bool outward = false) : outward_(outward) {}
   void reset(Index n, Index split) {
     side_[0].reset(0, split);
     side_[1].reset(split, n);
     n_ = n;
     split_ = split;
   }
-  /// For thread t (0 or 1) of the team.
-  template <class F>
-  void run(int t, Index grain, F&& f) {
+  /// For thread t (0 or 1) of the team; own_done() between its own rows and the other's.
+  template <class F, class Done = void (*)()>
+  void run(
+      int t, Index grain, F&& f, Done own_done = [] {}) {
+    const bool high = outward_ == (t == 0);  // which end of either side thread t takes from
     Index b, e;
-    while (side_[t].take(t == 1, grain, b, e)) f(b, e);
-    while (side_[1 - t].take(t == 1, grain, b, e)) f(b, e);
+    while (side_[t].take(high, grain, b, e)) f(b, e);
+    own_done();
+    while (side_[1 - t].take(high, grain, b, e)) f(b, e);
   }
+  /// Where the takes met in thread t's own rows, once the loop is done.
+  Index met(int t) const { return side_[t].met(); }
   /// Thread t's share of the rows it took (for Split::update), once the loop is done.
   double share(int t) const {
-    const double zero =
-        n_ > 0 ? double(side_[0].met() + side_[1].met() - split_) / double(n_) : 0.5;
-    return t == 0 ? zero : 1 - zero;
+    const Index m0 = side_[0].met(), m1 = side_[1].met();
+    const Index zero = outward_ ? split_ - m0 + n_ - m1 : m0 + m1 - split_;
+    const double s = n_ > 0 ? double(zero) / double(n_) : 0.5;
+    return t == 0 ? s : 1 - s;
   }
 
  private:
+  bool outward_;
   TwoEndedRows side_[2];
   Index n_ = 0, split_ = 0;
 };

@@ -65,7 +65,7 @@ class VerletList {
   std::vector<Buffer> buffers_;
   std::vector<Index> base_;   // where each thread's rows start in out.j
   std::vector<double> busy_;  // each thread's seconds in the last filter (for rebalance)
-  TwoEndedRows sides_[2];     // on 2 threads, the rows each thread owns
+  TwoThreadRows rows_{true};  // on 2 threads, each thread's rows (from the split outward)
   int team_ = 1;
   long builds_ = 0, updates_ = 0;
 };
