@@ -32,7 +32,8 @@ endforeach()
 
 # No OMP_NUM_THREADS: runs pick their thread count from their size (ctest -j2 already fills the
 # cores); the thread-independence tests pass --threads explicitly.
-gtest_discover_tests(cspm_tests DISCOVERY_TIMEOUT 60)
+# A time limit per test: a thread that never wakes fails its test instead of holding the suite.
+gtest_discover_tests(cspm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Install test: cmake --install to a scratch prefix, build the out-of-tree plugin example from
 # the installed share/cspm/examples/custom_boundary against it, run its deck (tests/install/).

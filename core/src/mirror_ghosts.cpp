@@ -49,15 +49,14 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
   parallel_region([&](int th, int nth) {  // (t is the time here)
     if (rows != Rows::keep) {
       scan(ps, walls, support, margin, th, nth);
-#pragma omp barrier
+      region_barrier();
     }
-#pragma omp single
-    {
+    region_single(th, [&] {  // then every thread sees the ghosts
       if (rows != Rows::keep) choose(walls, n, nth, rows == Rows::renew);
       g = Index(source_.size());
       ps.resize_ghosts(g);  // the owned particles first, then the ghosts
       spare_.resize(std::size_t(g));
-    }  // implicit barrier: every thread sees the ghosts
+    });
     for (Index k = chunk_begin(g, th, nth), last = chunk_begin(g, th + 1, nth); k < last; ++k) {
       const Index i = source_[std::size_t(k)], gi = n + k;
       const Wall<Dim>& wall = walls[wall_[std::size_t(k)]];

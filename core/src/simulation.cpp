@@ -194,76 +194,79 @@ class Simulation : public System<Dim> {
     spdlog::info("running {} particles in {}D to t = {} ({} threads)", ps_.n_owned, Dim, s_.t_end,
                  omp_get_max_threads());
     try {
-      while (next_out < s_.output_times.size()) {
-        if (step >= s_.max_steps)
-          throw std::runtime_error("max_steps = " + std::to_string(s_.max_steps) +
-                                   " reached at t = " + std::to_string(t));
-        const double target = s_.output_times[next_out];
-        dt = time_step();
-        if (!(dt > 0) || !std::isfinite(dt)) {
-          instability = Instability<Dim>{"time step " + std::to_string(dt) + " is not positive"};
-          break;
+      // One OpenMP region for the whole loop: its parallel_region calls go to waiting threads.
+      with_team([&] {
+        while (next_out < s_.output_times.size()) {
+          if (step >= s_.max_steps)
+            throw std::runtime_error("max_steps = " + std::to_string(s_.max_steps) +
+                                     " reached at t = " + std::to_string(t));
+          const double target = s_.output_times[next_out];
+          dt = time_step();
+          if (!(dt > 0) || !std::isfinite(dt)) {
+            instability = Instability<Dim>{"time step " + std::to_string(dt) + " is not positive"};
+            break;
+          }
+          const bool hits = target - t <= dt * (1 + 1e-9);
+          if (hits) dt = target - t;
+          dt_min_ = std::min(dt_min_, dt);
+          dt_max_ = std::max(dt_max_, dt);
+          ctx_.t = t;
+          ctx_.dt = dt;
+          if (!last_good.shaped_like(ps_, ps_.size())) {  // arrays on huge pages (big_vector.hpp)
+            last_good.fields = ps_.fields;
+            last_good.size_for_overwrite(ps_.size());
+          }
+          last_good.copy_from(ps_, ps_.size());
+          last_good.n_owned = ps_.n_owned;
+          t0 = Clock::now();
+          parallel_for(ps_.n_owned, [&](Index i) { ps_.flags[i] &= ~kFlagBoundary; });
+          try {
+            model_.integrator->step(ps_, dt, *this);
+            ps_.resize_ghosts(0);  // the rates' ghosts
+          } catch (const NumericalBreakdown& e) {
+            ps_ = std::move(last_good);
+            instability = Instability<Dim>{std::string(e.what()) + " in step " +
+                                           std::to_string(step + 1) + " (t = " + std::to_string(t) +
+                                           " -> " + std::to_string(t + dt) + ")"};
+            break;
+          }
+          timer_.add("integrate", t0);
+          // Stabilizers first, so the wall conditions have the last word.
+          t0 = Clock::now();
+          for (auto& st : model_.stabilizers) {
+            st->after_step(ps_, ctx_);
+            ps_.resize_ghosts(0);  // of its own neighbour set, if any
+          }
+          timer_.add("smoothing", t0);
+          t0 = Clock::now();
+          for (auto& b : model_.boundaries) b->after_step(ps_, ctx_);
+          timer_.add("boundaries", t0);
+          t = hits ? target : t + dt;
+          ++step;
+          t0 = Clock::now();
+          instability = monitor.check(ps_, last_good.x, setup_.walls, t - dt, t);
+          timer_.add("monitor", t0);
+          if (instability) {
+            ps_ = std::move(last_good);
+            t -= dt;
+            --step;
+            instability->reason += " in step " + std::to_string(step + 1) +
+                                   " (t = " + std::to_string(t) + " -> " + std::to_string(t + dt) +
+                                   ")";
+            break;
+          }
+          start_walls(p_initial, t);
+          if (probe_) probe_->observe(ps_, setup_.walls, t);
+          wall_probe_->observe(ps_, setup_.walls, t);
+          wall_work_.observe(ps_, setup_.walls, t - dt, dt);
+          if (hits && radial_) radial_->record(ps_, t);
+          if (hits) {
+            write_frame(t);
+            ++next_out;
+          }
+          progress.update(step, t, dt);
         }
-        const bool hits = target - t <= dt * (1 + 1e-9);
-        if (hits) dt = target - t;
-        dt_min_ = std::min(dt_min_, dt);
-        dt_max_ = std::max(dt_max_, dt);
-        ctx_.t = t;
-        ctx_.dt = dt;
-        if (!last_good.shaped_like(ps_, ps_.size())) {  // arrays on huge pages (big_vector.hpp)
-          last_good.fields = ps_.fields;
-          last_good.size_for_overwrite(ps_.size());
-        }
-        last_good.copy_from(ps_, ps_.size());
-        last_good.n_owned = ps_.n_owned;
-        t0 = Clock::now();
-        parallel_for(ps_.n_owned, [&](Index i) { ps_.flags[i] &= ~kFlagBoundary; });
-        try {
-          model_.integrator->step(ps_, dt, *this);
-          ps_.resize_ghosts(0);  // the rates' ghosts
-        } catch (const NumericalBreakdown& e) {
-          ps_ = std::move(last_good);
-          instability = Instability<Dim>{std::string(e.what()) + " in step " +
-                                         std::to_string(step + 1) + " (t = " + std::to_string(t) +
-                                         " -> " + std::to_string(t + dt) + ")"};
-          break;
-        }
-        timer_.add("integrate", t0);
-        // Stabilizers first, so the wall conditions have the last word.
-        t0 = Clock::now();
-        for (auto& st : model_.stabilizers) {
-          st->after_step(ps_, ctx_);
-          ps_.resize_ghosts(0);  // of its own neighbour set, if any
-        }
-        timer_.add("smoothing", t0);
-        t0 = Clock::now();
-        for (auto& b : model_.boundaries) b->after_step(ps_, ctx_);
-        timer_.add("boundaries", t0);
-        t = hits ? target : t + dt;
-        ++step;
-        t0 = Clock::now();
-        instability = monitor.check(ps_, last_good.x, setup_.walls, t - dt, t);
-        timer_.add("monitor", t0);
-        if (instability) {
-          ps_ = std::move(last_good);
-          t -= dt;
-          --step;
-          instability->reason += " in step " + std::to_string(step + 1) +
-                                 " (t = " + std::to_string(t) + " -> " + std::to_string(t + dt) +
-                                 ")";
-          break;
-        }
-        start_walls(p_initial, t);
-        if (probe_) probe_->observe(ps_, setup_.walls, t);
-        wall_probe_->observe(ps_, setup_.walls, t);
-        wall_work_.observe(ps_, setup_.walls, t - dt, dt);
-        if (hits && radial_) radial_->record(ps_, t);
-        if (hits) {
-          write_frame(t);
-          ++next_out;
-        }
-        progress.update(step, t, dt);
-      }
+      });
     } catch (const std::exception& e) {
       progress.finish();
       res.status = "failed";

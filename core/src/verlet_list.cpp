@@ -233,10 +233,10 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
     busy_[std::size_t(t)] = omp_get_wtime() - start;
     if (t == 0) team_ = nt;
     if (nt <= 2) return;
-#pragma omp barrier
-#pragma omp single
-    for (int m = 2; m < nt; ++m) base_[std::size_t(m) + 1] += base_[std::size_t(m)];
-    // (implicit barrier: every thread sees where its rows go)
+    region_barrier();
+    region_single(t, [&] {  // then every thread sees where its rows go
+      for (int m = 2; m < nt; ++m) base_[std::size_t(m) + 1] += base_[std::size_t(m)];
+    });
     if (t > 1) {
       const Index at = base_[std::size_t(t)];
       for (Index i = first; i < last; ++i) off[i + 1] += at;

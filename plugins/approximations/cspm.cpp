@@ -146,7 +146,7 @@ class Cspm : public Approximation<Dim> {
     rows_.reset(n, split_.begin(n, 1, 2));
     parallel_region([&](int t, int nt) {
       pack(chunk_begin(all, t, nt), chunk_begin(all, t + 1, nt));
-#pragma omp barrier
+      region_barrier();
       const double start = omp_get_wtime();
       long mine = 0;  // fallbacks of this thread's rows
       const auto rows = [&](Index b, Index e) {

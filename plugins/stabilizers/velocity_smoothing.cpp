@@ -55,7 +55,7 @@ class VelocitySmoothing : public Stabilizer<Dim> {
         volume_[std::size_t(j)] = ps.volume(j);
       // Self terms W'(0, h'_i) of the thread's particles.
       kernel.evaluate(zeros_.data() + b, h_.data() + b, w0_.data() + b, dw0_.data() + b, e - b);
-#pragma omp barrier
+      region_barrier();
       double mine = 0;  // the largest change among this thread's particles
       for (Index i = b; i < e; ++i) {
         const double self = w0_[i] * volume_[std::size_t(i)];
@@ -72,7 +72,7 @@ class VelocitySmoothing : public Stabilizer<Dim> {
       }
 #pragma omp critical(cspm_velocity_smoothing)
       max_change = std::max(max_change, mine);
-#pragma omp barrier  // every thread has read the old velocities
+      region_barrier();  // every thread has read the old velocities
       for (Index i = b; i < e; ++i) ps.v.col(i) = v_new_.col(i);
     });
 

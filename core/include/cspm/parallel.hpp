@@ -9,22 +9,66 @@
 #include <atomic>
 #include <cspm/types.hpp>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace cspm {
 
+namespace detail {
+/// The threads that with_team keeps waiting for work (parallel.cpp).
+class Team;
+/// fn(arg, t, nt) on each thread t of the calling thread's with_team, itself as thread 0;
+/// false (and nothing run) outside with_team or inside one of its jobs.
+bool team_run(void (*fn)(void*, int, int), void* arg);
+/// fn(arg) on the calling thread inside one OpenMP region whose other threads wait for work.
+void with_team(void (*fn)(void*), void* arg);
+}  // namespace detail
+
+/// A barrier of the threads running a parallel_region's body (inside with_team: a spinning one,
+/// one cache-line round trip where libgomp's makes a futex call).
+void region_barrier();
+
+/// f() on thread 0 of a parallel_region's body, then region_barrier (so every thread sees it).
+template <class F>
+void region_single(int t, F&& f) {
+  if (t == 0) f();
+  region_barrier();
+}
+
 /// body(t, nt) on each thread t of the nt of a parallel region; on a single thread body(0, 1)
 /// runs without one (worksharing loops and barriers inside body then bind to that thread
 /// alone). libgomp ends every region with a barrier, and every barrier makes a futex system
-/// call even in a team of one: 1.3 us here, 15 % of the 1D tube's run on one thread.
+/// call even in a team of one: 1.3 us here, 15 % of the 1D tube's run on one thread. Inside
+/// with_team, body goes to its waiting threads instead (OpenMP barriers in body bind to them).
+/// As in any OpenMP region, body must not throw.
 template <class F>
 void parallel_region(F&& body) {
   if (omp_get_max_threads() == 1) {
     body(0, 1);
     return;
   }
+  using Body = std::remove_reference_t<F>;
+  if (detail::team_run([](void* b, int t, int nt) { (*static_cast<Body*>(b))(t, nt); },
+                       const_cast<void*>(static_cast<const void*>(&body))))
+    return;
 #pragma omp parallel
   body(omp_get_thread_num(), omp_get_num_threads());
+}
+
+/// body() on the calling thread, inside one OpenMP region whose other threads wait, spinning,
+/// for the work of each parallel_region that body calls: a parallel_region then costs two
+/// cache-line round trips between the cores (about 1.5 us here) instead of libgomp's start and
+/// end of a region (4-5 us, two futex calls). Outside any region, on more than one thread;
+/// otherwise body() alone. An exception from body is rethrown after the region.
+template <class F>
+void with_team(F&& body) {
+  if (omp_get_max_threads() == 1 || omp_in_parallel()) {
+    body();
+    return;
+  }
+  using Body = std::remove_reference_t<F>;
+  detail::with_team([](void* b) { (*static_cast<Body*>(b))(); },
+                    const_cast<void*>(static_cast<const void*>(&body)));
 }
 
 /// A split of [0, n) among the nt threads of a team: contiguous ranges in thread order, equal
@@ -208,9 +252,7 @@ void parallel_collect(Index n, std::vector<T>& out, F&& collect) {
     return;
   }
   static thread_local std::vector<T> buf;  // per thread and element type, kept between calls
-#pragma omp parallel
-  {
-    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+  parallel_region([&](int t, int nt) {
     buf.clear();
     for (Index i = chunk_begin(n, t, nt), last = chunk_begin(n, t + 1, nt); i < last; ++i)
       collect(i, buf);
@@ -219,7 +261,7 @@ void parallel_collect(Index n, std::vector<T>& out, F&& collect) {
 #pragma omp ordered
       out.insert(out.end(), buf.begin(), buf.end());
     }
-  }
+  });
 }
 
 }  // namespace cspm

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cspm/neighbours.hpp>
+#include <cspm/parallel.hpp>
 #include <vector>
 
 namespace cspm {
@@ -16,12 +17,11 @@ template <int Dim>
 void join_thread_rows(int t, int nt, Index first, Index last, const NeighbourIndex* buf,
                       Index count, std::vector<Index>& base, Neighbours<Dim>& out) {
   base[std::size_t(t) + 1] = count;
-#pragma omp barrier
-#pragma omp single
-  {
+  region_barrier();
+  region_single(t, [&] {  // then every thread sees the sizes
     for (int m = 0; m < nt; ++m) base[std::size_t(m) + 1] += base[std::size_t(m)];
     out.j.resize(std::size_t(base[std::size_t(nt)]));
-  }  // implicit barrier: every thread sees the sizes
+  });
   const Index b = base[std::size_t(t)];
   for (Index i = first; i < last; ++i) out.offset[std::size_t(i) + 1] += b;
   std::copy(buf, buf + count, out.j.begin() + b);
