@@ -259,8 +259,8 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
     shares[0] = rows_.share(0);
     shares[1] = rows_.share(1);
   }
-  out.j.resize(std::size_t(out.offset[std::size_t(rows)]));
-  if (kernel) data.resize(out.j.size());
+  // out.j and data keep the candidates' length (the entries end at offset[rows]), so the
+  // resizes above change nothing until the candidates do.
   // The filter's rows stand for every particle loop.
   rebalance(busy_.data(), team_, team_ == 2 ? shares : nullptr);
 }

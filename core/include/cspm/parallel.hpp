@@ -204,18 +204,19 @@ class TwoThreadRows {
 
 /// Calls f(begin, end) once per thread, for contiguous ranges of [0, n) in thread order, in
 /// parallel (elementwise work only). Each such loop (each F) has a split of its own, balanced
-/// by its own busy times: the 10^5 explosion on 2 threads took 2 % less than with the shared
-/// split.
+/// by its own times: the 10^5 explosion on 2 threads took 2 % less than with the shared split.
+/// The times run from the region's start, not each thread's (a thread that starts later gets
+/// less: 0.98 of the 10^4 explosion's time on 2 threads).
 template <class F>
 void parallel_chunks(Index n, F&& f) {
   static Split split;  // this loop's (one per F)
   BusyTimes busy;
+  const double start = omp_get_max_threads() > 1 ? omp_get_wtime() : 0;
   parallel_region([&](int t, int nt) {
     if (nt == 1) {  // alone: nothing to balance
       f(Index(0), n);
       return;
     }
-    const double start = omp_get_wtime();
     f(split.begin(n, t, nt), split.begin(n, t + 1, nt));
     busy.record(t, nt, start);
   });
