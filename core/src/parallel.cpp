@@ -158,11 +158,12 @@ class Team {
 
  private:
   const int nt_, level_;
+  // The job and what it is, in one cache line: a worker that sees job_ change has the rest.
+  alignas(64) std::atomic<std::uint64_t> job_{0};  // how many jobs thread 0 gave (+1 to quit)
   void (*fn_)(void*, int, int) = nullptr;
   void* arg_ = nullptr;
   bool quit_ = false;
-  alignas(64) std::atomic<std::uint64_t> job_{0};  // how many jobs thread 0 gave (+1 to quit)
-  alignas(64) std::atomic<int> done_{0};           // threads done with the current job
+  alignas(64) std::atomic<int> done_{0};  // threads done with the current job
   alignas(64) std::atomic<int> workers_asleep_{0};
   alignas(64) std::atomic<int> master_asleep_{0};
   alignas(64) std::atomic<int> arrived_{0};           // at the current barrier
