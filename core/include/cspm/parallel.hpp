@@ -1,6 +1,6 @@
 // Helpers for OpenMP loops over particles whose results must not depend on the thread count:
 // contiguous index ranges per thread, per-thread lists joined in index order; no region at all
-// on a single thread.
+// on a single thread, and one region for a whole run's loop (with_team) on more.
 #pragma once
 
 #include <omp.h>
