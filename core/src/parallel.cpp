@@ -66,6 +66,8 @@ void reset_balance() {
 
 namespace detail {
 
+class Team;
+
 namespace {
 
 void cpu_relax() {

@@ -14,9 +14,7 @@
 
 namespace cspm {
 
-namespace detail {
-/// The threads that with_team keeps waiting for work (parallel.cpp).
-class Team;
+namespace detail {  // with_team's threads (parallel.cpp)
 /// fn(arg, t, nt) on each thread t of the calling thread's with_team, itself as thread 0;
 /// false (and nothing run) outside with_team or inside one of its jobs.
 bool team_run(void (*fn)(void*, int, int), void* arg);
@@ -57,9 +55,10 @@ void parallel_region(F&& body) {
 
 /// body() on the calling thread, inside one OpenMP region whose other threads wait, spinning,
 /// for the work of each parallel_region that body calls: a parallel_region then costs two
-/// cache-line round trips between the cores (about 1.5 us here) instead of libgomp's start and
-/// end of a region (4-5 us, two futex calls). Outside any region, on more than one thread;
-/// otherwise body() alone. An exception from body is rethrown after the region.
+/// cache-line round trips between the cores (0.13 us here when they share a cache, 1.5-2.5 us
+/// when not) instead of libgomp's start and end of a region (3.4-5 us, two futex calls).
+/// Outside any region, on more than one thread; otherwise body() alone. An exception from body
+/// is rethrown after the region.
 template <class F>
 void with_team(F&& body) {
   if (omp_get_max_threads() == 1 || omp_in_parallel()) {
