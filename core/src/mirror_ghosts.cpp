@@ -45,8 +45,9 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
   Index g = 0;
   // One region: unless the rows are kept, each thread scans its contiguous share of the
   // particles wall by wall (so the ghosts come wall by wall, particles ascending within each,
-  // once the threads' lists are joined in order); then each writes its share of the ghosts.
+  // once the threads' lists are joined in order); then each writes the ghosts of its share.
   parallel_region([&](int th, int nth) {  // (t is the time here)
+    const Index first = chunk_begin(n, th, nth), end = chunk_begin(n, th + 1, nth);
     if (rows != Rows::keep) {
       scan(ps, walls, support, margin, th, nth);
       region_barrier();
@@ -57,8 +58,13 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
       ps.resize_ghosts(g);  // the owned particles first, then the ghosts
       spare_.resize(std::size_t(g));
     });
-    for (Index k = chunk_begin(g, th, nth), last = chunk_begin(g, th + 1, nth); k < last; ++k) {
+    // Only ghosts of its own particles: a thread that read another's particle (a source on
+    // the far wall) made the owner's next write of that cache line wait for the other core.
+    // The 10^4 explosion's first write of x, v, rho, u after the ghosts took 4x its 1-thread
+    // time per particle on 2 threads with ghost rows split evenly, 1.8x by source.
+    for (Index k = 0; k < g; ++k) {
       const Index i = source_[std::size_t(k)], gi = n + k;
+      if (i < first || i >= end) continue;
       const Wall<Dim>& wall = walls[wall_[std::size_t(k)]];
       const Vec<Dim>& nrm = wall.normal;
       const Vec<Dim> y = ps.x.col(i);
@@ -234,21 +240,29 @@ void WallNeighbours<Dim>::candidates(Particles<Dim>& ps, double t, double scale)
   using Rows = typename MirrorGhosts<Dim>::Rows;
   const double support = kernel_.support();
   const Index n = ps.n_owned;
-  const auto lengths = [&]() -> const Scalars& { return scale == 1 ? ps.h : (h_ = scale * ps.h); };
+  // scale x h, for the owned particles only before the ghosts are appended, for all after: h_
+  // keeps its length (owned + ghosts), so it is not allocated anew twice per call.
+  const auto lengths = [&](bool all) -> const Scalars& {
+    if (scale == 1) return ps.h;
+    const Index count = all ? ps.h.size() : n;
+    if (all ? h_.size() != count : h_.size() < count) resize_big(h_, count, 1);
+    h_.head(count) = scale * ps.h.head(count);
+    return h_;
+  };
   // While the owned particles keep the candidates valid and the walls stand where they did when
   // the ghost rows were chosen (with the candidates), no particle can need a ghost it has no
   // row for (MirrorGhosts::Rows::keep); and each ghost moved as its particle did.
   const bool keep = ghosts_.keepable(walls_, t, n) &&
-                    verlet_.valid(ps.x, lengths(), support, skin_, n, ghosts_.layout(), n);
+                    verlet_.valid(ps.x, lengths(false), support, skin_, n, ghosts_.layout(), n);
   ghosts_.append(ps, walls_, t, scale * support, skin_, keep ? Rows::keep : Rows::check);
-  const Scalars* h = &lengths();
+  const Scalars* h = &lengths(true);
   if (keep) {
     verlet_.reuse();
   } else {
     // A search is due: the ghost rows too are chosen again, with their full margin.
     if (!ghosts_.renewed() && !verlet_.valid(ps.x, *h, support, skin_, n, ghosts_.layout())) {
       ghosts_.append(ps, walls_, t, scale * support, skin_, Rows::renew);
-      h = &lengths();
+      h = &lengths(true);
     }
     verlet_.prepare(search_, ps.x, *h, support, skin_, n, ghosts_.layout());
   }

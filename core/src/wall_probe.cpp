@@ -24,7 +24,6 @@ template <int Dim>
 void WallPressureProbe<Dim>::observe(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls,
                                      double t) {
   if (walls_.empty()) return;
-  std::vector<double> row(walls_.size(), 0.0);
   // The largest p next to the wall (0 if none is larger) and the first particle that has it.
   struct Largest {
     double p;
@@ -56,7 +55,7 @@ void WallPressureProbe<Dim>::observe(const Particles<Dim>& ps, const std::vector
       return best;
     };
     const Largest best = parallel_reduce(ps.n_owned, Largest{0.0, -1}, scan, larger);
-    row[k] = best.p;
+    p_.push_back(best.p);
     if (best.i >= 0 && best.p > peak_[k]) {
       peak_[k] = best.p;
       peak_t_[k] = t;
@@ -64,7 +63,6 @@ void WallPressureProbe<Dim>::observe(const Particles<Dim>& ps, const std::vector
     }
   }
   times_.push_back(t);
-  p_.push_back(std::move(row));
 }
 
 template <int Dim>
@@ -74,9 +72,9 @@ std::string WallPressureProbe<Dim>::csv() const {
   out += "\n";
   for (std::size_t s = 0; s < times_.size(); ++s) {
     append_number(out, times_[s]);
-    for (double p : p_[s]) {
+    for (std::size_t k = 0; k < walls_.size(); ++k) {
       out += ',';
-      append_number(out, p);
+      append_number(out, p_[s * walls_.size() + k]);
     }
     out += "\n";
   }

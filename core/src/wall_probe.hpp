@@ -24,7 +24,7 @@ class WallPressureProbe {
  private:
   std::vector<std::size_t> walls_;  // indices of the probed walls
   std::vector<double> times_;
-  std::vector<std::vector<double>> p_;  // [step][probed wall]
+  std::vector<double> p_;  // [step * probed walls + probed wall]: no allocation per step
   std::vector<double> peak_, peak_t_;
   std::vector<Vec<Dim>> peak_x_;
 };
