@@ -114,15 +114,16 @@ class Simulation : public System<Dim> {
   }
 
   void close(Particles<Dim>& ps) override {
-    // One region for both (two regions took 2.8x the one-thread time on 2 threads).
-    parallel_chunks(ps.n_owned, [&](Index b, Index e) {
-      model_.eos->update(ps, b, e);
-      if (s_.variable_h)
-        for (Index i = b; i < e; ++i) {
-          const double ratio = rho0_[i] / ps.rho[i];  // h = h0 ratio^(1/Dim)
-          ps.h[i] = h0_[i] * (Dim == 1 ? ratio : Dim == 2 ? std::sqrt(ratio) : std::cbrt(ratio));
-        }
-    });
+    parallel_chunks(ps.n_owned, [&](Index b, Index e) { close(ps, b, e); });
+  }
+  // The EOS and h in one pass (two regions took 2.8x the one-thread time on 2 threads).
+  void close(Particles<Dim>& ps, Index b, Index e) override {
+    model_.eos->update(ps, b, e);
+    if (s_.variable_h)
+      for (Index i = b; i < e; ++i) {
+        const double ratio = rho0_[i] / ps.rho[i];  // h = h0 ratio^(1/Dim)
+        ps.h[i] = h0_[i] * (Dim == 1 ? ratio : Dim == 2 ? std::sqrt(ratio) : std::cbrt(ratio));
+      }
   }
 
   double time_step() const {

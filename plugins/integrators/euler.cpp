@@ -1,6 +1,7 @@
 // Forward Euler in the paper's order (METHOD.md section 6, Table 1): rates at t, update v, rho,
 // u, close with the EOS and h, then move with the new velocity (symplectic Euler in x).
 #include <cspm/integrator.hpp>
+#include <cspm/parallel.hpp>
 #include <cspm/plugin.hpp>
 
 namespace cspm {
@@ -13,12 +14,14 @@ class Euler : public Integrator<Dim> {
 
   void step(Particles<Dim>& ps, double dt, System<Dim>& system) override {
     system.rates(ps, rates_);
-    const Index n = ps.n_owned;
-    ps.v.leftCols(n) += dt * rates_.dv.leftCols(n);
-    ps.rho.head(n) += dt * rates_.drho.head(n);
-    ps.u.head(n) += dt * rates_.du.head(n);
-    system.close(ps);
-    ps.x.leftCols(n) += dt * ps.v.leftCols(n);
+    parallel_chunks(ps.n_owned, [&](Index b, Index e) {
+      const Index l = e - b;
+      ps.v.middleCols(b, l) += dt * rates_.dv.middleCols(b, l);
+      ps.rho.segment(b, l) += dt * rates_.drho.segment(b, l);
+      ps.u.segment(b, l) += dt * rates_.du.segment(b, l);
+      system.close(ps, b, e);
+      ps.x.middleCols(b, l) += dt * ps.v.middleCols(b, l);
+    });
   }
   int stages() const override { return 1; }
 

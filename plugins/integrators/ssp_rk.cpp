@@ -39,8 +39,8 @@ class SspRk : public Integrator<Dim> {
         v = a * v0_.middleCols(b, l) + c * (v + dt * rates_.dv.middleCols(b, l));
         rho = a * rho0_.segment(b, l) + c * (rho + dt * rates_.drho.segment(b, l));
         u = a * u0_.segment(b, l) + c * (u + dt * rates_.du.segment(b, l));
+        system.close(ps, b, e);  // p, c and h of the range while it is in cache
       });
-      system.close(ps);
     }
   }
   int stages() const override { return int(a_.size()); }
