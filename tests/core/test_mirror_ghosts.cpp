@@ -2,6 +2,7 @@
 // particles, MirrorGhosts::append writes the mirror image of each particle near a wall and keeps
 // its rows, within a margin, while they hold every ghost needed.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <array>
@@ -78,42 +79,51 @@ TEST(MirrorGhosts, AppendsTheMirrorImageOfEveryParticleNearAWall) {
   walls[1].start_time = 0;
   const double t = 0.1, support = 2;
   const Particles<2> owned = line_of(n);
-  Particles<2> ps = line_of(n);
-  MirrorGhosts<2> ghosts;
-  ghosts.append(ps, walls, t, support);
-  EXPECT_EQ(ps.n_owned, n);
-  EXPECT_EQ(ps.x.leftCols(n), owned.x);  // the owned particles are left alone
-  EXPECT_EQ(ps.v.leftCols(n), owned.v);
-  // Wall by wall, ascending: each particle within support h of a face it is on (either face
-  // of the plate) and over the wall, mirrored through it.
-  Index gi = n;
-  for (const Wall<2>& w : walls)
-    for (Index i = 0; i < n; ++i) {
-      const Vec<2> y = owned.x.col(i);
-      const double d = w.distance(y, t), reach = support * owned.h[i];
-      if (!((d >= 0 || w.two_sided) && std::abs(d) < reach && w.covers(y, t, reach))) continue;
-      ASSERT_LT(gi, ps.size()) << "too few ghosts";
-      EXPECT_NEAR((ps.x.col(gi) - (y - 2 * d * w.normal)).norm(), 0, 1e-15) << gi;
-      const Vec<2> vb = w.velocity_at(t), vi = owned.v.col(i);
-      EXPECT_NEAR((ps.v.col(gi) - (vi - 2 * (vi - vb).dot(w.normal) * w.normal)).norm(), 0, 1e-12);
-      EXPECT_EQ(ps.m[gi], owned.m[i]);
-      EXPECT_EQ(ps.rho[gi], owned.rho[i]);
-      EXPECT_EQ(ps.u[gi], owned.u[i]);
-      EXPECT_EQ(ps.p[gi], owned.p[i]);
-      EXPECT_EQ(ps.c[gi], owned.c[i]);
-      EXPECT_EQ(ps.h[gi], owned.h[i]);
-      EXPECT_EQ(ps.fields.at("tracer")[gi], owned.fields.at("tracer")[i]);
-      EXPECT_EQ(ps.flags[gi], kFlagGhost);
-      ++gi;
-    }
-  EXPECT_GT(gi, n + 3);  // both walls have ghosts
-  EXPECT_EQ(ps.size(), gi) << "too many ghosts";
-  // Again with the ghosts in place: the same rows; without walls: none.
-  const Points<2> x = ps.x;
-  ghosts.append(ps, walls, t, support);
-  EXPECT_EQ(ps.x, x);
-  ghosts.append(ps, {}, t, support);
-  EXPECT_EQ(ps.size(), n);
+  // Each thread writes the ghosts of its share of the particles: on 3 threads the left wall's
+  // come from thread 0's share, the plate's from thread 1's (0.6 n), none from thread 2's.
+  const int saved = omp_get_max_threads();
+  for (const int threads : {1, 3}) {
+    SCOPED_TRACE(threads);
+    omp_set_num_threads(threads);
+    Particles<2> ps = line_of(n);
+    MirrorGhosts<2> ghosts;
+    ghosts.append(ps, walls, t, support);
+    EXPECT_EQ(ps.n_owned, n);
+    EXPECT_EQ(ps.x.leftCols(n), owned.x);  // the owned particles are left alone
+    EXPECT_EQ(ps.v.leftCols(n), owned.v);
+    // Wall by wall, ascending: each particle within support h of a face it is on (either face
+    // of the plate) and over the wall, mirrored through it.
+    Index gi = n;
+    for (const Wall<2>& w : walls)
+      for (Index i = 0; i < n; ++i) {
+        const Vec<2> y = owned.x.col(i);
+        const double d = w.distance(y, t), reach = support * owned.h[i];
+        if (!((d >= 0 || w.two_sided) && std::abs(d) < reach && w.covers(y, t, reach))) continue;
+        ASSERT_LT(gi, ps.size()) << "too few ghosts";
+        EXPECT_NEAR((ps.x.col(gi) - (y - 2 * d * w.normal)).norm(), 0, 1e-15) << gi;
+        const Vec<2> vb = w.velocity_at(t), vi = owned.v.col(i);
+        EXPECT_NEAR((ps.v.col(gi) - (vi - 2 * (vi - vb).dot(w.normal) * w.normal)).norm(), 0,
+                    1e-12);
+        EXPECT_EQ(ps.m[gi], owned.m[i]);
+        EXPECT_EQ(ps.rho[gi], owned.rho[i]);
+        EXPECT_EQ(ps.u[gi], owned.u[i]);
+        EXPECT_EQ(ps.p[gi], owned.p[i]);
+        EXPECT_EQ(ps.c[gi], owned.c[i]);
+        EXPECT_EQ(ps.h[gi], owned.h[i]);
+        EXPECT_EQ(ps.fields.at("tracer")[gi], owned.fields.at("tracer")[i]);
+        EXPECT_EQ(ps.flags[gi], kFlagGhost);
+        ++gi;
+      }
+    EXPECT_GT(gi, n + 3);  // both walls have ghosts
+    EXPECT_EQ(ps.size(), gi) << "too many ghosts";
+    // Again with the ghosts in place: the same rows; without walls: none.
+    const Points<2> x = ps.x;
+    ghosts.append(ps, walls, t, support);
+    EXPECT_EQ(ps.x, x);
+    ghosts.append(ps, {}, t, support);
+    EXPECT_EQ(ps.size(), n);
+  }
+  omp_set_num_threads(saved);
 }
 
 /// The owned particle each ghost row of ps mirrors (line_of's tracer is -i).

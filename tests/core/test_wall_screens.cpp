@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cspm/wall_contact.hpp>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -117,6 +118,58 @@ TEST(WallScreens, ProbeFindsTheLargestPressureNextToEachWall) {
     EXPECT_GT(want, 2.9) << w.name;  // a particle within 0.1 dn of the threshold
     EXPECT_EQ(got, want) << w.name;
   }
+}
+
+// The series holds one row per observation and one column per probed wall, in the walls'
+// order: every wall but the second probed, two times, the pressures scaled between them.
+TEST(WallScreens, ProbeSeriesHasARowPerStepAndAColumnPerProbedWall) {
+  Particles<2> ps = cloud(3000, 9);
+  auto ws = walls();
+  ASSERT_GE(ws.size(), 3u);
+  std::vector<std::size_t> probed;
+  for (std::size_t k = 0; k < ws.size(); ++k)
+    if (k != 1) {
+      ws[k].probe = true;
+      probed.push_back(k);
+    }
+  for (Index i = 0; i < ps.n_owned; ++i) ps.p[i] = 1 + 1e-3 * double(i);
+  cspm::WallPressureProbe<2> probe(ws);
+  const double t[2] = {0.3, 0.35}, scale[2] = {1, 2};
+  std::vector<std::vector<double>> want(2);
+  for (int s = 0; s < 2; ++s) {
+    ps.p *= scale[s];
+    for (const std::size_t k : probed) {
+      double best = 0;  // the exact rule, as in the test above
+      for (Index i = 0; i < ps.n_owned; ++i) {
+        const Vec<2> y = ps.x.col(i);
+        const double dn = cspm::local_spacing(ps, i), d = ws[k].distance(y, t[s]);
+        const double away = ws[k].two_sided ? std::abs(d) : d;
+        if (away < 2 * dn && ws[k].covers(y, t[s], dn)) best = std::max(best, ps.p[i]);
+      }
+      want[std::size_t(s)].push_back(best);
+    }
+    probe.observe(ps, ws, t[s]);
+  }
+  std::istringstream csv(probe.csv());
+  std::string line;
+  std::getline(csv, line);
+  std::string header = "t";
+  for (const std::size_t k : probed) header += ",p_max_wall" + std::to_string(k);
+  EXPECT_EQ(line, header);
+  for (int s = 0; s < 2; ++s) {
+    ASSERT_TRUE(std::getline(csv, line));
+    std::istringstream row(line);
+    std::string cell;
+    std::getline(row, cell, ',');
+    EXPECT_EQ(std::stod(cell), t[s]);
+    for (std::size_t c = 0; c < probed.size(); ++c) {
+      ASSERT_TRUE(std::getline(row, cell, ',')) << line;
+      EXPECT_EQ(std::stod(cell), want[std::size_t(s)][c]) << "row " << s << " wall " << probed[c];
+    }
+    EXPECT_FALSE(std::getline(row, cell, ',')) << line;
+  }
+  EXPECT_FALSE(std::getline(csv, line));
+  EXPECT_GT(want[1][0], 0);
 }
 
 // Every particle inside: no report. Then the lowest-indexed particle behind a wall or through
