@@ -60,8 +60,9 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
     });
     // Only ghosts of its own particles: a thread that read another's particle (a source on
     // the far wall) made the owner's next write of that cache line wait for the other core.
-    // The 10^4 explosion's first write of x, v, rho, u after the ghosts took 4x its 1-thread
-    // time per particle on 2 threads with ghost rows split evenly, 1.8x by source.
+    // The 10^4 explosion's first write of x, v, rho, u after the ghosts, 2 threads, 5 runs:
+    // 10.6-11.2 ms per thread above half its 1-thread time with the rows split evenly, 3.8-3.9
+    // by source (docs/performance.md, thirteenth round).
     for (Index k = 0; k < g; ++k) {
       const Index i = source_[std::size_t(k)], gi = n + k;
       if (i < first || i >= end) continue;
