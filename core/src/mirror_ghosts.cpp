@@ -44,8 +44,8 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
   if (scans_.size() < std::size_t(threads)) scans_.resize(std::size_t(threads));
   Index g = 0;
   // One region: unless the rows are kept, each thread scans its contiguous share of the
-  // particles wall by wall (so the ghosts come wall by wall, particles ascending within each,
-  // once the threads' lists are joined in order); then each writes the ghosts of its share.
+  // particles (so the ghosts come by particle, then wall, once the threads' lists are joined in
+  // order); then each writes the ghosts of its share.
   parallel_region([&](int th, int nth) {  // (t is the time here)
     const Index first = chunk_begin(n, th, nth), end = chunk_begin(n, th + 1, nth);
     if (rows != Rows::keep) {
@@ -58,14 +58,18 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
       ps.resize_ghosts(g);  // the owned particles first, then the ghosts
       spare_.resize(std::size_t(g));
     });
-    // Only ghosts of its own particles: a thread that read another's particle (a source on
-    // the far wall) made the owner's next write of that cache line wait for the other core.
-    // The 10^4 explosion's first write of x, v, rho, u after the ghosts, 2 threads, 5 runs:
-    // 10.6-11.2 ms per thread above half its 1-thread time with the rows split evenly, 3.8-3.9
-    // by source (docs/performance.md, thirteenth round).
-    for (Index k = 0; k < g; ++k) {
+    // Only the ghosts of its own particles, rows in one piece (the rows ascend by source): a
+    // thread that read another's particle (a source on the far wall) made the owner's next
+    // write of that cache line wait for the other core. The 10^4 explosion's first write of x,
+    // v, rho, u after the ghosts, 2 threads, 5 runs: 10.6-11.2 ms per thread above half its
+    // 1-thread time with the rows split evenly, 3.8-3.9 by source. With the rows wall by wall,
+    // each thread's came in 7 pieces, and the lines where two pieces met went from core to core
+    // (docs/performance.md, fourteenth round).
+    const auto row = [&](Index s) {
+      return Index(std::lower_bound(source_.begin(), source_.end(), s) - source_.begin());
+    };
+    for (Index k = row(first), last = row(end); k < last; ++k) {
       const Index i = source_[std::size_t(k)], gi = n + k;
-      if (i < first || i >= end) continue;
       const Wall<Dim>& wall = walls[wall_[std::size_t(k)]];
       const Vec<Dim>& nrm = wall.normal;
       const Vec<Dim> y = ps.x.col(i);
@@ -89,13 +93,22 @@ void MirrorGhosts<Dim>::scan(const Particles<Dim>& ps, const std::vector<Wall<Di
   Scan& mine = scans_[std::size_t(th)];
   for (typename Scan::List* l : {&mine.needed, &mine.wide}) {
     l->source.clear();
-    l->end.clear();
+    l->wall.clear();
   }
   const Index b = chunk_begin(ps.n_owned, th, nth), e = chunk_begin(ps.n_owned, th + 1, nth);
   const double* xs = ps.x.data();
   const double* hs = ps.h.data();
-  for (std::size_t w = 0; w < walls.size(); ++w) {
-    // Locals: nothing of the wall is reloaded in the loops.
+  const std::size_t nw = walls.size();
+  // Blocks of particles: for each wall whether each particle is within support x h of it
+  // (Wall::distance_at and covers_at), and within that x (1 + margin) on either side, with no
+  // branch: the loop vectorises (with the branches of && it took 5 % of the 10^4 explosion);
+  // then the (particle, wall) pairs that are, appended in particle order.
+  constexpr Index kBlock = kScanBlock;
+  mine.need.resize(nw);
+  mine.near.resize(nw);
+  bool* any = mine.any.data();
+  const auto test = [&](std::size_t w, Index i0, Index len, auto finite) {
+    // Locals: nothing of the wall is reloaded in the loop.
     const Wall<Dim>& wall = walls[w];
     double point[Dim], shift[Dim], normal[Dim];
     for (int k = 0; k < Dim; ++k) {
@@ -105,79 +118,73 @@ void MirrorGhosts<Dim>::scan(const Particles<Dim>& ps, const std::vector<Wall<Di
     }
     const bool two_sided = wall.two_sided;
     const double half = wall.half_extent, widen = 1 + margin;
-    // Blocks of particles: whether each is within support x h of the wall (Wall::distance_at
-    // and covers_at), and within that x (1 + margin) on either side, with no branch: the loop
-    // vectorises (with the branches of && it took 5 % of the 10^4 explosion); then the indices
-    // of those that are, appended.
-    constexpr Index kBlock = 256;
-    bool need[kBlock], wide[kBlock];
-    Index block[kBlock], wide_block[kBlock];
-    const auto test = [&](Index i0, Index len, auto finite) {
+    bool* need = mine.need[w].data();
+    bool* wide = mine.near[w].data();
 #pragma omp simd
-      for (Index q = 0; q < len; ++q) {
-        const Index i = i0 + q;
-        double r[Dim], d = 0;
-        for (int k = 0; k < Dim; ++k) r[k] = xs[Dim * i + k] - point[k] - shift[k];
-        for (int k = 0; k < Dim; ++k) d += normal[k] * r[k];
-        const double reach = support * hs[i], far = widen * reach;
-        bool ok = ((d >= 0) | two_sided) & (std::abs(d) < reach), ok_wide = std::abs(d) < far;
-        if constexpr (finite) {
-          double lat2 = 0;
-          for (int k = 0; k < Dim; ++k) lat2 += (r[k] - d * normal[k]) * (r[k] - d * normal[k]);
-          const double lat = std::sqrt(lat2);
-          ok &= lat <= half + reach;
-          ok_wide &= lat <= half + far;
-        }
-        need[q] = ok;
-        wide[q] = ok_wide;
+    for (Index q = 0; q < len; ++q) {
+      const Index i = i0 + q;
+      double r[Dim], d = 0;
+      for (int k = 0; k < Dim; ++k) r[k] = xs[Dim * i + k] - point[k] - shift[k];
+      for (int k = 0; k < Dim; ++k) d += normal[k] * r[k];
+      const double reach = support * hs[i], far = widen * reach;
+      bool ok = ((d >= 0) | two_sided) & (std::abs(d) < reach), ok_wide = std::abs(d) < far;
+      if constexpr (finite) {
+        double lat2 = 0;
+        for (int k = 0; k < Dim; ++k) lat2 += (r[k] - d * normal[k]) * (r[k] - d * normal[k]);
+        const double lat = std::sqrt(lat2);
+        ok &= lat <= half + reach;
+        ok_wide &= lat <= half + far;
       }
-    };
-    for (Index i0 = b; i0 < e; i0 += kBlock) {
-      const Index len = std::min(e - i0, kBlock);
-      if (std::isinf(half))
-        test(i0, len, std::false_type{});
-      else
-        test(i0, len, std::true_type{});
-      std::fill(need + len, need + (len + 7) / 8 * 8, false);
-      std::fill(wide + len, wide + (len + 7) / 8 * 8, false);
-      int k = 0, kw = 0;
-      for (Index q0 = 0; q0 < len; q0 += 8) {  // 8 at a time: most pass nowhere near a wall
-        std::uint64_t any;                     // (needed implies wide)
-        std::memcpy(&any, wide + q0, sizeof any);
-        if (!any) continue;
-        for (Index q = q0; q < q0 + 8; ++q) {
-          block[k] = wide_block[kw] = i0 + q;
-          k += need[q];
-          kw += wide[q];
-        }
-      }
-      mine.needed.source.insert(mine.needed.source.end(), block, block + k);
-      mine.wide.source.insert(mine.wide.source.end(), wide_block, wide_block + kw);
+      need[q] = ok;
+      wide[q] = ok_wide;
+      any[q] |= ok_wide;
     }
-    mine.needed.end.push_back(mine.needed.source.size());
-    mine.wide.end.push_back(mine.wide.source.size());
+  };
+  for (Index i0 = b; i0 < e; i0 += kBlock) {
+    const Index len = std::min(e - i0, kBlock);
+    std::fill(any, any + (len + 7) / 8 * 8, false);
+    for (std::size_t w = 0; w < nw; ++w) {
+      if (std::isinf(walls[w].half_extent))
+        test(w, i0, len, std::false_type{});
+      else
+        test(w, i0, len, std::true_type{});
+    }
+    for (Index q0 = 0; q0 < len; q0 += 8) {  // 8 at a time: most pass nowhere near a wall
+      std::uint64_t near;                    // (needed implies wide)
+      std::memcpy(&near, any + q0, sizeof near);
+      if (!near) continue;
+      for (Index q = q0; q < std::min(q0 + 8, len); ++q) {
+        if (!any[q]) continue;
+        for (std::size_t w = 0; w < nw; ++w) {
+          if (mine.near[w][std::size_t(q)]) {
+            mine.wide.source.push_back(i0 + q);
+            mine.wide.wall.push_back(w);
+          }
+          if (mine.need[w][std::size_t(q)]) {
+            mine.needed.source.push_back(i0 + q);
+            mine.needed.wall.push_back(w);
+          }
+        }
+      }
+    }
   }
 }
 
 template <int Dim>
 void MirrorGhosts<Dim>::choose(const std::vector<Wall<Dim>>& walls, Index n, int nth, bool renew) {
-  // One of the threads' lists, joined wall by wall in thread order: particles ascend within
-  // each wall.
+  // One of the threads' lists, joined in thread order: by particle, then wall.
   const auto join = [&](typename Scan::List Scan::*list, std::vector<Index>& source,
                         std::vector<std::size_t>& wall) {
     source.clear();
     wall.clear();
-    for (std::size_t w = 0; w < walls.size(); ++w)
-      for (int m = 0; m < nth; ++m) {
-        const typename Scan::List& l = scans_[std::size_t(m)].*list;
-        const auto from = l.source.begin() + std::ptrdiff_t(w > 0 ? l.end[w - 1] : 0),
-                   to = l.source.begin() + std::ptrdiff_t(l.end[w]);
-        source.insert(source.end(), from, to);
-        wall.insert(wall.end(), std::size_t(to - from), w);
-      }
+    for (int m = 0; m < nth; ++m) {
+      const typename Scan::List& l = scans_[std::size_t(m)].*list;
+      source.insert(source.end(), l.source.begin(), l.source.end());
+      wall.insert(wall.end(), l.wall.begin(), l.wall.end());
+    }
   };
   join(&Scan::needed, needed_source_, needed_wall_);
-  // The rows stay while they hold every ghost needed (both lists ascend by wall, then particle).
+  // The rows stay while they hold every ghost needed (both lists ascend by particle, then wall).
   const auto hold_needed = [&] {
     std::size_t k = 0;
     for (std::size_t r = 0; r < source_.size() && k < needed_source_.size(); ++r)

@@ -2,6 +2,7 @@
 // a wall has a full kernel support; and no interaction through a finite plate.
 #pragma once
 
+#include <array>
 #include <cspm/kernel.hpp>
 #include <cspm/neighbours.hpp>
 #include <cspm/particles.hpp>
@@ -86,15 +87,19 @@ class MirrorGhosts {
   std::vector<Vec<Dim>> chosen_shifts_;  // the walls' displacements then
   std::vector<Vec<Dim>> shifts_;         // wall displacements at the build's t
   std::vector<std::size_t> plates_;      // the two-sided walls
-  // One thread's ghosts needed, and within the margin: wall w's are [end[w - 1], end[w]). A
+  // One thread's (particle, wall) pairs of ghosts needed, and within the margin, in particle
+  // order; and its scan's masks of a block of particles (need and near per wall, any wall). A
   // cache line of its own: with two in one line, each append moved it between the cores (the
   // 10^4 explosion's ghost build took longer on two threads than on one).
+  static constexpr Index kScanBlock = 256;
   struct alignas(64) Scan {
     struct List {
       std::vector<Index> source;
-      std::vector<std::size_t> end;
+      std::vector<std::size_t> wall;
     };
     List needed, wide;
+    std::vector<std::array<bool, kScanBlock>> need, near;
+    std::array<bool, kScanBlock + 8> any;
   };
   std::vector<Scan> scans_;
   std::vector<Index> source_;         // ghost row k mirrors owned particle source_[k]

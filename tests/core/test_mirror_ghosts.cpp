@@ -68,15 +68,16 @@ TEST(Particles, ResizeGhostsKeepsTheOwnedParticles) {
 TEST(MirrorGhosts, AppendsTheMirrorImageOfEveryParticleNearAWall) {
   const Index n = 2000;
   std::vector<Wall<2>> walls(2);
-  walls[0].name = "left";  // infinite, at x = 0
-  walls[0].normal << 1, 0;
-  walls[1].name = "plate";  // a moving finite plate across the line
-  walls[1].point << 0.6, 0.5;
-  walls[1].normal << -1, 0;
-  walls[1].half_extent = 0.2;
-  walls[1].two_sided = true;
-  walls[1].velocity << 0.5, 0;
-  walls[1].start_time = 0;
+  // The plate first: the rows go by particle (the left wall's first), not wall by wall.
+  walls[0].name = "plate";  // a moving finite plate across the line
+  walls[0].point << 0.6, 0.5;
+  walls[0].normal << -1, 0;
+  walls[0].half_extent = 0.2;
+  walls[0].two_sided = true;
+  walls[0].velocity << 0.5, 0;
+  walls[0].start_time = 0;
+  walls[1].name = "left";  // infinite, at x = 0
+  walls[1].normal << 1, 0;
   const double t = 0.1, support = 2;
   const Particles<2> owned = line_of(n);
   // Each thread writes the ghosts of its share of the particles: on 3 threads the left wall's
@@ -91,11 +92,11 @@ TEST(MirrorGhosts, AppendsTheMirrorImageOfEveryParticleNearAWall) {
     EXPECT_EQ(ps.n_owned, n);
     EXPECT_EQ(ps.x.leftCols(n), owned.x);  // the owned particles are left alone
     EXPECT_EQ(ps.v.leftCols(n), owned.v);
-    // Wall by wall, ascending: each particle within support h of a face it is on (either face
+    // By particle, then wall: each particle within support h of a face it is on (either face
     // of the plate) and over the wall, mirrored through it.
     Index gi = n;
-    for (const Wall<2>& w : walls)
-      for (Index i = 0; i < n; ++i) {
+    for (Index i = 0; i < n; ++i)
+      for (const Wall<2>& w : walls) {
         const Vec<2> y = owned.x.col(i);
         const double d = w.distance(y, t), reach = support * owned.h[i];
         if (!((d >= 0 || w.two_sided) && std::abs(d) < reach && w.covers(y, t, reach))) continue;
