@@ -9,6 +9,7 @@
 #include <cspm/parallel.hpp>
 #include <cstdint>
 #include <cstring>
+#include <tuple>
 
 namespace cspm {
 
@@ -107,6 +108,11 @@ void MirrorGhosts<Dim>::scan(const Particles<Dim>& ps, const std::vector<Wall<Di
   mine.need.resize(nw);
   mine.near.resize(nw);
   bool* any = mine.any.data();
+  typename Scan::List &block = mine.block_needed, &wide_block = mine.block_wide;
+  for (typename Scan::List* l : {&block, &wide_block}) {
+    l->source.resize(std::size_t(kBlock) * nw);
+    l->wall.resize(std::size_t(kBlock) * nw);
+  }
   const auto test = [&](std::size_t w, Index i0, Index len, auto finite) {
     // Locals: nothing of the wall is reloaded in the loop.
     const Wall<Dim>& wall = walls[w];
@@ -118,8 +124,7 @@ void MirrorGhosts<Dim>::scan(const Particles<Dim>& ps, const std::vector<Wall<Di
     }
     const bool two_sided = wall.two_sided;
     const double half = wall.half_extent, widen = 1 + margin;
-    bool* need = mine.need[w].data();
-    bool* wide = mine.near[w].data();
+    bool need[kBlock], wide[kBlock];  // locals: into the Scan's arrays, the loop did not vectorise
 #pragma omp simd
     for (Index q = 0; q < len; ++q) {
       const Index i = i0 + q;
@@ -137,8 +142,10 @@ void MirrorGhosts<Dim>::scan(const Particles<Dim>& ps, const std::vector<Wall<Di
       }
       need[q] = ok;
       wide[q] = ok_wide;
-      any[q] |= ok_wide;
     }
+    std::memcpy(mine.need[w].data(), need, std::size_t(len));
+    std::memcpy(mine.near[w].data(), wide, std::size_t(len));
+    for (Index q = 0; q < len; ++q) any[q] |= wide[q];
   };
   for (Index i0 = b; i0 < e; i0 += kBlock) {
     const Index len = std::min(e - i0, kBlock);
@@ -149,23 +156,24 @@ void MirrorGhosts<Dim>::scan(const Particles<Dim>& ps, const std::vector<Wall<Di
       else
         test(w, i0, len, std::true_type{});
     }
+    // The pairs, without a branch per pair, into the block's lists, then appended.
+    Index k = 0, kw = 0;
     for (Index q0 = 0; q0 < len; q0 += 8) {  // 8 at a time: most pass nowhere near a wall
       std::uint64_t near;                    // (needed implies wide)
       std::memcpy(&near, any + q0, sizeof near);
       if (!near) continue;
-      for (Index q = q0; q < std::min(q0 + 8, len); ++q) {
-        if (!any[q]) continue;
+      for (Index q = q0; q < std::min(q0 + 8, len); ++q)
         for (std::size_t w = 0; w < nw; ++w) {
-          if (mine.near[w][std::size_t(q)]) {
-            mine.wide.source.push_back(i0 + q);
-            mine.wide.wall.push_back(w);
-          }
-          if (mine.need[w][std::size_t(q)]) {
-            mine.needed.source.push_back(i0 + q);
-            mine.needed.wall.push_back(w);
-          }
+          block.source[std::size_t(k)] = wide_block.source[std::size_t(kw)] = i0 + q;
+          block.wall[std::size_t(k)] = wide_block.wall[std::size_t(kw)] = w;
+          k += mine.need[w][std::size_t(q)];
+          kw += mine.near[w][std::size_t(q)];
         }
-      }
+    }
+    for (auto [to, from, count] :
+         {std::tuple{&mine.needed, &block, k}, {&mine.wide, &wide_block, kw}}) {
+      to->source.insert(to->source.end(), from->source.begin(), from->source.begin() + count);
+      to->wall.insert(to->wall.end(), from->wall.begin(), from->wall.begin() + count);
     }
   }
 }

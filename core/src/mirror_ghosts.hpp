@@ -88,16 +88,17 @@ class MirrorGhosts {
   std::vector<Vec<Dim>> shifts_;         // wall displacements at the build's t
   std::vector<std::size_t> plates_;      // the two-sided walls
   // One thread's (particle, wall) pairs of ghosts needed, and within the margin, in particle
-  // order; and its scan's masks of a block of particles (need and near per wall, any wall). A
-  // cache line of its own: with two in one line, each append moved it between the cores (the
-  // 10^4 explosion's ghost build took longer on two threads than on one).
+  // order; and its scan's masks and lists of a block of particles (need and near per wall, any
+  // wall). A cache line of its own: with two in one line, each append moved it between the cores
+  // (the 10^4 explosion's ghost build took longer on two threads than on one).
   static constexpr Index kScanBlock = 256;
   struct alignas(64) Scan {
     struct List {
       std::vector<Index> source;
       std::vector<std::size_t> wall;
     };
-    List needed, wide;
+    List needed, wide, block_needed,
+        block_wide;  // the last two: a block's, at most kScanBlock x walls
     std::vector<std::array<bool, kScanBlock>> need, near;
     std::array<bool, kScanBlock + 8> any;
   };
