@@ -18,7 +18,7 @@ add_dependencies(cspm_tests cspm)
 
 # Plugin libraries the loader tests need: a wrong ABI version, a valid library outside the
 # default folders. They are not in the plugin folder, so only tests that name them load them.
-foreach(fixture bad_abi extra_kernel)
+foreach(fixture bad_abi extra_kernel thread_check)
   cspm_add_plugin(cspm_fixture_${fixture} fixtures/${fixture}.cpp)
   set_target_properties(cspm_fixture_${fixture} PROPERTIES
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fixtures)

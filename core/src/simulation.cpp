@@ -158,6 +158,11 @@ class Simulation : public System<Dim> {
     if (opts_.write_output) prepare_output_dir(res.output_dir);
     if (opts_.write_output && s_.frames)
       vtk = std::make_unique<VtkOutput<Dim>>(res.output_dir, parse_vtk_encoding(s_.encoding));
+    // The thread count before anything runs in parallel (the stabilizers' set-up included).
+    if (opts_.threads > 0)
+      omp_set_num_threads(opts_.threads);
+    else if (!std::getenv("OMP_NUM_THREADS"))
+      omp_set_num_threads(int(std::clamp<Index>(ps_.n_owned / 5000, 1, omp_get_num_procs())));
     for (auto& st : model_.stabilizers) st->initialize(ps_, ctx_);
     rho0_ = ps_.rho;  // h follows the density from the (possibly smoothed) initial state
     close(ps_);
@@ -188,10 +193,6 @@ class Simulation : public System<Dim> {
     Particles<Dim> last_good;
     std::optional<Instability<Dim>> instability;
     double dt = 0;
-    if (opts_.threads > 0)
-      omp_set_num_threads(opts_.threads);
-    else if (!std::getenv("OMP_NUM_THREADS"))
-      omp_set_num_threads(int(std::clamp<Index>(ps_.n_owned / 5000, 1, omp_get_num_procs())));
     spdlog::info("running {} particles in {}D to t = {} ({} threads)", ps_.n_owned, Dim, s_.t_end,
                  omp_get_max_threads());
     try {
@@ -462,6 +463,7 @@ std::string check_deck(const Deck& deck) {
 RunResult run_deck(const Deck& deck, const RunOptions& options) {
   load_plugins(deck);
   const Settings s = read_settings(deck);
+  if (options.threads > 0) omp_set_num_threads(options.threads);  // the scene's set-up too
   return dispatch(s.dimension, [&](auto dim) {
     Simulation<decltype(dim)::value> sim(deck, options);
     return sim.run();

@@ -60,6 +60,31 @@ TEST(Cli, BenchPrintsFigures) {
   EXPECT_EQ(cspm("bench " + kDeck + " --repeat 0", &out), 2);
 }
 
+// --threads holds from the set-up on (the stabilizers' initialize ran on the default count):
+// the fixture stabilizer fails unless set up on the deck's thread count. OMP_NUM_THREADS=3
+// makes the default differ from both counts asked for.
+TEST(Cli, ThreadsHoldFromTheSetUpOn) {
+  std::string out;
+  const std::string base = "OMP_NUM_THREADS=3 " + std::string(CSPM_PROGRAM) + " run " + kDeck +
+                           " -q --no-progress -o " + test::scratch_dir("cli_threads") +
+                           " --set simulation.t_end=0.002 --set plugins.libraries=" +
+                           CSPM_FIXTURE_DIR
+                           "/cspm_fixture_thread_check.so --set "
+                           "'stabilizers.list=fixture_thread_check initial_smoothing'";
+  for (const int threads : {1, 2}) {
+    const std::string n = std::to_string(threads);
+    EXPECT_EQ(
+        test::run_command(
+            base + " --threads " + n + " --set stabilizer.fixture_thread_check.threads=" + n, &out),
+        0)
+        << out;
+  }
+  EXPECT_NE(test::run_command(base + " --threads 1 --set stabilizer.fixture_thread_check.threads=2",
+                              &out),
+            0);
+  EXPECT_NE(out.find("set-up on 1 threads, expected 2"), std::string::npos) << out;
+}
+
 TEST(Cli, InternalErrorHasItsOwnCode) {
   std::string out;
   // An output folder that cannot be created (a file is in the way) is an environment failure.
