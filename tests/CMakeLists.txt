@@ -16,8 +16,9 @@ target_compile_definitions(cspm_tests PRIVATE
   BOOST_BIND_GLOBAL_PLACEHOLDERS)  # property_tree includes the deprecated boost/bind.hpp
 add_dependencies(cspm_tests cspm)
 
-# Plugin libraries the loader tests need: a wrong ABI version, a valid library outside the
-# default folders. They are not in the plugin folder, so only tests that name them load them.
+# Plugin libraries the tests need: a wrong ABI version, a valid library outside the default
+# folders, a stabilizer that checks the set-up's thread count. They are not in the plugin
+# folder, so only tests that name them load them.
 foreach(fixture bad_abi extra_kernel thread_check)
   cspm_add_plugin(cspm_fixture_${fixture} fixtures/${fixture}.cpp)
   set_target_properties(cspm_fixture_${fixture} PROPERTIES

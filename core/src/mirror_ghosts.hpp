@@ -97,8 +97,8 @@ class MirrorGhosts {
       std::vector<Index> source;
       std::vector<std::size_t> wall;
     };
-    List needed, wide, block_needed,
-        block_wide;  // the last two: a block's, at most kScanBlock x walls
+    List needed, wide;
+    List block_needed, block_wide;  // a block's: at most kScanBlock x walls pairs
     std::vector<std::array<bool, kScanBlock>> need, near;
     std::array<bool, kScanBlock + 8> any;
   };
