@@ -117,11 +117,11 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
     }
     NeighbourIndex* to = t > 1 ? buf.j.data() : out.j.data();
     double* pd = t > 1 ? buf.data.data() : data.data();
-    // r^2 and h_ij of a block's candidates, then the kernel's scratch.
-    thread_local std::vector<double> scratch;
-    // The rows of a block the filter is for (bool, not char: a char store could alias anything).
-    thread_local std::unique_ptr<bool[]> applies;
-    thread_local Index applies_size = 0;
+    // The thread's block buffers: members, not thread_local (each access of one in this shared
+    // library called __tls_get_addr: 0.6 % of the 10^4 explosion's 1-thread samples).
+    std::vector<double>& scratch = buf.scratch;
+    std::unique_ptr<bool[]>& applies = buf.applies;
+    Index& applies_size = buf.applies_size;
     // Every candidate is written and kept only if it passes (k moves then): no branch per
     // candidate. Backward, k is the end of what is written and each row still ascends.
     Index k = t > 1 || nt == 1 ? 0 : mid;

@@ -4,6 +4,7 @@
 
 #include <cspm/neighbours.hpp>
 #include <cspm/parallel.hpp>
+#include <memory>
 #include <vector>
 
 namespace cspm {
@@ -58,9 +59,13 @@ class VerletList {
   Points<Dim> x0_;              // positions and smoothing lengths at the last build
   Scalars h0_;
   long layout_ = -1;
-  struct Buffer {  // rows of a thread t > 0 (entries, pair data) before they are appended
-    BigVector<NeighbourIndex> j;
-    BigVector<double> data;
+  struct alignas(64) Buffer {     // one thread's
+    BigVector<NeighbourIndex> j;  // rows of a thread t > 1 (entries, pair data) before they are
+    BigVector<double> data;       // appended
+    std::vector<double> scratch;  // a block's r^2 and h_ij, then the kernel's scratch
+    // The rows of a block the filter is for (bool, not char: a char store could alias anything).
+    std::unique_ptr<bool[]> applies;
+    Index applies_size = 0;
   };
   std::vector<Buffer> buffers_;
   std::vector<Index> base_;   // where each thread's rows start in out.j
