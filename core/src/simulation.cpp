@@ -158,10 +158,9 @@ class Simulation : public System<Dim> {
     if (opts_.write_output) prepare_output_dir(res.output_dir);
     if (opts_.write_output && s_.frames)
       vtk = std::make_unique<VtkOutput<Dim>>(res.output_dir, parse_vtk_encoding(s_.encoding));
-    // The thread count before anything runs in parallel (the stabilizers' set-up included).
-    if (opts_.threads > 0)
-      omp_set_num_threads(opts_.threads);
-    else if (!std::getenv("OMP_NUM_THREADS"))
+    // The default thread count before anything runs in parallel (the stabilizers' set-up
+    // included); run_deck set an explicit one before the scene.
+    if (opts_.threads <= 0 && !std::getenv("OMP_NUM_THREADS"))
       omp_set_num_threads(int(std::clamp<Index>(ps_.n_owned / 5000, 1, omp_get_num_procs())));
     for (auto& st : model_.stabilizers) st->initialize(ps_, ctx_);
     rho0_ = ps_.rho;  // h follows the density from the (possibly smoothed) initial state
