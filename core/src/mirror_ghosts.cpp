@@ -225,30 +225,62 @@ MirrorGhosts<Dim>::PlateFilter::PlateFilter(const MirrorGhosts& g, const Particl
 template <int Dim>
 void MirrorGhosts<Dim>::PlateFilter::applies(Index first, Index last, bool* to) const {
   std::fill(to, to + (last - first), false);
+  // Within reach of the plate's plane and of its extent widened by reach, in squares, without
+  // a branch (a screen: keep decides the pairs).
+  const double* xs = ps_.x.data();
+  // Widened by 1e-9: well beyond the rounding of either square, so no row is missed.
+  const double widen = 1 + 1e-9, reach2 = reach_ * reach_ * widen;
   for (const std::size_t p : g_.plates_) {
     const Wall<Dim>& plate = walls_[p];
-    const Vec<Dim> shift = g_.shifts_[p];  // the build's
-    for (Index i = first; i < last; ++i) {
-      const Vec<Dim> y = ps_.x.col(i);
-      to[i - first] |=
-          std::abs(plate.distance_at(y, shift)) < reach_ && plate.covers_at(y, shift, reach_);
+    const double side = plate.half_extent + reach_, side2 = side * side * widen;
+    double c[Dim], nrm[Dim];
+    for (int d = 0; d < Dim; ++d) {
+      c[d] = plate.point[d] + g_.shifts_[p][d];  // the build's
+      nrm[d] = plate.normal[d];
+    }
+    constexpr Index kChunk = 64;
+    for (Index i0 = first; i0 < last; i0 += kChunk) {
+      const Index len = std::min(kChunk, last - i0);
+      bool hit[kChunk];  // a local: with the flags' |= in the loop, it did not vectorise
+#pragma omp simd
+      for (Index q = 0; q < len; ++q) {
+        double r[Dim], dist = 0, r2 = 0;
+        for (int d = 0; d < Dim; ++d) r[d] = xs[Dim * (i0 + q) + d] - c[d];
+        for (int d = 0; d < Dim; ++d) dist += nrm[d] * r[d];
+        for (int d = 0; d < Dim; ++d) r2 += r[d] * r[d];
+        hit[q] = (dist * dist < reach2) & (r2 - dist * dist <= side2);
+      }
+      for (Index q = 0; q < len; ++q) to[i0 - first + q] |= hit[q];
     }
   }
 }
 
 template <int Dim>
-bool MirrorGhosts<Dim>::PlateFilter::keep(Index i, Index j) const {
+void MirrorGhosts<Dim>::PlateFilter::keep(Index i, const NeighbourIndex* js, Index count,
+                                          bool* to) const {
   const Index n = ps_.n_owned;
-  const Vec<Dim> xi = ps_.x.col(i), xj = ps_.x.col(j);
-  if (j >= n && walls_[g_.wall_[std::size_t(j - n)]].two_sided) {
-    const Wall<Dim>& gw = walls_[g_.wall_[std::size_t(j - n)]];
-    const Vec<Dim> source = ps_.x.col(g_.source_[std::size_t(j - n)]);
-    const bool same_face = (gw.distance(xi, t_) > 0) == (gw.distance(source, t_) > 0);
-    return same_face && gw.crossed(xi, t_, xj, t_);
+  const Vec<Dim> xi = ps_.x.col(i);
+  // Any j is kept if no plate lies between (x_i's distance from each plate once per row); a
+  // plate's ghost, instead, if seen from its source's face, through the plate.
+  std::fill(to, to + count, true);
+  for (const std::size_t p : g_.plates_) {
+    const Wall<Dim>& plate = walls_[p];
+    const Vec<Dim>& s = g_.shifts_[p];
+    const double d0 = plate.distance_at(xi, s);
+    for (Index c = 0; c < count; ++c)
+      if (to[c] && plate.crossed_at(xi, d0, ps_.x.col(js[c]), s)) to[c] = false;
   }
-  for (const std::size_t p : g_.plates_)
-    if (walls_[p].crossed(xi, t_, xj, t_)) return false;
-  return true;
+  for (Index c = 0; c < count; ++c) {
+    const Index j = js[c];
+    if (j < n || !walls_[g_.wall_[std::size_t(j - n)]].two_sided) continue;
+    const std::size_t w = g_.wall_[std::size_t(j - n)];
+    const Wall<Dim>& gw = walls_[w];
+    const Vec<Dim>& s = g_.shifts_[w];
+    const double d0 = gw.distance_at(xi, s);
+    const bool same_face =
+        (d0 > 0) == (gw.distance_at(ps_.x.col(g_.source_[std::size_t(j - n)]), s) > 0);
+    to[c] = same_face && gw.crossed_at(xi, d0, ps_.x.col(j), s);
+  }
 }
 
 template <int Dim>

@@ -70,7 +70,7 @@ class MirrorGhosts {
     /// The rows within 2R of a plate (R = support x max h, the longest pair): only they can hold
     /// a pair through it or a plate's ghost (itself within R of the plate).
     void applies(Index first, Index last, bool* to) const override;
-    bool keep(Index i, Index j) const override;
+    void keep(Index i, const NeighbourIndex* j, Index count, bool* to) const override;
 
    private:
     const MirrorGhosts& g_;

@@ -120,8 +120,6 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
     // The thread's block buffers: members, not thread_local (each access of one in this shared
     // library called __tls_get_addr: 0.6 % of the 10^4 explosion's 1-thread samples).
     std::vector<double>& scratch = buf.scratch;
-    std::unique_ptr<bool[]>& applies = buf.applies;
-    Index& applies_size = buf.applies_size;
     // Every candidate is written and kept only if it passes (k moves then): no branch per
     // candidate. Backward, k is the end of what is written and each row still ascends.
     Index k = t > 1 || nt == 1 ? 0 : mid;
@@ -130,16 +128,17 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
     // block's pair geometry (as pair_geometry computes it), so it is not computed twice. Everything
     // the loops read is a local of the call: the stores to r2 and hh could alias anything else of
     // type double (the captures, x_i), which would then be reloaded per candidate; through the
-    // reference k and co[i + 1] were stored and reloaded per candidate.
-    const auto row = [=, &k](Index i, double* r2, double* hh, Index origin, auto filtered) {
+    // reference k and co[i + 1] were stored and reloaded per candidate. If `filtered`, the
+    // row's neighbours then go through the filter, and the ones it keeps (with their r_ij^2 and
+    // h_ij) close up towards the row's fixed end (forward its start, backward its end).
+    const auto row = [=, &k, &buf](Index i, double* r2, double* hh, Index origin, auto filtered) {
       const double* xl = xs;
       const double* hl = hs;
       const double hf = half;
       double xi[Dim];
       for (int d = 0; d < Dim; ++d) xi[d] = xl[Dim * i + d];
       const double hi = hl[i];
-      // Whether candidate j is a neighbour: the criterion of neighbours.hpp, then (if
-      // `filtered`) the filter's.
+      // Whether candidate j is a neighbour: the criterion of neighbours.hpp.
       const auto keep = [&](NeighbourIndex j, Index s) {
         const double* xj = xl + Dim * Index(j);
         double d2 = 0;
@@ -150,7 +149,6 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
           hh[s] = 0.5 * hsum;
         }
         const double reach = hf * hsum;
-        if constexpr (filtered) return d2 < reach * reach && filter->keep(i, j);
         return d2 < reach * reach;
       };
       Index at = k;
@@ -167,17 +165,40 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
           tl[at] = cj[e];
           at += keep(cj[e], at - origin);
         }
-        off[i + 1] = at;
       }
+      if constexpr (filtered) {
+        const Index lo = backward ? at : k, hi = backward ? k : at;
+        bool* kept = buf.kept.get(hi - lo);
+        filter->keep(i, tl + lo, hi - lo, kept);
+        // Each kept entry written over the first free place, without a branch per entry.
+        const auto move = [&](Index from, Index to_) {
+          tl[to_] = tl[from];
+          if constexpr (kGeometryInFilter<Dim>) {
+            r2[to_ - origin] = r2[from - origin];
+            hh[to_ - origin] = hh[from - origin];
+          }
+        };
+        if (backward) {
+          at = hi;
+          for (Index e = hi - 1; e >= lo; --e) {
+            move(e, at - 1);
+            at -= kept[e - lo];
+          }
+        } else {
+          at = lo;
+          for (Index e = lo; e < hi; ++e) {
+            move(e, at);
+            at += kept[e - lo];
+          }
+        }
+      }
+      if (!backward) off[i + 1] = at;
       k = at;
     };
     // Rows [b, end), their geometry in scratch, then their pair data while their points are
     // still in L1.
-    const auto block = [&](Index b, Index end) {
-      if (filter) {
-        if (applies_size < end - b) applies.reset(new bool[std::size_t(applies_size = end - b)]);
-        filter->applies(b, end, applies.get());
-      }
+    // With a filter, applies[i - b] says whether row i is filtered.
+    const auto block = [&](Index b, Index end, const bool* applies) {
       const Index k_before = k, cands = co[end] - co[b];
       if (scratch.size() < std::size_t(4 * cands)) scratch.resize(std::size_t(4 * cands));
       double *r2 = scratch.data(), *hh = r2 + cands;
@@ -199,17 +220,22 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
     };
     // Rows [b, e) in the thread's direction, in blocks of whole rows of at most kPairBlock
     // candidates, as in compute_pairs.
+    // The filter is asked which rows it applies to once for all of them (per block, about 9
+    // rows of the 10^4 explosion, it took 1.8-2.9 % of the run).
     const auto rows_of = [&](Index b, Index e) {
+      bool* applies = filter ? buf.applies.get(e - b) : nullptr;
+      if (filter) filter->applies(b, e, applies);
+      const auto flags = [&](Index from) { return filter ? applies + (from - b) : nullptr; };
       if (backward) {
         for (Index end = e; end > b;) {
           const Index bb = pair_block_begin(co, end, b);
-          block(bb, end);
+          block(bb, end, flags(bb));
           end = bb;
         }
       } else {
         for (Index i = b; i < e;) {
           const Index end = pair_block_end(co, i, e);
-          block(i, end);
+          block(i, end, flags(i));
           i = end;
         }
       }

@@ -1,6 +1,7 @@
 // Tests of the ghost rows in the particle store: Particles::resize_ghosts keeps the owned
 // particles, MirrorGhosts::append writes the mirror image of each particle near a wall and keeps
-// its rows, within a margin, while they hold every ghost needed.
+// its rows, within a margin, while they hold every ghost needed; the plate filter drops the
+// pairs through a plate.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -9,6 +10,7 @@
 #include <cmath>
 #include <cspm/particles.hpp>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "../../core/src/mirror_ghosts.hpp"
@@ -253,6 +255,84 @@ TEST(WallNeighbours, WithASkinThePairsOfAFullSearch) {
   EXPECT_EQ(full.verlet().builds(), calls);
   EXPECT_GT(kept.verlet().builds(), 1);  // searched again on the way, not only at the start
   EXPECT_LT(kept.verlet().builds(), calls / 2);
+}
+
+// The plate filter drops exactly the pairs its definition says, on 1 and 2 threads: a pair
+// whose segment crosses a plate, and a plate's ghost unless seen from its source's face through
+// the plate (each ghost's source and wall found by mirroring it back). Two plates, one tilted
+// and one moving (its displacement at t), h varying by a factor 3.
+TEST(WallNeighbours, ThePlateFilterDropsThePairsThroughAPlate) {
+  const Index n = 2000;
+  const double t = 0.5;
+  std::vector<Wall<2>> walls(3);
+  walls[0].normal << 1, 0;  // infinite, at x = 0
+  walls[1].point << 0.55, 0.45;
+  walls[1].normal << -1, 0;
+  walls[1].half_extent = 0.2;
+  walls[1].two_sided = true;
+  walls[1].velocity << 0.1, 0.06;
+  walls[1].start_time = 0;
+  walls[2].point << 0.3, 0.75;
+  walls[2].normal << 0.6, 0.8;
+  walls[2].half_extent = 0.12;
+  walls[2].two_sided = true;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0), factor(0.5, 1.5);
+  Particles<2> ps;
+  ps.resize(n);
+  for (Index i = 0; i < n; ++i) {
+    ps.x.col(i) << unit(rng), unit(rng);
+    ps.h[i] = 1.5 / std::sqrt(double(n)) * factor(rng);
+  }
+  const auto kernel = test::make<Kernel, 2>("cubic_spline");
+  const double support = kernel->support();
+  for (const int threads : {1, 2}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    omp_set_num_threads(threads);
+    auto search = test::make<NeighbourSearch, 2>("cell_list");
+    WallNeighbours<2> wn(true, *search, *kernel, 0.0, walls);
+    ps.resize_ghosts(0);
+    Neighbours<2> nb;
+    wn.build(ps, t, 1.0, PairData::gradients, nb);
+    // Each plate ghost's source and plate.
+    std::vector<std::pair<Index, std::size_t>> of(std::size_t(ps.size() - n), {-1, 0});
+    for (Index g = n; g < ps.size(); ++g)
+      for (std::size_t w = 1; w < walls.size(); ++w) {
+        const Vec<2> s = walls[w].shift(t), y = ps.x.col(g);
+        const Vec<2> back = y - 2 * walls[w].distance_at(y, s) * walls[w].normal;
+        for (Index i = 0; i < n; ++i)
+          if ((ps.x.col(i) - back).norm() < 1e-12) of[std::size_t(g - n)] = {i, w};
+      }
+    Index dropped = 0, ghost_pairs = 0;
+    for (Index i = 0; i < n; ++i) {
+      const Vec<2> xi = ps.x.col(i);
+      std::vector<Index> want, got;
+      for (Index j = 0; j < ps.size(); ++j) {
+        const Vec<2> xj = ps.x.col(j);
+        if (j == i || !((xi - xj).norm() < support * 0.5 * (ps.h[i] + ps.h[j]))) continue;
+        bool keep = true;
+        const auto [source, w] =
+            j >= n ? of[std::size_t(j - n)] : std::pair<Index, std::size_t>{-1, 0};
+        if (source >= 0) {
+          const Wall<2>& plate = walls[w];
+          keep = (plate.distance(xi, t) > 0) == (plate.distance(ps.x.col(source), t) > 0) &&
+                 plate.crossed(xi, t, xj, t);
+          ++ghost_pairs;
+        } else {
+          for (std::size_t p = 1; p < walls.size(); ++p)
+            keep = keep && !walls[p].crossed(xi, t, xj, t);
+        }
+        dropped += !keep;
+        if (keep) want.push_back(j);
+      }
+      for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e)
+        got.push_back(nb.j[std::size_t(e)]);
+      std::sort(got.begin(), got.end());
+      ASSERT_EQ(got, want) << "row " << i;
+    }
+    EXPECT_GT(dropped, 200);  // the test sees the filter at work
+    EXPECT_GT(ghost_pairs, 100);
+  }
 }
 
 }  // namespace

@@ -305,7 +305,10 @@ struct DropSome : cspm::PairFilter {
   void applies(Index first, Index last, bool* to) const override {
     for (Index i = first; i < last; ++i) to[i - first] = i < 1000;
   }
-  bool keep(Index i, Index j) const override { return (i + j) % 3 != 0; }
+  void keep(Index i, const cspm::NeighbourIndex* j, Index count, bool* to) const override {
+    for (Index c = 0; c < count; ++c) to[c] = kept(i, j[c]);
+  }
+  static bool kept(Index i, Index j) { return (i + j) % 3 != 0; }
 };
 
 // The Verlet list's update (candidates reused while the particles move less than the skin
@@ -334,7 +337,7 @@ TEST(VerletList, SameRowsAndPairDataAsAFreshSearch) {
     kept.offset.assign(1, 0);
     for (Index i = 0; i < rows; ++i) {
       for (Index e = ref.offset[std::size_t(i)]; e < ref.offset[std::size_t(i) + 1]; ++e)
-        if (i >= 1000 || drop.keep(i, ref.j[std::size_t(e)]))
+        if (i >= 1000 || DropSome::kept(i, ref.j[std::size_t(e)]))
           kept.j.push_back(ref.j[std::size_t(e)]);
       kept.offset.push_back(Index(kept.j.size()));
     }

@@ -10,13 +10,14 @@
 namespace cspm {
 
 /// A further test of the pairs of an update, applied while filtering (the plate filter of
-/// mirror_ghosts.hpp): applies is asked once per block of rows [first, last) and sets
-/// to[i - first] for each row i it may drop pairs from; keep(i, j) is asked per entry of such
-/// a row.
+/// mirror_ghosts.hpp): applies is asked once per range of rows [first, last) and sets
+/// to[i - first] for each row i it may drop pairs from; keep once per such row i, for its
+/// neighbours j[0, count) within support, and sets to[c] for each pair (i, j[c]) it keeps.
+/// Threads call both at once for disjoint rows; no call per pair.
 struct PairFilter {
   virtual ~PairFilter() = default;
   virtual void applies(Index first, Index last, bool* to) const = 0;
-  virtual bool keep(Index i, Index j) const = 0;
+  virtual void keep(Index i, const NeighbourIndex* j, Index count, bool* to) const = 0;
 };
 
 /// Each update filters the candidates into the exact rows of neighbours.hpp (the same rows as
@@ -59,13 +60,20 @@ class VerletList {
   Points<Dim> x0_;              // positions and smoothing lengths at the last build
   Scalars h0_;
   long layout_ = -1;
+  /// Flags (bool, not char: a char store could alias anything), grown as needed.
+  struct Flags {
+    std::unique_ptr<bool[]> flags;
+    Index size = 0;
+    bool* get(Index n) {
+      if (size < n) flags.reset(new bool[std::size_t(size = n)]);
+      return flags.get();
+    }
+  };
   struct alignas(64) Buffer {     // one thread's
     BigVector<NeighbourIndex> j;  // rows of a thread t > 1 (entries, pair data) before they are
     BigVector<double> data;       // appended
     std::vector<double> scratch;  // a block's r^2 and h_ij, then the kernel's scratch
-    // The rows of a block the filter is for (bool, not char: a char store could alias anything).
-    std::unique_ptr<bool[]> applies;
-    Index applies_size = 0;
+    Flags applies, kept;          // the filter's: a range's rows, a row's pairs
   };
   std::vector<Buffer> buffers_;
   std::vector<Index> base_;   // where each thread's rows start in out.j

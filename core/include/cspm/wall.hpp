@@ -79,6 +79,14 @@ struct Wall {
     const double s = d0 / (d0 - d1);  // where the straight path meets the plane
     return covers(y0 + s * (y1 - y0), t0 + s * (t1 - t0));
   }
+  /// The same for a two-sided wall at one time, displaced by s, with d0 = distance_at(y0, s)
+  /// (for a caller testing many y1 from one y0): the same result as crossed(y0, t, y1, t).
+  bool crossed_at(const Vec<Dim>& y0, double d0, const Vec<Dim>& y1, const Vec<Dim>& s) const {
+    const double d1 = distance_at(y1, s);
+    if ((d0 > 0) == (d1 > 0) || d0 == d1) return false;
+    const double f = d0 / (d0 - d1);
+    return covers_at(y0 + f * (y1 - y0), s);
+  }
 };
 
 }  // namespace cspm
