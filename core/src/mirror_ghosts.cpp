@@ -216,9 +216,8 @@ void MirrorGhosts<Dim>::hide_spare(Particles<Dim>& ps) const {
 
 template <int Dim>
 MirrorGhosts<Dim>::PlateFilter::PlateFilter(const MirrorGhosts& g, const Particles<Dim>& ps,
-                                            const std::vector<Wall<Dim>>& walls, double t,
-                                            double support)
-    : g_(g), ps_(ps), walls_(walls), t_(t) {
+                                            const std::vector<Wall<Dim>>& walls, double support)
+    : g_(g), ps_(ps), walls_(walls) {
   if (any() && ps.size() > 0) reach_ = 2 * support * ps.h.maxCoeff();  // serial: 1-2 us
 }
 
@@ -315,7 +314,7 @@ void WallNeighbours<Dim>::candidates(Particles<Dim>& ps, double t, double scale)
     verlet_.prepare(search_, ps.x, *h, support, skin_, n, ghosts_.layout());
   }
   ghosts_.hide_spare(ps);
-  plates_.emplace(ghosts_, ps, walls_, t, scale * support);
+  plates_.emplace(ghosts_, ps, walls_, scale * support);
   ps_ = &ps;
   h_used_ = h;
 }

@@ -64,7 +64,7 @@ class MirrorGhosts {
   class PlateFilter : public PairFilter {
    public:
     PlateFilter(const MirrorGhosts& g, const Particles<Dim>& ps,
-                const std::vector<Wall<Dim>>& walls, double t, double support);
+                const std::vector<Wall<Dim>>& walls, double support);
     /// Whether any wall is a plate (else the filter drops nothing).
     bool any() const { return !g_.plates_.empty(); }
     /// The rows within 2R of a plate (R = support x max h, the longest pair): only they can hold
@@ -76,7 +76,7 @@ class MirrorGhosts {
     const MirrorGhosts& g_;
     const Particles<Dim>& ps_;
     const std::vector<Wall<Dim>>& walls_;
-    double t_, reach_ = 0;
+    double reach_ = 0;
   };
 
  private:

@@ -286,6 +286,7 @@ TEST(WallNeighbours, ThePlateFilterDropsThePairsThroughAPlate) {
   }
   const auto kernel = test::make<Kernel, 2>("cubic_spline");
   const double support = kernel->support();
+  const int before = omp_get_max_threads();
   for (const int threads : {1, 2}) {
     SCOPED_TRACE(std::to_string(threads) + " threads");
     omp_set_num_threads(threads);
@@ -303,7 +304,7 @@ TEST(WallNeighbours, ThePlateFilterDropsThePairsThroughAPlate) {
         for (Index i = 0; i < n; ++i)
           if ((ps.x.col(i) - back).norm() < 1e-12) of[std::size_t(g - n)] = {i, w};
       }
-    Index dropped = 0, ghost_pairs = 0;
+    Index ghost_pairs = 0, through = 0;  // through: the other pairs dropped
     for (Index i = 0; i < n; ++i) {
       const Vec<2> xi = ps.x.col(i);
       std::vector<Index> want, got;
@@ -321,8 +322,8 @@ TEST(WallNeighbours, ThePlateFilterDropsThePairsThroughAPlate) {
         } else {
           for (std::size_t p = 1; p < walls.size(); ++p)
             keep = keep && !walls[p].crossed(xi, t, xj, t);
+          through += !keep;
         }
-        dropped += !keep;
         if (keep) want.push_back(j);
       }
       for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e)
@@ -330,9 +331,11 @@ TEST(WallNeighbours, ThePlateFilterDropsThePairsThroughAPlate) {
       std::sort(got.begin(), got.end());
       ASSERT_EQ(got, want) << "row " << i;
     }
-    EXPECT_GT(dropped, 200);  // the test sees the filter at work
-    EXPECT_GT(ghost_pairs, 100);
+    // The test sees the filter at work (7540 pairs with a plate's ghost, 864 others dropped).
+    EXPECT_GT(ghost_pairs, 5000);
+    EXPECT_GT(through, 500);
   }
+  omp_set_num_threads(before);
 }
 
 }  // namespace
