@@ -39,6 +39,20 @@ Particles<2> line_of(Index n) {
   return ps;
 }
 
+/// A finite two-sided wall (a plate) through `point` with this normal and half extent, moving
+/// at `velocity` from t = 0.
+Wall<2> plate(const Vec<2>& point, const Vec<2>& normal, double half_extent,
+              const Vec<2>& velocity = Vec<2>::Zero()) {
+  Wall<2> w;
+  w.point = point;
+  w.normal = normal;
+  w.half_extent = half_extent;
+  w.two_sided = true;
+  w.velocity = velocity;
+  w.start_time = 0;
+  return w;
+}
+
 TEST(Particles, ResizeGhostsKeepsTheOwnedParticles) {
   const Index n = 300000;  // arrays of 2.4-4.8 MB: above kHugeBytes
   const Particles<2> ref = line_of(n);
@@ -71,13 +85,8 @@ TEST(MirrorGhosts, AppendsTheMirrorImageOfEveryParticleNearAWall) {
   const Index n = 2000;
   std::vector<Wall<2>> walls(2);
   // The plate first: the rows go by particle (the left wall's first), not wall by wall.
-  walls[0].name = "plate";  // a moving finite plate across the line
-  walls[0].point << 0.6, 0.5;
-  walls[0].normal << -1, 0;
-  walls[0].half_extent = 0.2;
-  walls[0].two_sided = true;
-  walls[0].velocity << 0.5, 0;
-  walls[0].start_time = 0;
+  walls[0] = plate({0.6, 0.5}, {-1, 0}, 0.2, {0.5, 0});  // moving, across the line
+  walls[0].name = "plate";
   walls[1].name = "left";  // infinite, at x = 0
   walls[1].normal << 1, 0;
   const double t = 0.1, support = 2;
@@ -217,11 +226,8 @@ std::vector<std::array<double, 3>> row(const Neighbours<2>& nb, const Points<2>&
 TEST(WallNeighbours, WithASkinThePairsOfAFullSearch) {
   const Index n = 1500;
   std::vector<Wall<2>> walls(2);
-  walls[0].normal << 1, 0;     // infinite, at x = 0
-  walls[1].point << 0.6, 0.5;  // a plate across the square
-  walls[1].normal << -1, 0;
-  walls[1].half_extent = 0.2;
-  walls[1].two_sided = true;
+  walls[0].normal << 1, 0;                     // infinite, at x = 0
+  walls[1] = plate({0.6, 0.5}, {-1, 0}, 0.2);  // across the square
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> unit(0.0, 1.0), factor(0.5, 1.5), kick(-1.0, 1.0);
   Particles<2> a;
@@ -266,16 +272,8 @@ TEST(WallNeighbours, ThePlateFilterDropsThePairsThroughAPlate) {
   const double t = 0.5;
   std::vector<Wall<2>> walls(3);
   walls[0].normal << 1, 0;  // infinite, at x = 0
-  walls[1].point << 0.55, 0.45;
-  walls[1].normal << -1, 0;
-  walls[1].half_extent = 0.2;
-  walls[1].two_sided = true;
-  walls[1].velocity << 0.1, 0.06;
-  walls[1].start_time = 0;
-  walls[2].point << 0.3, 0.75;
-  walls[2].normal << 0.6, 0.8;
-  walls[2].half_extent = 0.12;
-  walls[2].two_sided = true;
+  walls[1] = plate({0.55, 0.45}, {-1, 0}, 0.2, {0.1, 0.06});
+  walls[2] = plate({0.3, 0.75}, {0.6, 0.8}, 0.12);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> unit(0.0, 1.0), factor(0.5, 1.5);
   Particles<2> ps;
