@@ -219,13 +219,13 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
       }
     };
     // Rows [b, e) in the thread's direction, in blocks of whole rows of at most kPairBlock
-    // candidates, as in compute_pairs.
-    // The filter is asked which rows it applies to once for all of them (per block, about 9
-    // rows of the 10^4 explosion, it took 1.8-2.9 % of the run).
+    // candidates, as in compute_pairs. The filter is asked which rows it applies to once for
+    // all of them (asked per block, about 9 rows of the 10^4 explosion, it took 1.8-2.9 % of
+    // the run).
     const auto rows_of = [&](Index b, Index e) {
       bool* applies = filter ? buf.applies.get(e - b) : nullptr;
       if (filter) filter->applies(b, e, applies);
-      const auto flags = [&](Index from) { return filter ? applies + (from - b) : nullptr; };
+      const auto flags = [&](Index from) { return applies ? applies + (from - b) : nullptr; };
       if (backward) {
         for (Index end = e; end > b;) {
           const Index bb = pair_block_begin(co, end, b);
