@@ -56,7 +56,15 @@ bool VerletList<Dim>::valid(const Points<Dim>& x, const Scalars& h, double suppo
     }
     return violations;
   };
-  return parallel_reduce(n, 0L, count, [](long a, long b) { return a + b; }) == 0;
+  // Each thread the points it works on (points_of), as prepare copied them.
+  long violations = 0;
+  parallel_region([&](int t, int nt) {
+    long mine = 0;
+    points_of(all ? rows : points, n, t, nt, [&](Index b, Index e) { mine += count(b, e); });
+#pragma omp atomic
+    violations += mine;
+  });
+  return violations == 0;
 }
 
 template <int Dim>
@@ -67,9 +75,11 @@ void VerletList<Dim>::prepare(NeighbourSearch<Dim>& search, const Points<Dim>& x
   search.build(x, h, support * (1 + skin), rows, candidates_);
   resize_big(x0_, Dim, x.cols());
   resize_big(h0_, h.size(), 1);
-  parallel_chunks(x.cols(), [&](Index b, Index e) {  // each thread copies what it checks
-    x0_.middleCols(b, e - b) = x.middleCols(b, e - b);
-    h0_.segment(b, e - b) = h.segment(b, e - b);
+  parallel_region([&](int t, int nt) {  // each thread copies what it checks
+    points_of(rows, x.cols(), t, nt, [&](Index b, Index e) {
+      x0_.middleCols(b, e - b) = x.middleCols(b, e - b);
+      h0_.segment(b, e - b) = h.segment(b, e - b);
+    });
   });
   layout_ = layout;
   ++builds_;
@@ -88,10 +98,16 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
   if (buffers_.size() < std::size_t(threads)) buffers_.resize(std::size_t(threads));
   base_.assign(std::size_t(threads) + 1, 0);
   busy_.assign(std::size_t(threads), 0.0);
-  // Room for every candidate: what is never written is never mapped.
+  // Room for every candidate: what is never written is never mapped. Nothing in them is kept,
+  // so when they move they are emptied first: not copied.
   const Index* co = candidates_.offset.data();
-  out.j.resize(std::size_t(co[rows] - co[0]));
-  if (kernel) data.resize(out.j.size());
+  const std::size_t room = std::size_t(co[rows] - co[0]);
+  if (room > out.j.capacity()) out.j.clear();
+  out.j.resize(room);
+  if (kernel) {
+    if (room > data.capacity()) data.clear();
+    data.resize(room);
+  }
   // On 2 threads each thread takes its own rows, then helps with the other's (rows_, split at
   // the shared split); own_end and stolen_end are where each one's writes ended.
   rows_.reset(rows, chunk_begin(rows, 1, 2));

@@ -145,7 +145,7 @@ class Cspm : public Approximation<Dim> {
     BusyTimes busy;
     rows_.reset(n, split_.begin(n, 1, 2));
     parallel_region([&](int t, int nt) {
-      pack(chunk_begin(all, t, nt), chunk_begin(all, t + 1, nt));
+      points_of(n, all, t, nt, pack);
       region_barrier();
       const double start = omp_get_wtime();
       long mine = 0;  // fallbacks of this thread's rows

@@ -30,8 +30,9 @@ using cspm::Index;
 /// cells made the search 1.5-2x slower). Otherwise cells are hashed into a table of about 2 N
 /// buckets, so far-away particles cost neither time nor memory.
 /// Each row is in scan order (adjacent cells, then ascending index within a cell): it depends on
-/// the positions only. One pass fills per-thread buffers that are then concatenated. Buffers
-/// are kept between calls: no allocation after the first call at the same size.
+/// the positions only. One pass fills the rows (thread 0's in place, the others' in buffers of
+/// their own, appended after). Buffers are kept between calls: no allocation after the first
+/// call at the same size.
 template <int Dim>
 class CellList : public cspm::NeighbourSearch<Dim> {
  public:
@@ -71,8 +72,9 @@ class CellList : public cspm::NeighbourSearch<Dim> {
   }
 
  private:
-  /// Rows [0, rows) into out: one pass into per-thread buffers (contiguous row ranges), then
-  /// their concatenation.
+  /// Rows [0, rows) into out: one pass, thread 0 writing its rows into out.j and the others
+  /// into buffers of their own (contiguous row ranges), then the buffers appended. Alone, a
+  /// thread copied every entry once more: 4 ms per search of the 10^5 explosion.
   void fill_rows(double support, Index rows, cspm::Neighbours<Dim>& out) {
     const int threads = omp_get_max_threads();
     if (buffers_.size() < std::size_t(threads)) buffers_.resize(std::size_t(threads));
@@ -80,7 +82,7 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     Index* offset = out.offset.data();
     cspm::parallel_region([&](int t, int nt) {
       const Index first = cspm::chunk_begin(rows, t, nt), last = cspm::chunk_begin(rows, t + 1, nt);
-      cspm::BigVector<cspm::NeighbourIndex>& buf = buffers_[std::size_t(t)];
+      cspm::BigVector<cspm::NeighbourIndex>& buf = t == 0 ? out.j : buffers_[std::size_t(t)];
       Index end = 0;
       for (Index i = first; i < last; ++i) {
         end = scan(pos_[std::size_t(i)], support, buf, end);

@@ -50,9 +50,9 @@ class VelocitySmoothing : public Stabilizer<Dim> {
     double max_change = 0;
     parallel_region([&](int t, int nt) {
       const Index b = chunk_begin(n, t, nt), e = chunk_begin(n, t + 1, nt);
-      for (Index j = chunk_begin(ps.size(), t, nt), last = chunk_begin(ps.size(), t + 1, nt);
-           j < last; ++j)
-        volume_[std::size_t(j)] = ps.volume(j);
+      points_of(n, ps.size(), t, nt, [&](Index first, Index last) {
+        for (Index j = first; j < last; ++j) volume_[std::size_t(j)] = ps.volume(j);
+      });
       // Self terms W'(0, h'_i) of the thread's particles.
       kernel.evaluate(zeros_.data() + b, h_.data() + b, w0_.data() + b, dw0_.data() + b, e - b);
       region_barrier();

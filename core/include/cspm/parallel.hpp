@@ -116,6 +116,15 @@ class BusyTimes {
 /// wrote costs 2.6x more on the test machine, docs/performance.md). No result depends on the
 /// split (every loop is elementwise or joined in index order).
 Index chunk_begin(Index n, int t, int nt);
+/// f(b, e) for the points thread t of nt takes among n owned particles and their ghosts (all
+/// points, the owned first): its owned rows in the shared split, then that share of the ghosts
+/// (which come by particle). A split of all the points in one piece gave thread 0 the first
+/// ghost-count x share of thread 1's particles (602 of the 10^4 explosion's 10^4).
+template <class F>
+void points_of(Index n, Index all, int t, int nt, F&& f) {
+  f(chunk_begin(n, t, nt), chunk_begin(n, t + 1, nt));
+  if (all > n) f(n + chunk_begin(all - n, t, nt), n + chunk_begin(all - n, t + 1, nt));
+}
 /// Split::update of the shared split (the Verlet filter calls it, per evaluation).
 void rebalance(const double* seconds, int nt, const double* shares = nullptr);
 /// Back to equal shares: the shared split and every loop's own.

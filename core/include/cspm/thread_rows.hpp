@@ -1,5 +1,5 @@
-// Joining neighbour rows built in parallel: each thread fills a contiguous range of rows into
-// its own buffer, then the buffers are concatenated into Neighbours (offset, j) in row order.
+// Joining neighbour rows built in parallel: each thread fills a contiguous range of rows (thread
+// 0 into Neighbours::j itself, the others into buffers of their own), then the buffers follow.
 #pragma once
 
 #include <algorithm>
@@ -10,9 +10,10 @@
 namespace cspm {
 
 /// Call from every thread t of the nt of a parallel region (it holds a barrier), after thread t
-/// has written rows [first, last): their entries in buf[0, count) and out.offset[i + 1] relative
-/// to its buffer. Makes the offsets absolute and copies the entries into out.j. `base` (nt + 1
-/// entries, base[0] = 0) is shared by the threads.
+/// has written rows [first, last): their entries in buf[0, count) (thread 0: in out.j[0, count)
+/// itself, its rows come first; buf is then unused) and out.offset[i + 1] relative to its
+/// buffer. Makes the offsets absolute and copies the other threads' entries into out.j. `base`
+/// (nt + 1 entries, base[0] = 0) is shared by the threads.
 template <int Dim>
 void join_thread_rows(int t, int nt, Index first, Index last, const NeighbourIndex* buf,
                       Index count, std::vector<Index>& base, Neighbours<Dim>& out) {
@@ -20,8 +21,9 @@ void join_thread_rows(int t, int nt, Index first, Index last, const NeighbourInd
   region_barrier();
   region_single(t, [&] {  // then every thread sees the sizes
     for (int m = 0; m < nt; ++m) base[std::size_t(m) + 1] += base[std::size_t(m)];
-    out.j.resize(std::size_t(base[std::size_t(nt)]));
+    out.j.resize(std::size_t(base[std::size_t(nt)]));  // keeps thread 0's entries
   });
+  if (t == 0) return;
   const Index b = base[std::size_t(t)];
   for (Index i = first; i < last; ++i) out.offset[std::size_t(i) + 1] += b;
   std::copy(buf, buf + count, out.j.begin() + b);
