@@ -56,7 +56,7 @@ bool VerletList<Dim>::valid(const Points<Dim>& x, const Scalars& h, double suppo
     }
     return violations;
   };
-  // Each thread the points it works on (points_of), as prepare copied them.
+  // Each thread checks the points it works on (points_of), the ones prepare copied.
   long violations = 0;
   parallel_region([&](int t, int nt) {
     long mine = 0;
