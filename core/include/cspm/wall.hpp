@@ -75,17 +75,23 @@ struct Wall {
   bool crossed(const Vec<Dim>& y0, double t0, const Vec<Dim>& y1, double t1) const {
     const double d0 = distance(y0, t0), d1 = distance(y1, t1);
     if (!two_sided) return d1 < 0 && covers(y1, t1);
-    if ((d0 > 0) == (d1 > 0) || d0 == d1) return false;
-    const double s = d0 / (d0 - d1);  // where the straight path meets the plane
-    return covers(y0 + s * (y1 - y0), t0 + s * (t1 - t0));
+    double f;
+    return meets(d0, d1, f) && covers(y0 + f * (y1 - y0), t0 + f * (t1 - t0));
   }
   /// The same for a two-sided wall at one time, displaced by s, with d0 = distance_at(y0, s)
   /// (for a caller testing many y1 from one y0): the same result as crossed(y0, t, y1, t).
   bool crossed_at(const Vec<Dim>& y0, double d0, const Vec<Dim>& y1, const Vec<Dim>& s) const {
-    const double d1 = distance_at(y1, s);
+    double f;
+    return meets(d0, distance_at(y1, s), f) && covers_at(y0 + f * (y1 - y0), s);
+  }
+
+ private:
+  /// Whether a straight path from signed distance d0 to d1 crosses the plane, and where (f, the
+  /// fraction of the path).
+  static bool meets(double d0, double d1, double& f) {
     if ((d0 > 0) == (d1 > 0) || d0 == d1) return false;
-    const double f = d0 / (d0 - d1);
-    return covers_at(y0 + f * (y1 - y0), s);
+    f = d0 / (d0 - d1);
+    return true;
   }
 };
 
