@@ -76,10 +76,14 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
       const Vec<Dim> y = ps.x.col(i);
       const double d = wall.distance(y, t), reach = support * ps.h[i];
       // Needed at t: within support x h of the face the particle is on, over the wall.
-      spare_[std::size_t(k)] =
+      const bool spare =
           !((d >= 0 || wall.two_sided) && std::abs(d) < reach && wall.covers(y, t, reach));
+      spare_[std::size_t(k)] = spare;
       const Vec<Dim> vb = wall.velocity_at(t);
-      ps.x.col(gi) = y - 2 * d * nrm;
+      if (spare && rows == Rows::keep)  // hidden now: no search follows (hide_spare)
+        ps.x.col(gi).setConstant(INFINITY);
+      else
+        ps.x.col(gi) = y - 2 * d * nrm;
       ps.v.col(gi) = ps.v.col(i) - 2 * (ps.v.col(i) - vb).dot(nrm) * nrm;
       for (Scalars* f : {&ps.m, &ps.rho, &ps.u, &ps.p, &ps.c, &ps.h}) (*f)[gi] = (*f)[i];
       ps.flags[gi] = kFlagGhost;
@@ -287,33 +291,41 @@ void WallNeighbours<Dim>::candidates(Particles<Dim>& ps, double t, double scale)
   using Rows = typename MirrorGhosts<Dim>::Rows;
   const double support = kernel_.support();
   const Index n = ps.n_owned;
-  // scale x h, for the owned particles only before the ghosts are appended, for all after: h_
-  // keeps its length (owned + ghosts), so it is not allocated anew twice per call.
-  const auto lengths = [&](bool all) -> const Scalars& {
+  // scale x h: the owned particles' in parallel before the ghosts are appended, the ghosts'
+  // after (serially, the smoothing's two serial passes over all of them took 2 x 5-10 us per
+  // call of the 10^4 explosion). h_ grows in place and keeps what it holds.
+  const Scalars* owned_h = &ps.h;
+  if (scale != 1) {
+    if (h_.size() < n) conservative_resize_big(h_, n, 1);
+    parallel_chunks(
+        n, [&](Index b, Index e) { h_.segment(b, e - b) = scale * ps.h.segment(b, e - b); });
+    owned_h = &h_;
+  }
+  const auto all_lengths = [&]() -> const Scalars& {
     if (scale == 1) return ps.h;
-    const Index count = all ? ps.h.size() : n;
-    if (all ? h_.size() != count : h_.size() < count) resize_big(h_, count, 1);
-    h_.head(count) = scale * ps.h.head(count);
+    const Index all = ps.h.size();
+    conservative_resize_big(h_, all, 1);
+    h_.tail(all - n) = scale * ps.h.tail(all - n);
     return h_;
   };
   // While the owned particles keep the candidates valid and the walls stand where they did when
   // the ghost rows were chosen (with the candidates), no particle can need a ghost it has no
   // row for (MirrorGhosts::Rows::keep); and each ghost moved as its particle did.
   const bool keep = ghosts_.keepable(walls_, t, n) &&
-                    verlet_.valid(ps.x, lengths(false), support, skin_, n, ghosts_.layout(), n);
+                    verlet_.valid(ps.x, *owned_h, support, skin_, n, ghosts_.layout(), n);
   ghosts_.append(ps, walls_, t, scale * support, skin_, keep ? Rows::keep : Rows::check);
-  const Scalars* h = &lengths(true);
+  const Scalars* h = &all_lengths();
   if (keep) {
     verlet_.reuse();
   } else {
     // A search is due: the ghost rows too are chosen again, with their full margin.
     if (!ghosts_.renewed() && !verlet_.valid(ps.x, *h, support, skin_, n, ghosts_.layout())) {
       ghosts_.append(ps, walls_, t, scale * support, skin_, Rows::renew);
-      h = &lengths(true);
+      h = &all_lengths();
     }
     verlet_.prepare(search_, ps.x, *h, support, skin_, n, ghosts_.layout());
   }
-  ghosts_.hide_spare(ps);
+  if (!keep) ghosts_.hide_spare(ps);  // append hid them when it kept the rows
   plates_.emplace(ghosts_, ps, walls_, scale * support);
   ps_ = &ps;
   h_used_ = h;

@@ -29,7 +29,8 @@ class MirrorGhosts {
 
   /// How append treats the ghost rows: check that they hold every ghost needed (else choose
   /// them again), renew them (choose again), or keep them without a look at the particles
-  /// (for a caller that knows no particle can need a ghost it has no row for, see keepable).
+  /// (for a caller that knows no particle can need a ghost it has no row for, see keepable;
+  /// the spare rows then come hidden, as after hide_spare).
   enum class Rows { check, renew, keep };
   /// The ghosts of ps's owned particles appended to ps, rows [n_owned, size()) (resized to
   /// fit, the owned ones kept; none when disabled or no particle is within support x h of a

@@ -260,7 +260,7 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
       // Its own rows from the split outward (thread 0 down to 0, thread 1 up to `rows`), then
       // the other's from the far end, written from that end of the candidates' space (thread 1
       // forward from 0, thread 0 backward from its end): apart from everything else written,
-      // and moved next to the owner's rows after the region.
+      // and moved next to the owner's rows below.
       rows_.run(t, kGrain, rows_of, [&] {
         own_end[t] = k;
         k = backward ? co[rows] - co[0] : 0;
@@ -274,8 +274,24 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
     base_[std::size_t(t) + 1] = k;  // thread 1: its end; threads > 1: their counts
     busy_[std::size_t(t)] = omp_get_wtime() - start;
     if (t == 0) team_ = nt;
-    if (nt <= 2) return;
+    if (nt == 1) return;
     region_barrier();
+    if (nt == 2) {
+      // Each thread moves the rows it took next to the owner's (on thread 0 alone, after the
+      // region, this took 2.9 us per call of the 10^4 explosion): thread 1 the rows [0, m0) to
+      // end where thread 0's begin, thread 0 the rows [m1, rows) to begin where thread 1's end.
+      if (t == 1) {
+        const Index to = own_end[0] - stolen_end[1];
+        move_entries(out, data, kernel != nullptr, 0, stolen_end[1], to);
+        for (Index i = 1, m0 = rows_.met(0); i <= m0; ++i) off[i] += to;
+        off[0] = to;
+      } else {
+        const Index to = own_end[1] - stolen_end[0];
+        move_entries(out, data, kernel != nullptr, stolen_end[0], co[rows] - co[0], to);
+        for (Index i = rows_.met(1); i < rows; ++i) off[i + 1] += to;
+      }
+      return;
+    }
     region_single(t, [&] {  // then every thread sees where its rows go
       for (int m = 2; m < nt; ++m) base_[std::size_t(m) + 1] += base_[std::size_t(m)];
     });
@@ -288,16 +304,6 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
   });
   double shares[2];
   if (team_ == 2) {
-    // The rows [0, m0) thread 1 took end where thread 0's begin, rows [m1, rows) thread 0
-    // took begin where thread 1's end.
-    const Index m0 = rows_.met(0), m1 = rows_.met(1), end = co[rows] - co[0];
-    Index* off = out.offset.data();
-    const Index to0 = own_end[0] - stolen_end[1], to1 = own_end[1] - stolen_end[0];
-    move_entries(out, data, kernel != nullptr, 0, stolen_end[1], to0);
-    for (Index i = 1; i <= m0; ++i) off[i] += to0;
-    off[0] = to0;
-    move_entries(out, data, kernel != nullptr, stolen_end[0], end, to1);
-    for (Index i = m1; i < rows; ++i) off[i + 1] += to1;
     shares[0] = rows_.share(0);
     shares[1] = rows_.share(1);
   }

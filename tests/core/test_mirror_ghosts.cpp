@@ -186,7 +186,7 @@ TEST(MirrorGhosts, KeepsItsRowsWhileTheyHoldEveryGhostNeeded) {
   EXPECT_TRUE(ghosts.renewed());
   EXPECT_NE(ghosts.layout(), before);
   // keep: the same rows without a scan, written again from the particles; the spare ones
-  // (2-4, beyond support x h since the move away) hidden.
+  // (2-4, beyond support x h since the move away) hidden by append itself.
   EXPECT_TRUE(ghosts.keepable(walls, 0, n));
   ps.resize_ghosts(0);
   ps.x(1, 7) += 1e-3;
@@ -194,7 +194,6 @@ TEST(MirrorGhosts, KeepsItsRowsWhileTheyHoldEveryGhostNeeded) {
   EXPECT_FALSE(ghosts.renewed());
   EXPECT_EQ(ghosts.layout(), before + 1);
   EXPECT_EQ(sources(ps), (std::vector<Index>{0, 1, 2, 3, 4, 7}));
-  ghosts.hide_spare(ps);
   for (const Index k : {0, 1, 5}) {  // rows of particles 0, 1, 7
     const Index i = sources(ps)[std::size_t(k)];
     EXPECT_NEAR((ps.x.col(n + k) - Vec<2>(-ps.x(0, i), ps.x(1, i))).norm(), 0, 1e-15) << k;

@@ -252,7 +252,10 @@ T parallel_reduce(Index n, T value, Chunk&& chunk, Join&& join) {
 }
 
 /// out = what collect(i, out) appends for i = 0, 1, ..., n - 1, in that order, computed in
-/// parallel: each thread fills its own buffer for a contiguous range, then they are joined.
+/// parallel: each thread fills its own buffer for a contiguous range, and the calling thread
+/// joins them after the region, in thread order. (Joined in the region by an ordered loop,
+/// libgomp's ordered section and barrier, the wall contacts of the 10^4 explosion took 7.9-9.4
+/// ms per 5 runs on 2 threads, 5.5-5.7 ms joined after it.)
 template <class T, class F>
 void parallel_collect(Index n, std::vector<T>& out, F&& collect) {
   out.clear();
@@ -261,16 +264,16 @@ void parallel_collect(Index n, std::vector<T>& out, F&& collect) {
     return;
   }
   static thread_local std::vector<T> buf;  // per thread and element type, kept between calls
-  parallel_region([&](int t, int nt) {
+  static thread_local std::vector<std::vector<T>*> parts;  // the calling thread's
+  parts.assign(std::size_t(omp_get_max_threads()), nullptr);
+  parallel_region([&, of = parts.data()](int t, int nt) {
     buf.clear();
     for (Index i = chunk_begin(n, t, nt), last = chunk_begin(n, t + 1, nt); i < last; ++i)
       collect(i, buf);
-#pragma omp for ordered schedule(static, 1)
-    for (int k = 0; k < nt; ++k) {
-#pragma omp ordered
-      out.insert(out.end(), buf.begin(), buf.end());
-    }
+    of[t] = &buf;
   });
+  for (const std::vector<T>* b : parts)
+    if (b) out.insert(out.end(), b->begin(), b->end());
 }
 
 }  // namespace cspm
