@@ -11,25 +11,35 @@ namespace cspm {
 
 struct ZeroNormalStats {
   double corrected = 0, put_back = 0;
+  ZeroNormalStats& operator+=(const ZeroNormalStats& o) {
+    corrected += o.corrected;
+    put_back += o.put_back;
+    return *this;
+  }
   std::map<std::string, double> as_map(const std::string& prefix) const {
     return {{prefix + "_normal_velocity_corrections", corrected},
             {prefix + "_particles_put_back_on_wall", put_back}};
   }
 };
 
+/// The condition for one contact c.
+template <int Dim>
+void impose_zero_normal_velocity(Particles<Dim>& ps, const WallContact<Dim>& c,
+                                 ZeroNormalStats& stats) {
+  auto v = ps.v.col(c.particle);
+  v -= (v - c.wall_velocity).dot(c.normal) * c.normal;
+  ps.flags[c.particle] |= kFlagBoundary;
+  stats.corrected += 1;
+  if (c.distance < 0) {  // crossed within the step: back onto the wall's face
+    ps.x.col(c.particle) -= c.distance * c.normal;
+    stats.put_back += 1;
+  }
+}
+
 template <int Dim>
 void impose_zero_normal_velocity(Particles<Dim>& ps, const std::vector<WallContact<Dim>>& contacts,
                                  ZeroNormalStats& stats) {
-  for (const auto& c : contacts) {
-    auto v = ps.v.col(c.particle);
-    v -= (v - c.wall_velocity).dot(c.normal) * c.normal;
-    ps.flags[c.particle] |= kFlagBoundary;
-    stats.corrected += 1;
-    if (c.distance < 0) {  // crossed within the step: back onto the wall's face
-      ps.x.col(c.particle) -= c.distance * c.normal;
-      stats.put_back += 1;
-    }
-  }
+  for (const auto& c : contacts) impose_zero_normal_velocity(ps, c, stats);
 }
 
 }  // namespace cspm

@@ -14,8 +14,10 @@ class ZeroNormalVelocity : public BoundaryTreatment<Dim> {
   explicit ZeroNormalVelocity(const Params& p) : reach_(p.real("reach")) {}
 
   void after_step(Particles<Dim>& ps, const StepContext<Dim>& ctx) override {
-    find_wall_contacts(ps, *ctx.walls, ctx.t + ctx.dt, reach_, contacts_);
-    impose_zero_normal_velocity(ps, contacts_, stats_);
+    stats_ = for_each_wall_contact(ps, *ctx.walls, ctx.t + ctx.dt, reach_, stats_,
+                                   [&](const WallContact<Dim>& c, ZeroNormalStats& s) {
+                                     impose_zero_normal_velocity(ps, c, s);
+                                   });
   }
 
   std::map<std::string, double> statistics() const override {
@@ -25,7 +27,6 @@ class ZeroNormalVelocity : public BoundaryTreatment<Dim> {
  private:
   double reach_;
   ZeroNormalStats stats_;
-  std::vector<WallContact<Dim>> contacts_;
 };
 
 }  // namespace

@@ -2,6 +2,7 @@
 // probe, against the exact per-particle tests they screen for: many particles around fixed,
 // moving and two-sided walls.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <cspm/wall_contact.hpp>
@@ -92,6 +93,41 @@ TEST(WallScreens, ContactsAreThoseOfTheExactTest) {
         EXPECT_EQ(got[k].wall_velocity, want[k].wall_velocity);
       }
     }
+}
+
+// for_each_wall_contact acts once on each contact of find_wall_contacts, on 1 and 2 threads
+// (and in a team), and sums the tallies: act records, per particle, the walls it was called
+// for (each particle only by the thread acting on it).
+TEST(WallScreens, ForEachContactActsOnceOnEachContact) {
+  const auto ws = walls();
+  const Particles<2> ps = cloud(3000, 7);
+  const double t = 0.3, reach = 1.0;
+  std::vector<cspm::WallContact<2>> list;
+  cspm::find_wall_contacts(ps, ws, t, reach, list);
+  std::vector<std::vector<int>> want(std::size_t(ps.n_owned));
+  for (const auto& c : list) want[std::size_t(c.particle)].push_back(c.wall);
+  const int saved = omp_get_max_threads();
+  for (const int threads : {1, 2})
+    for (const bool team : {false, true}) {
+      SCOPED_TRACE(std::to_string(threads) + " threads" + (team ? ", in a team" : ""));
+      omp_set_num_threads(threads);
+      std::vector<std::vector<int>> got(std::size_t(ps.n_owned));
+      long count = 0;
+      const auto run = [&] {
+        count = cspm::for_each_wall_contact(ps, ws, t, reach, 5L,
+                                            [&](const cspm::WallContact<2>& c, long& n) {
+                                              got[std::size_t(c.particle)].push_back(c.wall);
+                                              ++n;
+                                            });
+      };
+      if (team)
+        cspm::with_team(run);
+      else
+        run();
+      EXPECT_EQ(count, 5 + long(list.size()));
+      EXPECT_EQ(got, want);
+    }
+  omp_set_num_threads(saved);
 }
 
 // The probe's largest pressure within 2 dn_i of a wall's face is the exact rule's, wall by wall,

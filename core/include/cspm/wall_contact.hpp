@@ -59,6 +59,44 @@ void screen_near(const Particles<Dim>& ps, const Wall<Dim>& wall, double t, doub
     near[k] |= ((wall.two_sided ? std::abs(d[k]) : d[k]) < reach * dn[k] + tol) ? bit : Mask(0);
 }
 
+/// found(contact) for each contact of the owned particles of block `block` (particles from
+/// block x kScreenBlock) with the walls at time t, as find_wall_contacts defines them, in its
+/// order. The block is screened wall by wall (bit w of near[k]: particle k may touch wall w),
+/// then the exact test where a particle may. Every particle through the exact test took 2.6 %
+/// of the 10^4 explosion's samples on 1 thread (5 walls).
+template <int Dim, class Found>
+void block_wall_contacts(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t,
+                         double reach, Index block, Found&& found) {
+  constexpr std::size_t kScreened = 32;  // walls past these take the exact test everywhere
+  const Index i0 = block * kScreenBlock, len = std::min(kScreenBlock, ps.n_owned - i0);
+  double dn[kScreenBlock];
+  std::uint32_t near[kScreenBlock] = {};
+  const double dn_max = local_spacings(ps, i0, len, dn);
+  for (std::size_t w = 0; w < std::min(walls.size(), kScreened); ++w)
+    screen_near(ps, walls[w], t, reach, i0, len, dn, dn_max, std::uint32_t(1) << w, near);
+  for (Index k = 0; k < len; ++k) {
+    if (near[k] == 0 && walls.size() <= kScreened) continue;
+    const Index i = i0 + k;
+    const Vec<Dim> y = ps.x.col(i);
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      if (w < kScreened && !(near[k] >> w & 1)) continue;
+      const Wall<Dim>& wall = walls[w];
+      double dist = wall.distance(y, t);
+      Vec<Dim> nrm = wall.normal;
+      if (wall.two_sided && dist < 0) {
+        dist = -dist;
+        nrm = -nrm;
+      }
+      if (dist >= reach * dn[k] || !wall.covers(y, t, dn[k])) continue;
+      found(WallContact<Dim>{i, int(w), dist, dn[k], nrm, wall.velocity_at(t)});
+    }
+  }
+}
+
+inline Index wall_contact_blocks(Index n) {
+  return (n + kScreenBlock - 1) / kScreenBlock;
+}
+
 /// Contacts of owned particles with the walls at time t: every particle closer than reach x dn_i
 /// to a wall's face it is on, or behind a one-sided wall (any depth; for a two-sided wall the
 /// side is where the particle is, so "behind" is not defined), in particle order. A particle
@@ -66,36 +104,34 @@ void screen_near(const Particles<Dim>& ps, const Wall<Dim>& wall, double t, doub
 template <int Dim>
 void find_wall_contacts(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t,
                         double reach, std::vector<WallContact<Dim>>& out) {
-  // Blocks of particles, screened wall by wall (bit w of near[k]: particle k may touch wall w),
-  // then the exact test where a particle may. Every particle through the exact test took 2.6 %
-  // of the 10^4 explosion's samples on 1 thread (5 walls).
-  constexpr std::size_t kScreened = 32;  // walls past these take the exact test everywhere
-  const Index n = ps.n_owned;
-  parallel_collect((n + kScreenBlock - 1) / kScreenBlock, out, [&](Index block, auto& found) {
-    const Index i0 = block * kScreenBlock, len = std::min(kScreenBlock, n - i0);
-    double dn[kScreenBlock];
-    std::uint32_t near[kScreenBlock] = {};
-    const double dn_max = local_spacings(ps, i0, len, dn);
-    for (std::size_t w = 0; w < std::min(walls.size(), kScreened); ++w)
-      screen_near(ps, walls[w], t, reach, i0, len, dn, dn_max, std::uint32_t(1) << w, near);
-    for (Index k = 0; k < len; ++k) {
-      if (near[k] == 0 && walls.size() <= kScreened) continue;
-      const Index i = i0 + k;
-      const Vec<Dim> y = ps.x.col(i);
-      for (std::size_t w = 0; w < walls.size(); ++w) {
-        if (w < kScreened && !(near[k] >> w & 1)) continue;
-        const Wall<Dim>& wall = walls[w];
-        double dist = wall.distance(y, t);
-        Vec<Dim> nrm = wall.normal;
-        if (wall.two_sided && dist < 0) {
-          dist = -dist;
-          nrm = -nrm;
-        }
-        if (dist >= reach * dn[k] || !wall.covers(y, t, dn[k])) continue;
-        found.push_back({i, int(w), dist, dn[k], nrm, wall.velocity_at(t)});
-      }
-    }
+  parallel_collect(wall_contact_blocks(ps.n_owned), out, [&](Index block, auto& list) {
+    block_wall_contacts(ps, walls, t, reach, block,
+                        [&](const WallContact<Dim>& c) { list.push_back(c); });
   });
+}
+
+/// act(c, tally) for every contact c of find_wall_contacts, in parallel, on the thread that
+/// found it, once its block's contacts are found: act may change c's particle and the tally
+/// (a T with +=) only. Returns `tally` plus the threads' tallies. A list of the contacts made
+/// for thread 0 to act on (the 10^4 explosion's 5 walls: about 400 contacts per step) took 10 us
+/// per step on 2 threads, since thread 0 then read the list and particles the other core wrote.
+template <int Dim, class T, class Act>
+T for_each_wall_contact(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t,
+                        double reach, T tally, Act&& act) {
+  const Index blocks = wall_contact_blocks(ps.n_owned);
+  parallel_region([&](int th, int nth) {
+    static thread_local std::vector<WallContact<Dim>> found;  // a block's (kept between calls)
+    T mine{};
+    for (Index b = chunk_begin(blocks, th, nth), e = chunk_begin(blocks, th + 1, nth); b < e; ++b) {
+      found.clear();
+      block_wall_contacts(ps, walls, t, reach, b,
+                          [&](const WallContact<Dim>& c) { found.push_back(c); });
+      for (const WallContact<Dim>& c : found) act(c, mine);
+    }
+#pragma omp critical(cspm_for_each_wall_contact)
+    tally += mine;
+  });
+  return tally;
 }
 
 }  // namespace cspm
