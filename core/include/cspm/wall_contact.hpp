@@ -93,6 +93,7 @@ void block_wall_contacts(const Particles<Dim>& ps, const std::vector<Wall<Dim>>&
   }
 }
 
+/// How many blocks of kScreenBlock particles n owned particles make.
 inline Index wall_contact_blocks(Index n) {
   return (n + kScreenBlock - 1) / kScreenBlock;
 }
