@@ -102,12 +102,12 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
   // so when they move they are emptied first: not copied.
   const Index* co = candidates_.offset.data();
   const std::size_t room = std::size_t(co[rows] - co[0]);
-  if (room > out.j.capacity()) out.j.clear();
-  out.j.resize(room);
-  if (kernel) {
-    if (room > data.capacity()) data.clear();
-    data.resize(room);
-  }
+  const auto fit = [room](auto& v) {
+    if (room > v.capacity()) v.clear();
+    v.resize(room);
+  };
+  fit(out.j);
+  if (kernel) fit(data);
   // On 2 threads each thread takes its own rows, then helps with the other's (rows_, split at
   // the shared split); own_end and stolen_end are where each one's writes ended.
   rows_.reset(rows, chunk_begin(rows, 1, 2));
