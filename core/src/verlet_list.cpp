@@ -99,11 +99,16 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
   base_.assign(std::size_t(threads) + 1, 0);
   busy_.assign(std::size_t(threads), 0.0);
   // Room for every candidate: what is never written is never mapped. Nothing in them is kept,
-  // so when they move they are emptied first: not copied.
+  // so when they move they are emptied first: not copied. And they get a quarter more room
+  // than they need then: with just that, each of the 10^4 explosion's 35 searches per 5 runs
+  // on 2 threads mapped both anew and unmapped the old ones, 73 us on thread 0 alone.
   const Index* co = candidates_.offset.data();
   const std::size_t room = std::size_t(co[rows] - co[0]);
   const auto fit = [room](auto& v) {
-    if (room > v.capacity()) v.clear();
+    if (room > v.capacity()) {
+      v.clear();
+      v.reserve(room + room / 4);
+    }
     v.resize(room);
   };
   fit(out.j);

@@ -377,4 +377,28 @@ TEST(VerletList, SameRowsAndPairDataAsAFreshSearch) {
   EXPECT_LT(verlet.builds(), verlet.updates());  // the small ones did not
 }
 
+// A new search with a few more candidates writes its rows where the last ones were: the rows
+// and pair data got room to grow when they were last moved (each move maps and faults anew).
+TEST(VerletList, RowsHaveRoomForSomeMoreCandidates) {
+  auto cl = search<2>("cell_list");
+  const auto kernel = cspm::test::make<cspm::Kernel, 2>("cubic_spline");
+  auto l = random_layout<2>(3000, 11, 0);
+  cspm::VerletList<2> verlet;
+  Neighbours<2> got;
+  verlet.update(*cl, l.x, l.h, kSupport, 0.2, 3000, 0, got, nullptr, kernel.get(),
+                cspm::PairData::gradients);
+  const Index before = got.entries();
+  const auto* rows_at = got.j.data();
+  const double* data_at = got.dwdr_r.data();
+  l.h *= 1.03;  // about 6 % more candidates, searched again (a new layout)
+  verlet.update(*cl, l.x, l.h, kSupport, 0.2, 3000, 1, got, nullptr, kernel.get(),
+                cspm::PairData::gradients);
+  EXPECT_GT(got.entries(), before);
+  EXPECT_EQ(got.j.data(), rows_at);
+  EXPECT_EQ(got.dwdr_r.data(), data_at);
+  Neighbours<2> ref;
+  cl->build(l.x, l.h, kSupport, 3000, ref);
+  expect_same_rows(ref, got);
+}
+
 }  // namespace
