@@ -110,11 +110,11 @@ class BusyTimes {
   int team_ = 1;
 };
 
-/// Where thread t of nt starts in [0, n) in the shared split: the pair loops (the Verlet filter,
-/// CSPM, the ghosts, smoothing) give thread t [chunk_begin(n, t, nt), chunk_begin(n, t + 1, nt)),
-/// so each thread keeps working on the rows whose pairs it wrote (reading data another core
-/// wrote costs 2.6x more on the test machine, docs/performance.md). No result depends on the
-/// split (every loop is elementwise or joined in index order).
+/// Where thread t of nt starts in [0, n) in the shared split: the particle loops (the Verlet
+/// filter, the ghosts, smoothing, parallel_chunks) give thread t [chunk_begin(n, t, nt),
+/// chunk_begin(n, t + 1, nt)), so each thread keeps working on the rows whose pairs it wrote
+/// (see parallel_chunks). No result depends on the split (every loop is elementwise or joined
+/// in index order).
 Index chunk_begin(Index n, int t, int nt);
 /// f(b, e) for the points thread t of nt takes among n owned particles and their ghosts (all
 /// points, the owned first): its owned rows in the shared split, then that share of the ghosts
@@ -211,24 +211,15 @@ class TwoThreadRows {
 };
 
 /// Calls f(begin, end) once per thread, for contiguous ranges of [0, n) in thread order, in
-/// parallel (elementwise work only). Each such loop (each F) has a split of its own, balanced
-/// by its own times: the 10^5 explosion on 2 threads took 2 % less than with the shared split.
-/// The times run from the region's start, not each thread's (a thread that starts later gets
-/// less: 0.98 of the 10^4 explosion's time on 2 threads).
+/// parallel (elementwise work only): the ranges of the shared split (chunk_begin), so that each
+/// thread writes the rows it wrote and read in the other loops. A line that the other core read
+/// since this one last wrote it costs 10-16x a line only this core held (`cspm_microbench
+/// --benchmark_filter=HostWriteAfter`: 10.5-11.5 ns against 0.65-1.0). With a split of its own
+/// per loop, balanced by the loop's own times, the splits of the 10^4 explosion lay a median
+/// 1 776 rows apart.
 template <class F>
 void parallel_chunks(Index n, F&& f) {
-  static Split split;  // this loop's (one per F)
-  BusyTimes busy;
-  const double start = omp_get_max_threads() > 1 ? omp_get_wtime() : 0;
-  parallel_region([&](int t, int nt) {
-    if (nt == 1) {  // alone: nothing to balance
-      f(Index(0), n);
-      return;
-    }
-    f(split.begin(n, t, nt), split.begin(n, t + 1, nt));
-    busy.record(t, nt, start);
-  });
-  busy.update(split);
+  parallel_region([&](int t, int nt) { f(chunk_begin(n, t, nt), chunk_begin(n, t + 1, nt)); });
 }
 
 /// f(i) for every i in [0, n), over the ranges of parallel_chunks.
