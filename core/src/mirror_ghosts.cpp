@@ -24,7 +24,8 @@ bool MirrorGhosts<Dim>::keepable(const std::vector<Wall<Dim>>& walls, double t, 
 
 template <int Dim>
 void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t,
-                               double support, double margin, Rows rows) {
+                               double support, double margin, Rows rows, Scalars* scaled,
+                               double scale) {
   const Index n = ps.n_owned;
   shifts_.resize(walls.size());
   plates_.clear();
@@ -39,16 +40,23 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
     spare_.clear();
     rows_for_ = -1;
     ps.resize_ghosts(0);
+    if (scaled) conservative_resize_big(*scaled, n, 1);
+    max_h_ = plates_.empty() || n == 0 ? 0.0 : ps.h.head(n).maxCoeff();
     return;
   }
   const int threads = omp_get_max_threads();
   if (scans_.size() < std::size_t(threads)) scans_.resize(std::size_t(threads));
   Index g = 0;
+  int team = 1;
   // One region: unless the rows are kept, each thread scans its contiguous share of the
   // particles (so the ghosts come by particle, then wall, once the threads' lists are joined in
-  // order); then each writes the ghosts of its share.
+  // order); then each writes the ghosts of its share. With plates, each also takes the largest
+  // h of its share (serially, thread 0 read the lines of every ghost's h, which made the other
+  // core's next write of them wait, parallel.hpp).
   parallel_region([&](int th, int nth) {  // (t is the time here)
     const Index first = chunk_begin(n, th, nth), end = chunk_begin(n, th + 1, nth);
+    if (!plates_.empty())
+      scans_[std::size_t(th)].max_h = end > first ? ps.h.segment(first, end - first).maxCoeff() : 0;
     if (rows != Rows::keep) {
       scan(ps, walls, support, margin, th, nth);
       region_barrier();
@@ -57,7 +65,9 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
       if (rows != Rows::keep) choose(walls, n, nth, rows == Rows::renew);
       g = Index(source_.size());
       ps.resize_ghosts(g);  // the owned particles first, then the ghosts
+      if (scaled) conservative_resize_big(*scaled, n + g, 1);
       spare_.resize(std::size_t(g));
+      team = nth;
     });
     // Only the ghosts of its own particles, rows in one piece (the rows ascend by source): a
     // thread that read another's particle (a source on the far wall) made the owner's next
@@ -88,8 +98,12 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
       for (Scalars* f : {&ps.m, &ps.rho, &ps.u, &ps.p, &ps.c, &ps.h}) (*f)[gi] = (*f)[i];
       ps.flags[gi] = kFlagGhost;
       for (auto& [name, f] : ps.fields) f[gi] = f[i];
+      if (scaled) (*scaled)[gi] = scale * ps.h[i];
     }
   });
+  max_h_ = 0;
+  for (int m = 0; m < team && !plates_.empty(); ++m)
+    max_h_ = std::max(max_h_, scans_[std::size_t(m)].max_h);
 }
 
 template <int Dim>
@@ -222,7 +236,7 @@ template <int Dim>
 MirrorGhosts<Dim>::PlateFilter::PlateFilter(const MirrorGhosts& g, const Particles<Dim>& ps,
                                             const std::vector<Wall<Dim>>& walls, double support)
     : g_(g), ps_(ps), walls_(walls) {
-  if (any() && ps.size() > 0) reach_ = 2 * support * ps.h.maxCoeff();  // serial: 1-2 us
+  reach_ = 2 * support * g.max_h_;  // the ghosts' h are their sources'
 }
 
 template <int Dim>
@@ -291,37 +305,29 @@ void WallNeighbours<Dim>::candidates(Particles<Dim>& ps, double t, double scale)
   using Rows = typename MirrorGhosts<Dim>::Rows;
   const double support = kernel_.support();
   const Index n = ps.n_owned;
-  // scale x h: the owned particles' in parallel before the ghosts are appended, the ghosts'
-  // after (serially, the smoothing's two serial passes over all of them took 2 x 5-10 us per
-  // call of the 10^4 explosion). h_ grows in place and keeps what it holds.
-  const Scalars* owned_h = &ps.h;
-  if (scale != 1) {
+  // scale x h: the owned particles' before the ghosts are appended, the ghosts' by append
+  // (each by the thread that writes the ghost: a serial pass over them on thread 0 made the
+  // other core's next writes of them wait). h_ grows in place and keeps what it holds.
+  Scalars* scaled = scale != 1 ? &h_ : nullptr;
+  if (scaled) {
     if (h_.size() < n) conservative_resize_big(h_, n, 1);
     parallel_chunks(
         n, [&](Index b, Index e) { h_.segment(b, e - b) = scale * ps.h.segment(b, e - b); });
-    owned_h = &h_;
   }
-  const auto all_lengths = [&]() -> const Scalars& {
-    if (scale == 1) return ps.h;
-    const Index all = ps.h.size();
-    conservative_resize_big(h_, all, 1);
-    h_.tail(all - n) = scale * ps.h.tail(all - n);
-    return h_;
-  };
+  const Scalars* h = scaled ? scaled : &ps.h;  // the ghosts' too, once appended
   // While the owned particles keep the candidates valid and the walls stand where they did when
   // the ghost rows were chosen (with the candidates), no particle can need a ghost it has no
   // row for (MirrorGhosts::Rows::keep); and each ghost moved as its particle did.
   const bool keep = ghosts_.keepable(walls_, t, n) &&
-                    verlet_.valid(ps.x, *owned_h, support, skin_, n, ghosts_.layout(), n);
-  ghosts_.append(ps, walls_, t, scale * support, skin_, keep ? Rows::keep : Rows::check);
-  const Scalars* h = &all_lengths();
+                    verlet_.valid(ps.x, *h, support, skin_, n, ghosts_.layout(), n);
+  ghosts_.append(ps, walls_, t, scale * support, skin_, keep ? Rows::keep : Rows::check, scaled,
+                 scale);
   if (keep) {
     verlet_.reuse();
   } else {
     // A search is due: the ghost rows too are chosen again, with their full margin.
     if (!ghosts_.renewed() && !verlet_.valid(ps.x, *h, support, skin_, n, ghosts_.layout())) {
-      ghosts_.append(ps, walls_, t, scale * support, skin_, Rows::renew);
-      h = &all_lengths();
+      ghosts_.append(ps, walls_, t, scale * support, skin_, Rows::renew, scaled, scale);
     }
     verlet_.prepare(search_, ps.x, *h, support, skin_, n, ghosts_.layout());
   }

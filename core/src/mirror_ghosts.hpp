@@ -39,9 +39,12 @@ class MirrorGhosts {
   /// wall; chosen again, it takes every particle within support x h x (1 + margin) of the
   /// wall, on either side. So the rows, and the neighbour candidates among them, change far
   /// less often than the ghosts needed (the 10^4 explosion: 12 of its 18 Verlet builds came
-  /// from a changed ghost list). Rows not needed at t are spare (hide_spare).
+  /// from a changed ghost list). Rows not needed at t are spare (hide_spare). `scaled`, if
+  /// given (scale x h of the owned particles, at least n_owned entries), is resized with ps and
+  /// gets scale x h of the ghosts, each from the thread that writes the ghost.
   void append(Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t, double support,
-              double margin = 0, Rows rows = Rows::check);
+              double margin = 0, Rows rows = Rows::check, Scalars* scaled = nullptr,
+              double scale = 1);
   /// Whether Rows::keep may be asked: the rows were chosen for ps's n owned particles and these
   /// walls, and every wall stands where it stood then (shift(t) the same). With a Verlet list
   /// built at the same positions (skin = margin) and still valid for the owned particles, each
@@ -68,8 +71,9 @@ class MirrorGhosts {
                 const std::vector<Wall<Dim>>& walls, double support);
     /// Whether any wall is a plate (else the filter drops nothing).
     bool any() const { return !g_.plates_.empty(); }
-    /// The rows within 2R of a plate (R = support x max h, the longest pair): only they can hold
-    /// a pair through it or a plate's ghost (itself within R of the plate).
+    /// The rows within 2R of a plate (R = support x max h of the last append, the longest
+    /// pair): only they can hold a pair through it or a plate's ghost (itself within R of the
+    /// plate).
     void applies(Index first, Index last, bool* to) const override;
     void keep(Index i, const NeighbourIndex* j, Index count, bool* to) const override;
 
@@ -88,6 +92,7 @@ class MirrorGhosts {
   std::vector<Vec<Dim>> chosen_shifts_;  // the walls' displacements then
   std::vector<Vec<Dim>> shifts_;         // wall displacements at the build's t
   std::vector<std::size_t> plates_;      // the two-sided walls
+  double max_h_ = 0;                     // of the owned particles at the last append (plates)
   // One thread's (particle, wall) pairs of ghosts needed, and within the margin, in particle
   // order; and its scan's masks and lists of a block of particles (need and near per wall, any
   // wall). A cache line of its own: with two in one line, each append moved it between the cores
@@ -100,6 +105,7 @@ class MirrorGhosts {
     };
     List needed, wide;
     List block_needed, block_wide;  // a block's: at most kScanBlock x walls pairs
+    double max_h = 0;               // of the thread's owned particles (with plates only)
     std::vector<std::array<bool, kScanBlock>> need, near;
     std::array<bool, kScanBlock + 8> any;
   };

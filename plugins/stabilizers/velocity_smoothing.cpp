@@ -33,14 +33,18 @@ class VelocitySmoothing : public Stabilizer<Dim> {
     // provides them, so a wall particle's average is not one-sided; at the end of the step.
     if (ctx.wall_search)  // the ghosts go into ps
       ctx.wall_search->build(ps, ctx.t + ctx.dt, h_factor_, PairData::values, nb_);
-    // h' of ps's points (the wall search scales its own)
-    resize_big(h_, ps.size(), 1);
-    parallel_chunks(ps.size(), [&](Index b, Index e) {
-      h_.segment(b, e - b) = h_factor_ * ps.h.segment(b, e - b);
-    });
-    if (!ctx.wall_search)
+    // h' of every point for a search of its own; with the wall search (which scales its own),
+    // of the owned particles only, for the self terms below.
+    if (!ctx.wall_search) {
+      resize_big(h_, ps.size(), 1);
+      parallel_chunks(ps.size(), [&](Index b, Index e) {
+        h_.segment(b, e - b) = h_factor_ * ps.h.segment(b, e - b);
+      });
       verlet_.update(*ctx.search, ps.x, h_, kernel.support(), ctx.neighbour_skin, n, 0, nb_,
                      nullptr, &kernel, PairData::values);
+    } else {
+      resize_big(h_, n, 1);
+    }
 
     if (zeros_.size() != n) zero_big(zeros_, n, 1);
     resize_big(w0_, n, 1);
@@ -50,6 +54,7 @@ class VelocitySmoothing : public Stabilizer<Dim> {
     double max_change = 0;
     parallel_region([&](int t, int nt) {
       const Index b = chunk_begin(n, t, nt), e = chunk_begin(n, t + 1, nt);
+      if (ctx.wall_search) h_.segment(b, e - b) = h_factor_ * ps.h.segment(b, e - b);
       points_of(n, ps.size(), t, nt, [&](Index first, Index last) {
         for (Index j = first; j < last; ++j) volume_[std::size_t(j)] = ps.volume(j);
       });
@@ -93,7 +98,7 @@ class VelocitySmoothing : public Stabilizer<Dim> {
   double h_factor_;
   VerletList<Dim> verlet_;  // without the run's wall search (unit tests): candidates of the h' set
   Neighbours<Dim> nb_;      // the h' neighbour set (self excluded, as in the main set)
-  Scalars h_;               // h'_i of ps's points
+  Scalars h_;               // h'_i of ps's points (with a wall search: of the owned ones)
   Scalars zeros_, w0_, dw0_;
   Points<Dim> v_new_;
   std::vector<double> volume_;  // V_j = m_j / rho_j
