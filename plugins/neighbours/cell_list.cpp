@@ -47,7 +47,7 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     out.offset[0] = 0;
     if (!(support > 0)) throw std::invalid_argument("cell_list: the kernel support must be > 0");
     double lo[Dim] = {}, hi[Dim] = {};
-    const double hmax = n > 0 ? bounding_box(x, h, lo, hi) : 0.0;
+    const double hmax = n > 0 ? bounding_box(x, h, rows, lo, hi) : 0.0;
     const double reach = support * hmax;  // the largest pair distance that can be a neighbour
     if (n == 0 || !(reach > 0)) {
       std::fill(out.offset.begin(), out.offset.end(), Index(0));
@@ -164,26 +164,41 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     }
   }
 
-  /// Corners of the box of x into lo and hi; returns max h. Non-finite input is an error (a NaN
-  /// would make the cell index undefined).
-  static double bounding_box(const cspm::Points<Dim>& x, const cspm::Scalars& h, double* lo,
-                             double* hi) {
+  /// Corners of the box of x into lo and hi; returns max h. Each thread takes the points it
+  /// works on (points_of, rows being the owned ones): on thread 0 alone, the pass read every
+  /// point's lines, and the other core's next writes of its own then waited (parallel.hpp).
+  /// Non-finite input is an error (a NaN would make the cell index undefined).
+  double bounding_box(const cspm::Points<Dim>& x, const cspm::Scalars& h, Index rows, double* lo,
+                      double* hi) {
     const Index n = x.cols();
     const double* xs = x.data();
-    double hmax = 0.0;
-    for (int d = 0; d < Dim; ++d) lo[d] = hi[d] = xs[d];
-    bool finite = true;
-    for (Index i = 0; i < n; ++i) {
+    boxes_.resize(std::size_t(omp_get_max_threads()));
+    cspm::parallel_region([&](int t, int nt) {
+      Box box;
+      cspm::points_of(rows, n, t, nt, [&](Index b, Index e) {
+        for (Index i = b; i < e; ++i) {
+          for (int d = 0; d < Dim; ++d) {
+            const double v = xs[Dim * i + d];
+            box.finite = box.finite && std::isfinite(v);
+            box.lo[d] = std::min(box.lo[d], v);
+            box.hi[d] = std::max(box.hi[d], v);
+          }
+          box.finite = box.finite && std::isfinite(h[i]);
+          box.hmax = std::max(box.hmax, h[i]);
+        }
+      });
+      boxes_[std::size_t(t)] = box;
+    });
+    Box all;
+    for (const Box& b : boxes_) {
       for (int d = 0; d < Dim; ++d) {
-        const double v = xs[Dim * i + d];
-        finite = finite && std::isfinite(v);
-        lo[d] = std::min(lo[d], v);
-        hi[d] = std::max(hi[d], v);
+        all.lo[d] = std::min(all.lo[d], b.lo[d]);
+        all.hi[d] = std::max(all.hi[d], b.hi[d]);
       }
-      finite = finite && std::isfinite(h[i]);
-      hmax = std::max(hmax, h[i]);
+      all.hmax = std::max(all.hmax, b.hmax);
+      all.finite = all.finite && b.finite;
     }
-    if (!finite) {
+    if (!all.finite) {
       for (Index i = 0; i < n; ++i) {
         bool ok = std::isfinite(h[i]);
         for (int d = 0; d < Dim; ++d) ok = ok && std::isfinite(xs[Dim * i + d]);
@@ -192,7 +207,11 @@ class CellList : public cspm::NeighbourSearch<Dim> {
                                          " has a non-finite position or smoothing length");
       }
     }
-    return hmax;
+    for (int d = 0; d < Dim; ++d) {
+      lo[d] = all.lo[d];
+      hi[d] = all.hi[d];
+    }
+    return all.hmax;
   }
 
   /// The grid of the box [lo, hi] (cell coordinates from 1, a border of empty cells around)
@@ -311,6 +330,19 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     }
     return end;
   }
+
+  /// One thread's share of bounding_box (a cache line of its own).
+  struct alignas(64) Box {
+    double lo[Dim], hi[Dim], hmax = 0;
+    bool finite = true;
+    Box() {
+      for (int d = 0; d < Dim; ++d) {
+        lo[d] = INFINITY;
+        hi[d] = -INFINITY;
+      }
+    }
+  };
+  std::vector<Box> boxes_;  // bounding_box's, per thread
 
   double inv_cell_ = 0;
   bool dense_ = false;             // cells are buckets of a row-major grid (else hashed)
