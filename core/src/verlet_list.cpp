@@ -99,20 +99,13 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
   base_.assign(std::size_t(threads) + 1, 0);
   busy_.assign(std::size_t(threads), 0.0);
   // Room for every candidate: what is never written is never mapped. Nothing in them is kept,
-  // so when they move they are emptied first: not copied. And they get a quarter more room
-  // than they need then: with just that, each of the 10^4 explosion's 35 searches per 5 runs
-  // on 2 threads mapped both anew and unmapped the old ones, 73 us on thread 0 alone.
+  // so when they move they are emptied first: not copied. With just the room they needed,
+  // each of the 10^4 explosion's 35 searches per 5 runs on 2 threads mapped both anew and
+  // unmapped the old ones, 73 us on thread 0 alone.
   const Index* co = candidates_.offset.data();
   const std::size_t room = std::size_t(co[rows] - co[0]);
-  const auto fit = [room](auto& v) {
-    if (room > v.capacity()) {
-      v.clear();
-      v.reserve(room + room / 4);
-    }
-    v.resize(room);
-  };
-  fit(out.j);
-  if (kernel) fit(data);
+  resize_with_room(out.j, room, false);
+  if (kernel) resize_with_room(data, room, false);
   // On 2 threads each thread takes its own rows, then helps with the other's (rows_, split at
   // the shared split); own_end and stolen_end are where each one's writes ended.
   rows_.reset(rows, chunk_begin(rows, 1, 2));

@@ -173,7 +173,9 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     const Index n = x.cols();
     const double* xs = x.data();
     boxes_.resize(std::size_t(omp_get_max_threads()));
+    int team = 1;
     cspm::parallel_region([&](int t, int nt) {
+      if (t == 0) team = nt;
       Box box;
       cspm::points_of(rows, n, t, nt, [&](Index b, Index e) {
         for (Index i = b; i < e; ++i) {
@@ -190,7 +192,8 @@ class CellList : public cspm::NeighbourSearch<Dim> {
       boxes_[std::size_t(t)] = box;
     });
     Box all;
-    for (const Box& b : boxes_) {
+    for (int t = 0; t < team; ++t) {
+      const Box& b = boxes_[std::size_t(t)];
       for (int d = 0; d < Dim; ++d) {
         all.lo[d] = std::min(all.lo[d], b.lo[d]);
         all.hi[d] = std::max(all.hi[d], b.hi[d]);

@@ -64,6 +64,19 @@ void zero_big(A& a, Index rows, Index cols) {
   a.setZero();
 }
 
+/// v.resize(n), with a quarter more capacity when it must grow: neighbour rows grow a little from
+/// search to search, and with just the room they needed, each search moved them to new memory
+/// (for a BigVector: mapped anew, on one thread while the others wait). keep = false: the old
+/// entries are dropped first, not copied (for a caller that writes every entry next).
+template <class V>
+void resize_with_room(V& v, std::size_t n, bool keep = true) {
+  if (n > v.capacity()) {
+    if (!keep) v.clear();
+    v.reserve(n + n / 4);
+  }
+  v.resize(n);
+}
+
 /// Blocks of kHugeBytes or more are mapped directly, with huge pages; smaller ones come from
 /// std::allocator. resize(n) leaves new elements default-initialised (not zeroed).
 template <class T>

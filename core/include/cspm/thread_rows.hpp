@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cspm/big_vector.hpp>
 #include <cspm/neighbours.hpp>
 #include <cspm/parallel.hpp>
 #include <vector>
@@ -21,13 +22,9 @@ void join_thread_rows(int t, int nt, Index first, Index last, const NeighbourInd
   region_barrier();
   region_single(t, [&] {  // then every thread sees the sizes
     for (int m = 0; m < nt; ++m) base[std::size_t(m) + 1] += base[std::size_t(m)];
-    // Room for a quarter more when it grows (keeping thread 0's entries): the entries grow a
-    // little from search to search, and with the room they just needed, 14 of the 10^4
-    // explosion's 35 searches per 5 runs on 2 threads moved thread 0's entries to new memory,
-    // on thread 0 alone: 3.2 ms.
-    const std::size_t total = std::size_t(base[std::size_t(nt)]);
-    if (total > out.j.capacity()) out.j.reserve(total + total / 4);
-    out.j.resize(total);
+    // Thread 0's entries kept. With just the room they needed, 14 of the 10^4 explosion's 35
+    // searches per 5 runs on 2 threads moved them to new memory, on thread 0 alone: 3.2 ms.
+    resize_with_room(out.j, std::size_t(base[std::size_t(nt)]));
   });
   if (t == 0) return;
   const Index b = base[std::size_t(t)];
