@@ -19,6 +19,23 @@ namespace cspm {
 template <int Dim>
 constexpr bool kGeometryInFilter = Dim > 1;
 
+/// From this many candidates (4 MiB of pair data), the filter asks for the next block's lines of
+/// pair data after each block, for writing. Beyond the caches the prefetchers missed them,
+/// thread 0's descending blocks worst: `cspm_microbench --benchmark_filter=VerletFilter/316/1`
+/// (10^5 points, 2.4 M candidates), 1 thread forward 6.8-7.0 -> 6.5-6.6 ms, backward 8.0-8.3 ->
+/// 6.5-6.7; 2 threads 3.7-3.8 -> 3.2-3.4. Not below: the 10^4 explosion (0.24 M candidates) and
+/// the 1D tube took 1 % longer with it.
+constexpr Index kPrefetchPairData = Index(1) << 19;
+
+namespace {
+
+/// Asks for the cache lines of p[lo, hi) ahead, for writing.
+void prefetch_for_write(const double* p, Index lo, Index hi) {
+  for (Index q = lo; q < hi; q += 64 / Index(sizeof(double))) __builtin_prefetch(p + q, 1);
+}
+
+}  // namespace
+
 /// The fewest rows a thread takes at a time on 2 threads (TwoThreadRows): about one block.
 constexpr Index kGrain = 8;
 
@@ -131,6 +148,8 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
     }
     NeighbourIndex* to = t > 1 ? buf.j.data() : out.j.data();
     double* pd = t > 1 ? buf.data.data() : data.data();
+    const Index pd_size = Index(t > 1 ? buf.data.size() : data.size());
+    const bool ahead = kernel && co[rows] - co[0] >= kPrefetchPairData;
     // The thread's block buffers: members, not thread_local (each access of one in this shared
     // library called __tls_get_addr: 0.6 % of the 10^4 explosion's 1-thread samples).
     std::vector<double>& scratch = buf.scratch;
@@ -240,16 +259,19 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
       bool* applies = filter ? buf.applies.get(e - b) : nullptr;
       if (filter) filter->applies(b, e, applies);
       const auto flags = [&](Index from) { return applies ? applies + (from - b) : nullptr; };
+      // After each block, the next one's lines of pair data are asked for (kPrefetchPairData).
       if (backward) {
         for (Index end = e; end > b;) {
           const Index bb = pair_block_begin(co, end, b);
           block(bb, end, flags(bb));
+          if (ahead) prefetch_for_write(pd, std::max<Index>(0, k - kPairBlock), k);
           end = bb;
         }
       } else {
         for (Index i = b; i < e;) {
           const Index end = pair_block_end(co, i, e);
           block(i, end, flags(i));
+          if (ahead) prefetch_for_write(pd, k, std::min(pd_size, k + kPairBlock));
           i = end;
         }
       }
