@@ -22,9 +22,9 @@ constexpr bool kGeometryInFilter = Dim > 1;
 /// From this many candidates (4 MiB of pair data), the filter asks for the next block's lines of
 /// pair data after each block, for writing. Beyond the caches the prefetchers missed them,
 /// thread 0's descending blocks worst: `cspm_microbench --benchmark_filter=VerletFilter/316/1`
-/// (10^5 points, 2.4 M candidates), 1 thread forward 6.8-7.0 -> 6.5-6.6 ms, backward 8.0-8.3 ->
-/// 6.5-6.7; 2 threads 3.7-3.8 -> 3.2-3.4. Not below: the 10^4 explosion (0.24 M candidates) and
-/// the 1D tube took 1 % longer with it.
+/// (10^5 points, 2.4 M candidates), 1 thread forward 6.7-7.0 -> 6.0-6.7 ms, backward 7.9-8.1 ->
+/// 6.5-6.7; 2 threads 3.7-3.8 -> 3.2-3.4 (docs/performance.md, twentieth round). Not below: the
+/// 10^4 explosion (0.24 M candidates) and the 1D tube took 1 % longer with it.
 constexpr Index kPrefetchPairData = Index(1) << 19;
 
 namespace {
