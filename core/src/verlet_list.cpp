@@ -123,6 +123,7 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
   const std::size_t room = std::size_t(co[rows] - co[0]);
   resize_with_room(out.j, room, false);
   if (kernel) resize_with_room(data, room, false);
+  const bool ahead = kernel && room >= std::size_t(kPrefetchPairData);
   // On 2 threads each thread takes its own rows, then helps with the other's (rows_, split at
   // the shared split); own_end and stolen_end are where each one's writes ended.
   rows_.reset(rows, chunk_begin(rows, 1, 2));
@@ -149,7 +150,6 @@ void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double supp
     NeighbourIndex* to = t > 1 ? buf.j.data() : out.j.data();
     double* pd = t > 1 ? buf.data.data() : data.data();
     const Index pd_size = Index(t > 1 ? buf.data.size() : data.size());
-    const bool ahead = kernel && co[rows] - co[0] >= kPrefetchPairData;
     // The thread's block buffers: members, not thread_local (each access of one in this shared
     // library called __tls_get_addr: 0.6 % of the 10^4 explosion's 1-thread samples).
     std::vector<double>& scratch = buf.scratch;
