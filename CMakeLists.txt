@@ -70,3 +70,5 @@ if(CSPM_BUILD_BENCHMARKS)
 endif()
 
 install(DIRECTORY share/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cspm PATTERN "build*" EXCLUDE)
+# The docs a user of the installed cspm needs: the plugin guide, the reference, the method.
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -1,4 +1,4 @@
-// The cspm command line: run | check | plugins [NAME] | --help | --version (DESIGN.md).
+// The cspm command line: run, check, bench, study, plugins (docs/user/command-line.md).
 // Exit codes: 0 completed, 1 internal error, 2 bad input, 3 unstable (see cspm/errors.hpp).
 #include <malloc.h>
 #include <omp.h>
@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <boost/program_options.hpp>
+#include <charconv>
+#include <cmath>
 #include <cspm/deck.hpp>
 #include <cspm/errors.hpp>
 #include <cspm/loader.hpp>
@@ -39,7 +41,9 @@ Usage:
   cspm study STUDY.ini [--jobs N] [-o DIR] [--dry-run] [--force] [--no-charts]
                                      run a matrix of cases (README "Studies") in parallel,
                                      skipping cached ones; write DIR/study.csv and its charts
-  cspm plugins [NAME]                list the plugins by family, or describe one (its parameters)
+  cspm plugins [NAME] [--format F]   list the plugins by family, or describe one (its parameters);
+                                     --format markdown writes the plugin reference
+                                     (docs/reference/plugins.md)
   cspm --help | --version
 
 A deck is an INI (.ini) or XML (.xml) file; see share/decks/ and README.md.
@@ -63,9 +67,123 @@ void describe(const cspm::PluginEntry& e) {
   }
 }
 
-int list_plugins(const std::vector<std::string>& names) {
+// `cspm plugins --format markdown`: the plugin reference (docs/reference/plugins.md). It depends
+// on the registry only (library base names, no paths, dates or thread counts), so a test can
+// compare it with the checked-in copy.
+
+/// Text for one Markdown table cell: one line, '|' escaped.
+std::string md_cell(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    if (c == '\n')
+      out += ' ';
+    else if (c == '|')
+      out += "\\|";
+    else
+      out += c;
+  }
+  return out;
+}
+
+/// Shortest text that reads back to the same double.
+std::string md_number(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string md_default(const cspm::ParamSpec& s) {
+  if (s.required()) return "required";
+  if (s.optional()) return "optional, no default";
+  if (s.default_value->empty()) return "empty";
+  return "`" + *s.default_value + "`";
+}
+
+/// The accepted values beyond the type: range, choices, or "any".
+std::string md_allowed(const cspm::ParamSpec& s) {
+  using cspm::ParamType;
+  if (s.type == ParamType::Boolean) return "`true`, `false`";
+  if (s.type == ParamType::String || s.type == ParamType::StringList) {
+    if (s.choices.empty()) return "any";
+    std::string out = s.type == ParamType::StringList ? "each of " : "";
+    for (std::size_t i = 0; i < s.choices.size(); ++i)
+      out += (i ? ", `" : "`") + s.choices[i] + "`";
+    return out;
+  }
+  const bool has_min = std::isfinite(s.min), has_max = std::isfinite(s.max);
+  std::string range;
+  if (has_min && has_max)
+    range = (s.min_exclusive ? "(" : "[") + md_number(s.min) + ", " + md_number(s.max) + "]";
+  else if (has_min)
+    range = (s.min_exclusive ? "> " : ">= ") + md_number(s.min);
+  else if (has_max)
+    range = "<= " + md_number(s.max);
+  else
+    return "any";
+  return (s.type == ParamType::RealList ? "each " : "") + range;
+}
+
+std::string md_anchor(const cspm::PluginEntry& e) {
+  return e.family + "-" + e.name;
+}
+
+void describe_markdown(const cspm::PluginEntry& e) {
+  const std::string library =
+      e.library.empty() ? "built in" : std::filesystem::path(e.library).filename().string();
+  std::cout << "<a id=\"" << md_anchor(e) << "\"></a>\n\n### " << e.name << "\n\n"
+            << e.description << "\n\n"
+            << "Family: `" << e.family << "`. Dimensions: " << e.dimensions() << ". Library: `"
+            << library << "`.\n\n";
+  if (e.params.specs().empty()) {
+    std::cout << "No parameters.\n\n";
+    return;
+  }
+  std::cout << "| Parameter | Type | Default | Allowed | Description |\n"
+            << "| --- | --- | --- | --- | --- |\n";
+  for (const auto& s : e.params.specs())
+    std::cout << "| `" << s.name << "` | " << cspm::to_string(s.type) << " | "
+              << md_cell(md_default(s)) << " | " << md_cell(md_allowed(s)) << " | "
+              << md_cell(s.doc) << " |\n";
+  std::cout << "\n";
+}
+
+void reference_markdown(const cspm::Registry& reg) {
+  std::cout << "# Plugin reference\n\n"
+            << "Generated from the plugin registry by `cspm plugins --format markdown`; do not "
+               "edit it by hand.\n"
+            << "Each plugin is chosen by name in a deck, and its parameters are keys of its "
+               "section (see\n[docs/user/decks.md](../user/decks.md)). "
+               "`cspm plugins NAME` prints the same for one plugin.\n\n";
+  std::cout << "Families:";
+  for (const auto& f : cspm::families())
+    std::cout << (f == cspm::families().front() ? " " : ", ") << "[" << f << "](#" << f << ")";
+  std::cout << ".\n\n";
+  for (const auto& f : cspm::families()) {
+    std::cout << "## " << f << "\n\n";
+    const auto names = reg.names(f);
+    if (names.empty()) {
+      std::cout << "No plugins registered.\n\n";
+      continue;
+    }
+    std::cout << "| Plugin | Dimensions | Description |\n| --- | --- | --- |\n";
+    for (const auto& name : names) {
+      const auto* e = reg.find(f, name);
+      std::cout << "| [`" << name << "`](#" << md_anchor(*e) << ") | " << e->dimensions() << " | "
+                << md_cell(e->description) << " |\n";
+    }
+    std::cout << "\n";
+    for (const auto& name : names) describe_markdown(*reg.find(f, name));
+  }
+}
+
+int list_plugins(const std::vector<std::string>& names, const std::string& format = "text") {
   cspm::PluginLoader::instance().load_all();
   const auto& reg = cspm::Registry::instance();
+  const bool markdown = format == "markdown";
+  if (names.empty() && markdown) {
+    reference_markdown(reg);
+    return cspm::kExitCompleted;
+  }
   if (names.empty()) {
     for (const auto& f : cspm::families()) {
       const auto n = reg.names(f);
@@ -82,7 +200,10 @@ int list_plugins(const std::vector<std::string>& names) {
     bool found = false;
     for (const auto* e : reg.entries())
       if (e->name == name) {
-        describe(*e);
+        if (markdown)
+          describe_markdown(*e);
+        else
+          describe(*e);
         found = true;
       }
     if (!found) {
@@ -148,9 +269,8 @@ int main(int argc, char** argv) {
   // Arrays sized by the particles with their mirror ghosts (the particle arrays themselves,
   // the Verlet list's reference positions) are reallocated whenever the ghost count changes.
   // glibc maps a block above 128 KiB anew and unmaps it when freed, so every such resize paid
-  // its page faults again (in the 10^4 explosion 7 % of the ghost builds took 7x the others).
-  // Blocks up to 32 MiB stay in the heap instead, which is never trimmed (BigVector maps its
-  // own).
+  // its page faults again. Blocks up to 32 MiB stay in the heap instead, which is never trimmed
+  // (BigVector maps its own).
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   auto logger = spdlog::stderr_color_mt("cspm");
@@ -177,6 +297,10 @@ int main(int argc, char** argv) {
       "study: threads of each case (default: the study's threads_per_job, else 1)")(
       "dry-run", "study: list the cases (cached or to run), run nothing")(
       "force", "study: rerun cached cases")("no-charts", "study: do not call plot_study.py");
+  std::string format = "text";
+  opts.add_options()("format", po::value(&format),
+                     "plugins: text (default) or markdown (the plugin reference of "
+                     "docs/reference/plugins.md)");
   po::options_description hidden;
   std::vector<std::string> positional;
   hidden.add_options()("args", po::value(&positional));
@@ -210,6 +334,14 @@ int main(int argc, char** argv) {
     return cspm::kExitBadInput;
   }
   spdlog::set_level(level);
+  if (format != "text" && format != "markdown") {
+    std::string msg =
+        "cspm: --format " + format + ": unknown format. Valid formats are: (text, markdown)";
+    const auto near = cspm::closest_match(format, {"text", "markdown"});
+    if (!near.empty()) msg += ". Did you mean '" + near + "'?";
+    std::fprintf(stderr, "%s\n", msg.c_str());
+    return cspm::kExitBadInput;
+  }
   if (vm.count("threads")) {
     if (threads < 1) {
       std::fprintf(stderr, "cspm: --threads %d: expected a positive number\n", threads);
@@ -219,7 +351,7 @@ int main(int argc, char** argv) {
 
   const std::string& cmd = positional[0];
   try {
-    if (cmd == "plugins") return list_plugins({positional.begin() + 1, positional.end()});
+    if (cmd == "plugins") return list_plugins({positional.begin() + 1, positional.end()}, format);
     if (cmd != "run" && cmd != "check" && cmd != "bench" && cmd != "study") {
       std::string msg = "cspm: unknown command '" + cmd +
                         "'. Valid commands are: (run, check, bench, study, plugins)";

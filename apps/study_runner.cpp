@@ -153,11 +153,6 @@ std::string case_hash(const Case& c) {
 }
 
 int run_study(const Spec& spec, const Options& o) {
-  for (const auto& a : spec.axes)
-    for (const auto& c : result_columns())
-      if (a == c || a == "case")
-        throw InputError(spec.path + ": axis name '" + a +
-                         "' is also a column of study.csv; give the axis another name");
   const std::size_t n = spec.cases.size();
   std::vector<std::string> hashes(n);
   std::vector<double> work(n);  // estimated cost, particles^2 (1D: steps grow with particles)
@@ -171,6 +166,13 @@ int run_study(const Spec& spec, const Options& o) {
       throw InputError(spec.path + ": case " + c.label() + ": " + e.what());
     }
   }
+  // After the checks: they loaded the plugins, whose postprocessors declare columns.
+  const std::vector<std::string> columns = result_columns();
+  for (const auto& a : spec.axes)
+    for (const auto& c : columns)
+      if (a == c || a == "case")
+        throw InputError(spec.path + ": axis name '" + a +
+                         "' is also a column of study.csv; give the axis another name");
   std::map<std::string, std::size_t> seen;
   for (std::size_t i = 0; i < n; ++i)
     if (!seen.emplace(hashes[i], i).second)

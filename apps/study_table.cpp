@@ -1,13 +1,16 @@
-// study.csv from the cases' summary.json files (Boost.PropertyTree JSON reader): errors against
-// the exact solution (mean |f - f_exact| in the window), p2/p1, radial probe, instability.
+// study.csv from the cases' summary.json files (Boost.PropertyTree JSON reader): status,
+// instability, plugins, time steps, and the columns the postprocessors declare (StudyColumn).
 #include "study_table.hpp"
 
 #include <boost/property_tree/json_parser.hpp>
 #include <boost/property_tree/ptree.hpp>
 #include <cmath>
 #include <cspm/atomic_file.hpp>
+#include <cspm/json.hpp>
+#include <cspm/registry.hpp>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <sstream>
 
 namespace pt = boost::property_tree;
@@ -51,77 +54,36 @@ std::string csv_cell(const std::string& s) {
   return q + "\"";
 }
 
-void read_probes(const pt::ptree& s, Row& r) {
-  if (const auto* ex = child(s, "exact_riemann"); ex && value(*ex, "valid") == "true")
-    if (const auto* e = child(*ex, "mean_abs_error"))
-      for (const char* f : {"rho", "v", "p", "u"}) r[std::string("l1_") + f] = num(value(*e, f));
-  if (const auto* rp = child(s, "reflection_probe")) {
-    r["p1"] = num(value(*rp, "p1_measured"));
-    r["p2"] = num(value(*rp, "p2_measured"));
-    if (value(*rp, "valid") == "true" && value(*rp, "reflected_shock_exists") == "true") {
-      r["p2_p1"] = num(value(*rp, "p2_over_p1_measured"));
-      r["p2_p1_exact"] = num(value(*rp, "p2_over_p1_exact"));
-    }
-  }
-  if (const auto* rad = child(s, "radial_probe"))
-    if (const auto* times = child(*rad, "times"); times && !times->empty()) {
-      const pt::ptree& last = times->back().second;
-      const double ref = real(value(last, "shock_radius_reference"));
-      double worst = 0;  // NaN (an empty cell) if a ray found no shock
-      for (const char* ray : {"shock_radius_x", "shock_radius_y", "shock_radius_diagonal"}) {
-        const double e = std::abs(real(value(last, ray)) - ref) / ref;
-        worst = std::isnan(e) || e > worst ? e : worst;
-        if (std::isnan(worst)) break;
-      }
-      r["probe_time"] = num(value(last, "t"));
-      r["shock_radius_error"] = num(worst);
-      r["radial_p_error"] = num(value(last, "pressure_mean_relative_error_x"));
-    }
-  if (const auto* wp = child(s, "wall_pressure_probe")) {
-    double peak = std::nan("");  // the largest over the probed walls that have one
-    for (const auto& [k, w] : *wp)
-      if (const double p = real(value(w, "peak_pressure")); std::isfinite(p))
-        peak = std::isnan(peak) ? p : std::max(peak, p);
-    r["wall_peak_p"] = num(peak);
-  }
+/// The postprocessors' columns, from the case's whole summary.json.
+void read_postprocessor_columns(const std::string& summary_path, Row& r) {
+  std::ifstream in(summary_path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  const Json summary = Json::parse(text.str());
+  for (const StudyColumn& c : postprocessor_columns()) r[c.name] = num(c.value(summary));
 }
 
 }  // namespace
 
-const std::vector<std::string>& result_columns() {
-  static const std::vector<std::string> cols = {"status",
-                                                "exit_code",
-                                                "unstable_time",
-                                                "unstable_check",
-                                                "t_final",
-                                                "steps",
-                                                "wall_seconds",
-                                                "particles",
-                                                "dimension",
-                                                "approximation",
-                                                "kernel",
-                                                "integrator",
-                                                "stabilizers",
-                                                "boundaries",
-                                                "h_factor",
-                                                "dt",
-                                                "cfl",
-                                                "dt_min",
-                                                "dt_max",
-                                                "l1_rho",
-                                                "l1_v",
-                                                "l1_p",
-                                                "l1_u",
-                                                "p1",
-                                                "p2",
-                                                "p2_p1",
-                                                "p2_p1_exact",
-                                                "probe_time",
-                                                "shock_radius_error",
-                                                "radial_p_error",
-                                                "wall_peak_p",
-                                                "energy_drift"};
-  return cols;
+std::vector<StudyColumn> postprocessor_columns() {
+  std::vector<StudyColumn> out;
+  const auto& reg = Registry::instance();
+  for (const auto& name : reg.names(FamilyOf<Postprocessor>::name)) {
+    const auto& cols = reg.find(FamilyOf<Postprocessor>::name, name)->study_columns;
+    out.insert(out.end(), cols.begin(), cols.end());
+  }
+  return out;
+}
+
+std::vector<std::string> result_columns() {
+  std::vector<std::string> out = {"status",      "exit_code",     "unstable_time", "unstable_check",
+                                  "t_final",     "steps",         "wall_seconds",  "particles",
+                                  "dimension",   "approximation", "kernel",        "integrator",
+                                  "stabilizers", "boundaries",    "h_factor",      "dt",
+                                  "cfl",         "dt_min",        "dt_max"};
+  for (const StudyColumn& c : postprocessor_columns()) out.push_back(c.name);
+  out.push_back("energy_drift");  // last, as before the postprocessors declared theirs
+  return out;
 }
 
 std::string check_of(const std::string& reason) {
@@ -171,7 +133,7 @@ Row read_summary(const std::string& summary_path) {
   }
   if (const auto* c = child(s, "conservation"))
     if (const auto* e = child(*c, "energy")) r["energy_drift"] = num(value(*e, "relative_drift"));
-  read_probes(s, r);
+  read_postprocessor_columns(summary_path, r);
   return r;
 }
 
@@ -181,12 +143,13 @@ void write_csv(const std::string& path, const std::vector<std::string>& axes,
   std::ostringstream out;
   out << "case";
   for (const auto& a : axes) out << "," << csv_cell(a);
-  for (const auto& c : result_columns()) out << "," << c;
+  const std::vector<std::string> columns = result_columns();
+  for (const auto& c : columns) out << "," << c;
   out << "\n";
   for (std::size_t i = 0; i < cases.size(); ++i) {
     out << hashes[i];
     for (const auto& [axis, v] : cases[i].labels) out << "," << csv_cell(v);
-    for (const auto& c : result_columns()) {
+    for (const auto& c : columns) {
       const auto it = rows[i].find(c);
       out << "," << (it == rows[i].end() ? "" : csv_cell(it->second));
     }

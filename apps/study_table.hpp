@@ -2,6 +2,7 @@
 // it has none), in a fixed column order with empty cells for what does not apply.
 #pragma once
 
+#include <cspm/study_column.hpp>
 #include <map>
 #include <string>
 #include <vector>
@@ -12,8 +13,13 @@ namespace cspm::study {
 
 using Row = std::map<std::string, std::string>;  // column -> cell
 
-/// The columns after the case hash and the axes, in order.
-const std::vector<std::string>& result_columns();
+/// The columns after the case hash and the axes, in order: the run's, then those the
+/// registered postprocessors declare (in the order of their names), then energy_drift. The
+/// plugins must be loaded (check_deck loads a case's).
+std::vector<std::string> result_columns();
+
+/// The columns the registered postprocessors declare, in the order of their names.
+std::vector<StudyColumn> postprocessor_columns();
 
 /// The row of a finished case from its summary.json; throws std::runtime_error if unreadable.
 Row read_summary(const std::string& summary_path);

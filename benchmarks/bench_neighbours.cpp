@@ -3,7 +3,7 @@
 // in a run), and the separate pair pass that caches dW/dr / r or W.
 #include <benchmark/benchmark.h>
 
-#include <cspm/verlet_list.hpp>
+#include <cspm_internal/verlet_list.hpp>
 
 #include "fixture.hpp"
 

@@ -4,6 +4,7 @@
 
 #include <cspm/stabilizer.hpp>
 
+#include "../core/src/mirror_ghosts.hpp"
 #include "fixture.hpp"
 
 namespace cspm::bench {
@@ -12,10 +13,13 @@ namespace {
 void VelocitySmoothing(benchmark::State& state) {
   Scene s(int(state.range(0)));
   auto smoothing = make<Stabilizer>("velocity_smoothing");
+  // The run's neighbour set of the stabilizer's own, without walls, with the default skin: the
+  // candidates are searched once, then reused.
+  const std::vector<Wall<2>> walls;
+  WallNeighbours<2> set(false, *s.search, *s.kernel, 0.15, walls);
   StepContext<2> ctx;
   ctx.kernel = s.kernel.get();
-  ctx.search = s.search.get();
-  ctx.neighbour_skin = 0.15;  // the run's default: the candidates are searched once, then reused
+  ctx.wall_search = &set;
   const Points<2> v0 = s.ps.v;
   for (auto _ : state) {
     s.ps.v = v0;

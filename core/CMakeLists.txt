@@ -1,5 +1,5 @@
 # libcspm_core: interfaces, registry, plugin loader, particle store, deck, time loop, output,
-# diagnostics and exact solutions. Plugins and the cspm program link it.
+# summary.json and the exact solutions. Plugins and the cspm program link it.
 configure_file(include/cspm/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/cspm/version.hpp @ONLY)
 
 file(GLOB_RECURSE CSPM_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
@@ -11,6 +11,8 @@ target_include_directories(cspm_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The core's own helpers (internal/cspm_internal), shared with the built-in plugins, not installed.
+target_include_directories(cspm_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/internal)
 target_compile_definitions(cspm_core PUBLIC BOOST_DLL_USE_STD_FS
   PRIVATE CSPM_PLUGIN_SUBDIR="${CSPM_PLUGIN_SUBDIR}")
 target_link_libraries(cspm_core

@@ -1,7 +1,7 @@
 # The built-in plugins: one MODULE library per family folder, loaded at run time like any other.
 include(${PROJECT_SOURCE_DIR}/cmake/cspm_add_plugin.cmake)
-set(CSPM_PLUGIN_FAMILIES kernels neighbours eos approximations integrators stabilizers boundaries scenes PARENT_SCOPE)
-set(CSPM_PLUGIN_FAMILIES kernels neighbours eos approximations integrators stabilizers boundaries scenes)
+set(CSPM_PLUGIN_FAMILIES kernels neighbours eos approximations integrators stabilizers boundaries scenes postprocessors PARENT_SCOPE)
+set(CSPM_PLUGIN_FAMILIES kernels neighbours eos approximations integrators stabilizers boundaries scenes postprocessors)
 foreach(family IN LISTS CSPM_PLUGIN_FAMILIES)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/*.cpp)
   if(NOT sources)
@@ -9,6 +9,7 @@ foreach(family IN LISTS CSPM_PLUGIN_FAMILIES)
   endif()
   cspm_add_plugin(cspm_${family} ${sources})
   target_link_libraries(cspm_${family} PRIVATE cspm_warnings)
+  target_include_directories(cspm_${family} PRIVATE ${PROJECT_SOURCE_DIR}/core/internal)
   set_target_properties(cspm_${family} PROPERTIES
     LIBRARY_OUTPUT_DIRECTORY ${CSPM_PLUGIN_OUTPUT_DIR}
     INSTALL_RPATH "$ORIGIN/../..")

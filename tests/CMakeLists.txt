@@ -7,7 +7,9 @@ file(GLOB_RECURSE CSPM_TEST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/plugins/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.cpp)
 add_executable(cspm_tests ${CSPM_TEST_SOURCES} support.cpp)
-target_include_directories(cspm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The core's internal headers too (core/internal): the tests of its machinery need them.
+target_include_directories(cspm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+  ${PROJECT_SOURCE_DIR}/core/internal)
 target_link_libraries(cspm_tests PRIVATE cspm_core cspm_warnings GTest::gtest_main
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_compile_definitions(cspm_tests PRIVATE
@@ -20,7 +22,11 @@ add_dependencies(cspm_tests cspm)
 # folders, a stabilizer that checks the set-up's thread count. They are not in the plugin
 # folder, so only tests that name them load them.
 foreach(fixture bad_abi extra_kernel thread_check)
-  cspm_add_plugin(cspm_fixture_${fixture} fixtures/${fixture}.cpp)
+  if(fixture STREQUAL bad_abi)  # its own descriptor, with a wrong ABI version
+    cspm_add_plugin(cspm_fixture_${fixture} NO_DESCRIPTOR fixtures/${fixture}.cpp)
+  else()
+    cspm_add_plugin(cspm_fixture_${fixture} fixtures/${fixture}.cpp)
+  endif()
   set_target_properties(cspm_fixture_${fixture} PROPERTIES
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fixtures)
   add_dependencies(cspm_tests cspm_fixture_${fixture})
@@ -66,3 +72,21 @@ add_test(NAME Scripts.PlotStudy
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_plot_study.sh $<TARGET_FILE:cspm>
           ${CMAKE_CURRENT_BINARY_DIR}/scratch/plot_study)
 set_tests_properties(Scripts.PlotStudy PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# The plugin ABI number covers the public headers: a change of their code without a bump of
+# CSPM_PLUGIN_ABI_VERSION (and a CHANGELOG.md entry) fails (docs/developer/abi-policy.md).
+add_test(NAME Abi.PublicHeadersChecksum
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_abi_checksum.sh ${PROJECT_SOURCE_DIR})
+
+# The plugin reference docs/reference/plugins.md is `cspm plugins --format markdown` of the
+# registry: a stale checked-in copy fails with the difference and the regeneration command.
+add_test(NAME Docs.PluginReferenceUpToDate
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_plugin_reference.sh $<TARGET_FILE:cspm>
+          ${PROJECT_SOURCE_DIR}/docs/reference/plugins.md)
+set_tests_properties(Docs.PluginReferenceUpToDate PROPERTIES TIMEOUT 60)
+
+# A boundary plugin written from docs/plugin-guide.md alone, built against an installed cspm.
+add_test(NAME Install.PartialSlipFromGuide
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_partial_slip.sh ${PROJECT_BINARY_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/scratch/partial_slip)
+set_tests_properties(Install.PartialSlipFromGuide PROPERTIES TIMEOUT 300)

@@ -6,6 +6,7 @@
 #include <cspm/deck.hpp>
 #include <cspm/particles.hpp>
 #include <cspm/registry.hpp>
+#include <cspm/step_context.hpp>
 #include <memory>
 #include <random>
 #include <string>
@@ -24,6 +25,26 @@ std::unique_ptr<Iface<Dim>> make(const std::string& name, const std::string& par
   const auto& e = reg.lookup(FamilyOf<Iface>::name, name, Dim, "test");
   return reg.create<Iface, Dim>(e, deck.params("p", e.params));
 }
+
+/// A neighbour set of a stabilizer's own without walls (what the run's wall search gives when
+/// the scene has none): the search's rows of the owned particles with scale x h.
+template <int Dim>
+class PlainNeighbourSet : public WallAwareSearch<Dim> {
+ public:
+  PlainNeighbourSet(NeighbourSearch<Dim>& search, const Kernel<Dim>& kernel)
+      : search_(search), kernel_(kernel) {}
+  void build(Particles<Dim>& ps, double, double scale, PairData what,
+             Neighbours<Dim>& out) override {
+    h_ = scale * ps.h;
+    search_.build(ps.x, h_, kernel_.support(), ps.n_owned, out);
+    out.compute_pairs(ps.x, h_, kernel_, what);
+  }
+
+ private:
+  NeighbourSearch<Dim>& search_;
+  const Kernel<Dim>& kernel_;
+  Scalars h_;
+};
 
 /// Lattice coordinate k_d of particle i of a lattice with per_axis points per axis.
 template <int Dim>

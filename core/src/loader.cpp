@@ -133,11 +133,12 @@ void PluginLoader::load_file(const std::string& path) {
     std::vector<std::string> diff;
     std::set_symmetric_difference(declared.begin(), declared.end(), registered.begin(),
                                   registered.end(), std::back_inserter(diff));
-    throw PluginError("plugin library '" + key + "' declares (" +
-                      join(std::vector<std::string>(declared.begin(), declared.end())) +
-                      ") but registers (" +
-                      join(std::vector<std::string>(registered.begin(), registered.end())) +
-                      "); fix its CSPM_PLUGIN_LIBRARY names (differing: " + join(diff) + ")");
+    throw PluginError(
+        "plugin library '" + key + "' declares (" +
+        join(std::vector<std::string>(declared.begin(), declared.end())) + ") but registers (" +
+        join(std::vector<std::string>(registered.begin(), registered.end())) +
+        "); its descriptor does not list its CSPM_REGISTER_PLUGIN lines (differing: " + join(diff) +
+        ")");
   }
   loaded_.push_back({key, d->names ? d->names : "", d->build_type ? d->build_type : ""});
   spdlog::debug("loaded plugin library {} ({})", key, loaded_.back().names);

@@ -2,11 +2,10 @@
 // from the stage's state, so the ghosts always mirror the current positions and velocities.
 #include "mirror_ghosts.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
-#include <cspm/parallel.hpp>
+#include <cspm/execution.hpp>
+#include <cspm_internal/chunks.hpp>
 #include <cstdint>
 #include <cstring>
 #include <tuple>
@@ -44,42 +43,26 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
     max_h_ = plates_.empty() || n == 0 ? 0.0 : ps.h.head(n).maxCoeff();
     return;
   }
-  const int threads = omp_get_max_threads();
-  if (scans_.size() < std::size_t(threads)) scans_.resize(std::size_t(threads));
-  Index g = 0;
-  int team = 1;
-  // One region: unless the rows are kept, each thread scans its contiguous share of the
-  // particles (so the ghosts come by particle, then wall, once the threads' lists are joined in
-  // order); then each writes the ghosts of its share. With plates, each also takes the largest
-  // h of its share (serially, thread 0 read the lines of every ghost's h, which made the other
-  // core's next write of them wait, parallel.hpp).
-  parallel_region([&](int th, int nth) {  // (t is the time here)
-    const Index first = chunk_begin(n, th, nth), end = chunk_begin(n, th + 1, nth);
-    if (!plates_.empty())
-      scans_[std::size_t(th)].max_h = end > first ? ps.h.segment(first, end - first).maxCoeff() : 0;
-    if (rows != Rows::keep) {
-      scan(ps, walls, support, margin, th, nth);
-      region_barrier();
-    }
-    region_single(th, [&] {  // then every thread sees the ghosts
-      if (rows != Rows::keep) choose(walls, n, nth, rows == Rows::renew);
-      g = Index(source_.size());
-      ps.resize_ghosts(g);  // the owned particles first, then the ghosts
-      if (scaled) conservative_resize_big(*scaled, n + g, 1);
-      spare_.resize(std::size_t(g));
-      team = nth;
+  const int nc = internal::chunk_count();
+  if (scans_.size() < std::size_t(nc)) scans_.resize(std::size_t(nc));
+  // Unless the rows are kept, each range of the particles is scanned into a list of its own (so
+  // the ghosts come by particle, then wall, once the lists are joined in order); with plates,
+  // each range also takes its largest h.
+  if (rows != Rows::keep || !plates_.empty())
+    internal::for_each_chunk(n, nc, [&](int c, Index first, Index end) {
+      if (!plates_.empty())
+        scans_[std::size_t(c)].max_h =
+            end > first ? ps.h.segment(first, end - first).maxCoeff() : 0;
+      if (rows != Rows::keep) scan(ps, walls, support, margin, c, first, end);
     });
-    // Only the ghosts of its own particles, rows in one piece (the rows ascend by source): a
-    // thread that read another's particle (a source on the far wall) made the owner's next
-    // write of that cache line wait for the other core. The 10^4 explosion's first write of x,
-    // v, rho, u after the ghosts, 2 threads, 5 runs: 10.6-11.2 ms per thread above half its
-    // 1-thread time with the rows split evenly, 3.8-3.9 by source. With the rows wall by wall,
-    // each thread's came in 7 pieces, and the lines where two pieces met went from core to core
-    // (docs/performance.md, fourteenth round).
-    const auto row = [&](Index s) {
-      return Index(std::lower_bound(source_.begin(), source_.end(), s) - source_.begin());
-    };
-    for (Index k = row(first), last = row(end); k < last; ++k) {
+  if (rows != Rows::keep) choose(walls, n, nc, rows == Rows::renew);
+  const Index g = Index(source_.size());
+  ps.resize_ghosts(g);  // the owned particles first, then the ghosts
+  if (scaled) conservative_resize_big(*scaled, n + g, 1);
+  spare_.resize(std::size_t(g));
+  // Then the ghost rows, each from its source particle (t is the time here).
+  for_each_range(g, [&](Index first, Index last) {
+    for (Index k = first; k < last; ++k) {
       const Index i = source_[std::size_t(k)], gi = n + k;
       const Wall<Dim>& wall = walls[wall_[std::size_t(k)]];
       const Vec<Dim>& nrm = wall.normal;
@@ -102,26 +85,25 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
     }
   });
   max_h_ = 0;
-  for (int m = 0; m < team && !plates_.empty(); ++m)
+  for (int m = 0; m < nc && !plates_.empty(); ++m)
     max_h_ = std::max(max_h_, scans_[std::size_t(m)].max_h);
 }
 
 template <int Dim>
 void MirrorGhosts<Dim>::scan(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls,
-                             double support, double margin, int th, int nth) {
-  Scan& mine = scans_[std::size_t(th)];
+                             double support, double margin, int c, Index b, Index e) {
+  Scan& mine = scans_[std::size_t(c)];
   for (typename Scan::List* l : {&mine.needed, &mine.wide}) {
     l->source.clear();
     l->wall.clear();
   }
-  const Index b = chunk_begin(ps.n_owned, th, nth), e = chunk_begin(ps.n_owned, th + 1, nth);
   const double* xs = ps.x.data();
   const double* hs = ps.h.data();
   const std::size_t nw = walls.size();
   // Blocks of particles: for each wall whether each particle is within support x h of it
   // (Wall::distance_at and covers_at), and within that x (1 + margin) on either side, with no
-  // branch: the loop vectorises (with the branches of && it took 5 % of the 10^4 explosion);
-  // then the (particle, wall) pairs that are, appended in particle order.
+  // branch: the loop vectorises (the branches of && kept it scalar); then the (particle, wall)
+  // pairs that are, appended in particle order.
   constexpr Index kBlock = kScanBlock;
   mine.need.resize(nw);
   mine.near.resize(nw);
@@ -197,13 +179,13 @@ void MirrorGhosts<Dim>::scan(const Particles<Dim>& ps, const std::vector<Wall<Di
 }
 
 template <int Dim>
-void MirrorGhosts<Dim>::choose(const std::vector<Wall<Dim>>& walls, Index n, int nth, bool renew) {
-  // One of the threads' lists, joined in thread order: by particle, then wall.
+void MirrorGhosts<Dim>::choose(const std::vector<Wall<Dim>>& walls, Index n, int nc, bool renew) {
+  // One of the ranges' lists, joined in range order: by particle, then wall.
   const auto join = [&](typename Scan::List Scan::*list, std::vector<Index>& source,
                         std::vector<std::size_t>& wall) {
     source.clear();
     wall.clear();
-    for (int m = 0; m < nth; ++m) {
+    for (int m = 0; m < nc; ++m) {
       const typename Scan::List& l = scans_[std::size_t(m)].*list;
       source.insert(source.end(), l.source.begin(), l.source.end());
       wall.insert(wall.end(), l.wall.begin(), l.wall.end());
@@ -311,7 +293,7 @@ void WallNeighbours<Dim>::candidates(Particles<Dim>& ps, double t, double scale)
   Scalars* scaled = scale != 1 ? &h_ : nullptr;
   if (scaled) {
     if (h_.size() < n) conservative_resize_big(h_, n, 1);
-    parallel_chunks(
+    for_each_range(
         n, [&](Index b, Index e) { h_.segment(b, e - b) = scale * ps.h.segment(b, e - b); });
   }
   const Scalars* h = scaled ? scaled : &ps.h;  // the ghosts' too, once appended

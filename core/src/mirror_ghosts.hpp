@@ -7,8 +7,8 @@
 #include <cspm/neighbours.hpp>
 #include <cspm/particles.hpp>
 #include <cspm/step_context.hpp>
-#include <cspm/verlet_list.hpp>
 #include <cspm/wall.hpp>
+#include <cspm_internal/verlet_list.hpp>
 #include <optional>
 #include <vector>
 
@@ -38,10 +38,10 @@ class MirrorGhosts {
   /// kept from call to call while it holds every particle within support x h of a face of a
   /// wall; chosen again, it takes every particle within support x h x (1 + margin) of the
   /// wall, on either side. So the rows, and the neighbour candidates among them, change far
-  /// less often than the ghosts needed (the 10^4 explosion: 12 of its 18 Verlet builds came
-  /// from a changed ghost list). Rows not needed at t are spare (hide_spare). `scaled`, if
-  /// given (scale x h of the owned particles, at least n_owned entries), is resized with ps and
-  /// gets scale x h of the ghosts, each from the thread that writes the ghost.
+  /// less often than the ghosts needed (else most Verlet builds would come from a changed
+  /// ghost list). Rows not needed at t are spare (hide_spare). `scaled`, if given (scale x h of
+  /// the owned particles, at least n_owned entries), is resized with ps and gets scale x h of
+  /// the ghosts.
   void append(Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t, double support,
               double margin = 0, Rows rows = Rows::check, Scalars* scaled = nullptr,
               double scale = 1);
@@ -93,10 +93,9 @@ class MirrorGhosts {
   std::vector<Vec<Dim>> shifts_;         // wall displacements at the build's t
   std::vector<std::size_t> plates_;      // the two-sided walls
   double max_h_ = 0;                     // of the owned particles at the last append (plates)
-  // One thread's (particle, wall) pairs of ghosts needed, and within the margin, in particle
+  // One range's (particle, wall) pairs of ghosts needed, and within the margin, in particle
   // order; and its scan's masks and lists of a block of particles (need and near per wall, any
-  // wall). A cache line of its own: with two in one line, each append moved it between the cores
-  // (the 10^4 explosion's ghost build took longer on two threads than on one).
+  // wall). A cache line of its own, so that two threads never write the same line.
   static constexpr Index kScanBlock = 256;
   struct alignas(64) Scan {
     struct List {
@@ -105,7 +104,7 @@ class MirrorGhosts {
     };
     List needed, wide;
     List block_needed, block_wide;  // a block's: at most kScanBlock x walls pairs
-    double max_h = 0;               // of the thread's owned particles (with plates only)
+    double max_h = 0;               // of the range's owned particles (with plates only)
     std::vector<std::array<bool, kScanBlock>> need, near;
     std::array<bool, kScanBlock + 8> any;
   };
@@ -116,11 +115,11 @@ class MirrorGhosts {
   std::vector<Index> needed_source_;  // the ghosts needed at that t
   std::vector<std::size_t> needed_wall_;
 
-  /// Thread th's share of the owned particles tested against every wall, into scans_[th].
+  /// The owned particles [b, e) (range c of nc) tested against every wall, into scans_[c].
   void scan(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double support,
-            double margin, int th, int nth);
-  /// The threads' scans joined; the rows chosen again if renew or they miss a ghost needed.
-  void choose(const std::vector<Wall<Dim>>& walls, Index n, int nth, bool renew);
+            double margin, int c, Index b, Index e);
+  /// The ranges' scans (nc) joined; the rows chosen again if renew or they miss a ghost needed.
+  void choose(const std::vector<Wall<Dim>>& walls, Index n, int nc, bool renew);
 };
 
 /// The run's neighbours with the walls applied: the ghosts and the plate filter over the run's

@@ -1,5 +1,6 @@
 // Builds the model from a deck: core settings, then one plugin per family section ([kernel]
-// type = ...) and the listed stabilizers/boundaries ([stabilizer.NAME]); rejects unknown sections.
+// type = ...) and the listed stabilizers/boundaries/postprocessors ([stabilizer.NAME]); rejects
+// unknown sections.
 #include "model.hpp"
 
 #include <spdlog/spdlog.h>
@@ -159,8 +160,8 @@ template <int Dim>
 Model<Dim> Model<Dim>::build(const Deck& deck) {
   Model m;
   m.settings = read_settings(deck);
-  std::set<std::string> known{"simulation", "output",      "verify",    "monitor",
-                              "plugins",    "stabilizers", "boundaries"};
+  std::set<std::string> known{"simulation", "output",      "verify",     "monitor",
+                              "plugins",    "stabilizers", "boundaries", "postprocessors"};
   for (const auto& f : kFamilies) known.insert(f.section);
   auto build = [&]<template <int> class Iface>(const Family& f) {
     const std::string where =
@@ -186,10 +187,17 @@ Model<Dim> Model<Dim>::build(const Deck& deck) {
     m.boundaries.push_back(make<BoundaryTreatment, Dim>(deck, "boundary." + name, name,
                                                         deck.where("boundaries", "list"), m.used));
   }
-  // Sections of stabilizers/boundaries not in the list are allowed (a --set of the list switches
-  // them on) but still checked, so a typo there is caught too.
+  const Params postprocessors = deck.params("postprocessors", list_params("postprocessors"));
+  if (deck.has("postprocessors", "list")) {
+    m.postprocessors_listed = true;
+    m.postprocessors = make_postprocessors(deck, postprocessors.strings("list"),
+                                           deck.where("postprocessors", "list"));
+  }
+  // Sections of stabilizers/boundaries/postprocessors not in the list are allowed (a --set of
+  // the list switches them on; a scene's default postprocessors read theirs) but still checked,
+  // so a typo there is caught too.
   for (const auto& section : deck.sections())
-    for (const char* family : {"stabilizer", "boundary"}) {
+    for (const char* family : {"stabilizer", "boundary", "postprocessor"}) {
       const std::string prefix = std::string(family) + ".";
       if (section.rfind(prefix, 0) != 0 || known.count(section)) continue;
       if (const auto* e = Registry::instance().find(family, section.substr(prefix.size()))) {
@@ -199,6 +207,19 @@ Model<Dim> Model<Dim>::build(const Deck& deck) {
     }
   deck.check_sections(known);
   return m;
+}
+
+template <int Dim>
+std::vector<std::unique_ptr<Postprocessor<Dim>>> Model<Dim>::make_postprocessors(
+    const Deck& deck, const std::vector<std::string>& names, const std::string& where) {
+  std::vector<std::unique_ptr<Postprocessor<Dim>>> out;
+  // Not in summary.json's "plugins": each one's own part of summary.json says what it measured.
+  std::vector<UsedPlugin> unlisted;
+  for (const auto& name : names) {
+    if (name == "none") continue;
+    out.push_back(make<Postprocessor, Dim>(deck, "postprocessor." + name, name, where, unlisted));
+  }
+  return out;
 }
 
 template struct Model<1>;

@@ -9,6 +9,7 @@
 #include <cspm/integrator.hpp>
 #include <cspm/kernel.hpp>
 #include <cspm/neighbours.hpp>
+#include <cspm/postprocessor.hpp>
 #include <cspm/scene.hpp>
 #include <cspm/stabilizer.hpp>
 #include <memory>
@@ -58,10 +59,18 @@ struct Model {
   std::unique_ptr<Integrator<Dim>> integrator;
   std::vector<std::unique_ptr<Stabilizer<Dim>>> stabilizers;
   std::vector<std::unique_ptr<BoundaryTreatment<Dim>>> boundaries;
+  /// The deck's [postprocessors] list, built; with no list, the scene's default list is built
+  /// by make_postprocessors once the scene is (postprocessors_listed false).
+  std::vector<std::unique_ptr<Postprocessor<Dim>>> postprocessors;
+  bool postprocessors_listed = false;
   std::vector<UsedPlugin> used;
 
   /// Builds every object the deck names; checks every section and key. Throws InputError.
   static Model build(const Deck& deck);
+  /// The postprocessors `names`, with their [postprocessor.NAME] parameters; `where` is what an
+  /// unknown name's error names (the list's file:line).
+  static std::vector<std::unique_ptr<Postprocessor<Dim>>> make_postprocessors(
+      const Deck& deck, const std::vector<std::string>& names, const std::string& where);
 };
 
 extern template struct Model<1>;

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cspm/parallel.hpp>
+#include <cspm/execution.hpp>
 #include <cstdint>
 #include <cstring>
 #include <sstream>
@@ -46,8 +46,8 @@ std::optional<Instability<Dim>> StabilityMonitor<Dim>::check(const Particles<Dim
         ok[k] = good & (std::sqrt(v2) <= limit);
       }
       // Wall by wall, the exact test only where the signed distances before and after (to the
-      // wall then and now) allow a crossing: with every particle taking it, this check was
-      // 2.7 % of the 10^4 explosion's samples on 1 thread (5 walls).
+      // wall then and now) allow a crossing (every particle through the exact test would cost
+      // more than the screen).
       for (const auto& w : walls) {
         const Vec<Dim> s0 = w.shift(t0), s1 = w.shift(t1);
         const double tol = std::max(w.screen_tolerance(s0, 0), w.screen_tolerance(s1, 0));
@@ -70,8 +70,7 @@ std::optional<Instability<Dim>> StabilityMonitor<Dim>::check(const Particles<Dim
     }
     return n;
   };
-  const Index bad =
-      parallel_reduce(n, n, first_bad, [](Index a, Index b) { return std::min(a, b); });
+  const Index bad = reduce(n, n, first_bad, [](Index a, Index b) { return std::min(a, b); });
   if (bad == n) return std::nullopt;
   Instability<Dim> r;
   r.particle = bad;

@@ -1,4 +1,4 @@
-// Stability monitor (DESIGN.md "Numerics contract"): NaN/Inf, non-positive density or pressure,
+// Stability monitor (docs/developer/architecture.md): NaN/Inf, non-positive density or pressure,
 // a particle behind a wall, speeds far above any signal speed. The first violation is reported.
 #pragma once
 

@@ -1,8 +1,8 @@
 // Pair geometry and kernel values cached per neighbour entry, computed once per rate evaluation
 // and shared by the approximation and the stabilizers (grad_i W_ij = dW/dr (x_i - x_j) / r).
 #include <cmath>
+#include <cspm/execution.hpp>
 #include <cspm/neighbours.hpp>
-#include <cspm/parallel.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -18,8 +18,8 @@ void check_neighbour_points(Index points, const char* who) {
 
 namespace {
 
-/// Each thread its own contiguous rows, in blocks of whole rows of about kPairBlock entries:
-/// r_ij^2, h_ij of a block gathered into per-thread scratch, then pair_data straight into the
+/// Contiguous ranges of rows in parallel, in blocks of whole rows of about kPairBlock entries:
+/// r_ij^2, h_ij of a block gathered into scratch of the thread's, then pair_data straight into the
 /// entry arrays.
 template <int Dim>
 void pair_pass(Neighbours<Dim>& nb, const Points<Dim>& x, const Scalars& h,
@@ -30,10 +30,9 @@ void pair_pass(Neighbours<Dim>& nb, const Points<Dim>& x, const Scalars& h,
   const Index* off = nb.offset.data();
   const NeighbourIndex* js = nb.j.data();
   double* data = what == PairData::gradients ? nb.dwdr_r.data() : nb.w.data();
-  parallel_region([&](int t, int nt) {
+  for_each_range(rows, [&](Index first, Index last) {
     thread_local std::vector<double> scratch;  // grown to the largest block once per thread
-    const Index last = chunk_begin(rows, t + 1, nt);
-    for (Index first = chunk_begin(rows, t, nt); first < last;) {
+    while (first < last) {
       const Index end = pair_block_end(off, first, last);
       const Index b = off[first], len = off[end] - b;
       if (scratch.size() < std::size_t(4 * len)) scratch.resize(std::size_t(4 * len));

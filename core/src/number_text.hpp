@@ -1,5 +1,5 @@
-// Decimal text of doubles for the output files (final.csv, summary.json, wall_pressure.csv):
-// the shortest text that reads back to the same value, from std::to_chars (10x faster than %.17g).
+// Decimal text of doubles for the output files (final.csv, summary.json):
+// the shortest text that reads back to the same value, from std::to_chars (cheaper than %.17g).
 #pragma once
 
 #include <charconv>

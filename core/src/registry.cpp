@@ -6,8 +6,9 @@
 namespace cspm {
 
 const std::vector<std::string>& families() {
-  static const std::vector<std::string> f{"scene", "kernel",     "neighbours", "approximation",
-                                          "eos",   "integrator", "stabilizer", "boundary"};
+  static const std::vector<std::string> f{"scene",         "kernel",   "neighbours",
+                                          "approximation", "eos",      "integrator",
+                                          "stabilizer",    "boundary", "postprocessor"};
   return f;
 }
 

@@ -87,14 +87,6 @@ std::string summary_json(const SummaryInput<Dim>& in) {
   j.begin_object("energy");
   j.value("initial", initial.energy).value("final", final_t.energy);
   j.value("relative_drift", (final_t.energy - initial.energy) / initial.energy);
-  if (in.wall_work.any_moved()) {
-    j.value("wall_work", in.wall_work.total());
-    j.value("wall_work_method",
-            "sum over steps of p_i dn_i^(D-1) v_B.(-n) dt over the "
-            "particles within one spacing of a moving wall");
-    j.value("relative_drift_net_of_wall_work",
-            (final_t.energy + in.wall_work.total() - initial.energy) / initial.energy);
-  }
   j.end_object();
   j.end_object();
   if (const Instability<Dim>* bad = in.instability) {
@@ -119,19 +111,7 @@ std::string summary_json(const SummaryInput<Dim>& in) {
     }
     j.end_array();
   }
-  if (in.reflection_probe) in.reflection_probe->write(j, res.t_final);
-  if (in.radial_probe) in.radial_probe->write(j);
-  if (in.wall_probe) in.wall_probe->write(j, in.walls);
-  if (in.has_riemann) {
-    const ExactComparison& cmp = in.exact;
-    j.begin_object("exact_riemann");
-    j.value("valid", cmp.valid);
-    j.value("note", cmp.note);
-    j.value("window", std::vector<double>{cmp.x_min, cmp.x_max});
-    j.value("particles_in_window", cmp.particles);
-    j.object("mean_abs_error", cmp.errors);
-    j.end_object();
-  }
+  if (in.add_parts) in.add_parts(j.open());
   j.object("statistics", in.statistics);
   j.object("phase_seconds", in.phase_seconds);
   j.object("deck_values", in.deck.flat());

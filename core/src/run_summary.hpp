@@ -1,22 +1,19 @@
 // A run's output files besides the frames: final.csv (the particles at t_final) and summary.json
-// (status, conservation, probes, exact comparison, statistics; DESIGN.md summary.json).
+// (status, conservation, the postprocessors' parts, statistics; docs/user/outputs.md).
 #pragma once
 
 #include <cspm/deck.hpp>
+#include <cspm/json.hpp>
 #include <cspm/particles.hpp>
 #include <cspm/simulation.hpp>
 #include <cspm/wall.hpp>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "model.hpp"
 #include "monitor.hpp"
-#include "radial_probe.hpp"
-#include "reflection_probe.hpp"
-#include "verify.hpp"
-#include "wall_probe.hpp"
-#include "wall_work.hpp"
 
 namespace cspm {
 
@@ -44,12 +41,8 @@ struct SummaryInput {
   const std::vector<UsedPlugin>& plugins;
   const std::map<std::string, double>& statistics;  // of the plugins and the neighbour search
   const std::vector<Wall<Dim>>& walls;
-  bool has_riemann;              // the scene is a Riemann problem: write exact_riemann
-  const ExactComparison& exact;  // the comparison with it at t_final
-  const ReflectionProbe* reflection_probe;
-  const RadialProbe* radial_probe;
-  const WallPressureProbe<Dim>* wall_probe;  // null unless active
-  const WallWork<Dim>& wall_work;
+  /// The postprocessors' parts, added to the whole summary after "walls" and before "statistics".
+  std::function<void(Json& summary)> add_parts;
   const std::map<std::string, double>& phase_seconds;
   long rate_evaluations;
   double dt_min, dt_max;

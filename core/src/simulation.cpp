@@ -1,5 +1,5 @@
 // The time loop (METHOD.md section 6): rates from neighbours, approximation, boundary treatments
-// and stabilizers; integrator step; stability monitor; frames (summary.json etc.: run_summary).
+// and stabilizers; integrator step; stability monitor; postprocessors; frames and run_summary.
 #include <omp.h>
 #include <spdlog/spdlog.h>
 
@@ -8,8 +8,8 @@
 #include <cmath>
 #include <cspm/atomic_file.hpp>
 #include <cspm/errors.hpp>
+#include <cspm/execution.hpp>
 #include <cspm/loader.hpp>
-#include <cspm/parallel.hpp>
 #include <cspm/simulation.hpp>
 #include <cspm/vtk_output.hpp>
 #include <cstdlib>
@@ -19,12 +19,7 @@
 #include "model.hpp"
 #include "monitor.hpp"
 #include "progress.hpp"
-#include "radial_probe.hpp"
-#include "reflection_probe.hpp"
 #include "run_summary.hpp"
-#include "verify.hpp"
-#include "wall_probe.hpp"
-#include "wall_work.hpp"
 
 namespace cspm {
 
@@ -60,16 +55,16 @@ class Simulation : public System<Dim> {
     ctx_.walls = &setup_.walls;
     ctx_.discontinuities = &setup_.discontinuities;
     ctx_.kernel = model_.kernel.get();
-    ctx_.search = model_.search.get();
     rate_search_.emplace(s_.mirror_ghosts, *model_.search, *model_.kernel, s_.neighbour_skin,
                          setup_.walls);
     wall_search_.emplace(s_.mirror_ghosts, *model_.search, *model_.kernel, s_.neighbour_skin,
                          setup_.walls);
     ctx_.wall_search = &*wall_search_;
-    ctx_.neighbour_skin = s_.neighbour_skin;
     close(ps_);
-    if (setup_.riemann && !model_.eos->ideal_gamma())
-      spdlog::warn("the exact Riemann comparison needs an ideal gas; skipped");
+    if (!model_.postprocessors_listed)
+      model_.postprocessors = Model<Dim>::make_postprocessors(
+          deck_, setup_.postprocessors,
+          deck_.where("scene", "type") + " (its default [postprocessors] list)");
   }
 
   Index particles() const { return ps_.n_owned; }
@@ -77,9 +72,8 @@ class Simulation : public System<Dim> {
   // System: rates at state ps.
   void rates(Particles<Dim>& ps, Rates<Dim>& out) override {
     auto t0 = Clock::now();
-    // The ghosts go into ps itself, until the step ends: copying the owned particles next to
-    // them took 32 us per evaluation of the 10^4 explosion on one thread, 27-42 us on each of
-    // two.
+    // The ghosts go into ps itself, until the step ends: no copy of the owned particles next
+    // to them per evaluation.
     rate_search_->candidates(ps, ctx_.t, 1.0);
     timer_.add("neighbours", t0);
     t0 = Clock::now();
@@ -92,8 +86,8 @@ class Simulation : public System<Dim> {
     t0 = Clock::now();
     for (auto& b : model_.boundaries) b->modify_gradients(ps, nb_, out, ctx_);
     // Eq. 1-3 from the gradients. Through restrict pointers: the arrays cannot alias, and
-    // the compiler may then vectorise the divisions (they were scalar: 7 % of the 1D tube).
-    parallel_chunks(ps.n_owned, [&](Index b, Index e) {
+    // the compiler may then vectorise the divisions (else they stay scalar).
+    for_each_range(ps.n_owned, [&](Index b, Index e) {
       const Mat<Dim>* gv = out.grad_v.data();
       const double *gp = out.grad_p.data(), *rho = ps.rho.data(), *p = ps.p.data();
       double* __restrict div_v = out.div_v.data(), * __restrict drho = out.drho.data();
@@ -114,9 +108,9 @@ class Simulation : public System<Dim> {
   }
 
   void close(Particles<Dim>& ps) override {
-    parallel_chunks(ps.n_owned, [&](Index b, Index e) { close(ps, b, e); });
+    for_each_range(ps.n_owned, [&](Index b, Index e) { close(ps, b, e); });
   }
-  // The EOS and h in one pass (two regions took 2.8x the one-thread time on 2 threads).
+  // The EOS and h in one pass over the range, while its particles are in the caches.
   void close(Particles<Dim>& ps, Index b, Index e) override {
     model_.eos->update(ps, b, e);
     if (s_.variable_h)
@@ -146,8 +140,8 @@ class Simulation : public System<Dim> {
       }
       return dt;
     };
-    return *s_.cfl * parallel_reduce(ps_.n_owned, double(INFINITY), smallest,
-                                     [](double a, double b) { return std::min(a, b); });
+    return *s_.cfl * reduce(ps_.n_owned, double(INFINITY), smallest,
+                            [](double a, double b) { return std::min(a, b); });
   }
 
   RunResult run() {
@@ -168,11 +162,9 @@ class Simulation : public System<Dim> {
     const Totals<Dim> initial = totals(ps_);
     const StabilityMonitor<Dim> monitor(ps_, s_.max_speed_factor);
     const Scalars p_initial = ps_.p;
-    if (model_.eos->ideal_gamma()) {
-      probe_ = ReflectionProbe::create(setup_, *model_.eos->ideal_gamma(), s_.t_end);
-      radial_ = RadialProbe::create(setup_, *model_.eos->ideal_gamma(), s_.output_times);
-    }
-    wall_probe_.emplace(setup_.walls);
+    const PostprocessContext<Dim> pp_ctx{ps_,      setup_.walls,    setup_,    *model_.eos,
+                                         s_.t_end, s_.output_times, s_.window, res.output_dir};
+    for (auto& pp : model_.postprocessors) pp->initialize(pp_ctx);
     if (auto bad = monitor.check(ps_, ps_.x, setup_.walls, 0.0, 0.0))
       throw InputError(deck_.path() + ": the initial state is invalid: " + bad->reason +
                        " at particle " + std::to_string(bad->particle));
@@ -195,79 +187,73 @@ class Simulation : public System<Dim> {
     spdlog::info("running {} particles in {}D to t = {} ({} threads)", ps_.n_owned, Dim, s_.t_end,
                  omp_get_max_threads());
     try {
-      // One OpenMP region for the whole loop: its parallel_region calls go to waiting threads.
-      with_team([&] {
-        while (next_out < s_.output_times.size()) {
-          if (step >= s_.max_steps)
-            throw std::runtime_error("max_steps = " + std::to_string(s_.max_steps) +
-                                     " reached at t = " + std::to_string(t));
-          const double target = s_.output_times[next_out];
-          dt = time_step();
-          if (!(dt > 0) || !std::isfinite(dt)) {
-            instability = Instability<Dim>{"time step " + std::to_string(dt) + " is not positive"};
-            break;
-          }
-          const bool hits = target - t <= dt * (1 + 1e-9);
-          if (hits) dt = target - t;
-          dt_min_ = std::min(dt_min_, dt);
-          dt_max_ = std::max(dt_max_, dt);
-          ctx_.t = t;
-          ctx_.dt = dt;
-          if (!last_good.shaped_like(ps_, ps_.size())) {  // arrays on huge pages (big_vector.hpp)
-            last_good.fields = ps_.fields;
-            last_good.size_for_overwrite(ps_.size());
-          }
-          last_good.copy_from(ps_, ps_.size());
-          last_good.n_owned = ps_.n_owned;
-          t0 = Clock::now();
-          parallel_for(ps_.n_owned, [&](Index i) { ps_.flags[i] &= ~kFlagBoundary; });
-          try {
-            model_.integrator->step(ps_, dt, *this);
-            ps_.resize_ghosts(0);  // the rates' ghosts
-          } catch (const NumericalBreakdown& e) {
-            ps_ = std::move(last_good);
-            instability = Instability<Dim>{std::string(e.what()) + " in step " +
-                                           std::to_string(step + 1) + " (t = " + std::to_string(t) +
-                                           " -> " + std::to_string(t + dt) + ")"};
-            break;
-          }
-          timer_.add("integrate", t0);
-          // Stabilizers first, so the wall conditions have the last word.
-          t0 = Clock::now();
-          for (auto& st : model_.stabilizers) {
-            st->after_step(ps_, ctx_);
-            ps_.resize_ghosts(0);  // of its own neighbour set, if any
-          }
-          timer_.add("smoothing", t0);
-          t0 = Clock::now();
-          for (auto& b : model_.boundaries) b->after_step(ps_, ctx_);
-          timer_.add("boundaries", t0);
-          t = hits ? target : t + dt;
-          ++step;
-          t0 = Clock::now();
-          instability = monitor.check(ps_, last_good.x, setup_.walls, t - dt, t);
-          timer_.add("monitor", t0);
-          if (instability) {
-            ps_ = std::move(last_good);
-            t -= dt;
-            --step;
-            instability->reason += " in step " + std::to_string(step + 1) +
-                                   " (t = " + std::to_string(t) + " -> " + std::to_string(t + dt) +
-                                   ")";
-            break;
-          }
-          start_walls(p_initial, t);
-          if (probe_) probe_->observe(ps_, setup_.walls, t);
-          wall_probe_->observe(ps_, setup_.walls, t);
-          wall_work_.observe(ps_, setup_.walls, t - dt, dt);
-          if (hits && radial_) radial_->record(ps_, t);
-          if (hits) {
-            write_frame(t);
-            ++next_out;
-          }
-          progress.update(step, t, dt);
+      while (next_out < s_.output_times.size()) {
+        if (step >= s_.max_steps)
+          throw std::runtime_error("max_steps = " + std::to_string(s_.max_steps) +
+                                   " reached at t = " + std::to_string(t));
+        const double target = s_.output_times[next_out];
+        dt = time_step();
+        if (!(dt > 0) || !std::isfinite(dt)) {
+          instability = Instability<Dim>{"time step " + std::to_string(dt) + " is not positive"};
+          break;
         }
-      });
+        const bool hits = target - t <= dt * (1 + 1e-9);
+        if (hits) dt = target - t;
+        dt_min_ = std::min(dt_min_, dt);
+        dt_max_ = std::max(dt_max_, dt);
+        ctx_.t = t;
+        ctx_.dt = dt;
+        if (!last_good.shaped_like(ps_, ps_.size())) {  // arrays on huge pages (big_vector.hpp)
+          last_good.fields = ps_.fields;
+          last_good.size_for_overwrite(ps_.size());
+        }
+        last_good.copy_from(ps_, ps_.size());
+        last_good.n_owned = ps_.n_owned;
+        t0 = Clock::now();
+        for_each_particle(ps_.n_owned, [&](Index i) { ps_.flags[i] &= ~kFlagBoundary; });
+        try {
+          model_.integrator->step(ps_, dt, *this);
+          ps_.resize_ghosts(0);  // the rates' ghosts
+        } catch (const NumericalBreakdown& e) {
+          ps_ = std::move(last_good);
+          instability = Instability<Dim>{std::string(e.what()) + " in step " +
+                                         std::to_string(step + 1) + " (t = " + std::to_string(t) +
+                                         " -> " + std::to_string(t + dt) + ")"};
+          break;
+        }
+        timer_.add("integrate", t0);
+        // Stabilizers first, so the wall conditions have the last word.
+        t0 = Clock::now();
+        for (auto& st : model_.stabilizers) {
+          st->after_step(ps_, ctx_);
+          ps_.resize_ghosts(0);  // of its own neighbour set, if any
+        }
+        timer_.add("smoothing", t0);
+        t0 = Clock::now();
+        for (auto& b : model_.boundaries) b->after_step(ps_, ctx_);
+        timer_.add("boundaries", t0);
+        t = hits ? target : t + dt;
+        ++step;
+        t0 = Clock::now();
+        instability = monitor.check(ps_, last_good.x, setup_.walls, t - dt, t);
+        timer_.add("monitor", t0);
+        if (instability) {
+          ps_ = std::move(last_good);
+          t -= dt;
+          --step;
+          instability->reason += " in step " + std::to_string(step + 1) +
+                                 " (t = " + std::to_string(t) + " -> " + std::to_string(t + dt) +
+                                 ")";
+          break;
+        }
+        start_walls(p_initial, t);
+        for (auto& pp : model_.postprocessors) pp->observe(ps_, setup_.walls, t, dt, hits);
+        if (hits) {
+          write_frame(t);
+          ++next_out;
+        }
+        progress.update(step, t, dt);
+      }
     } catch (const std::exception& e) {
       progress.finish();
       res.status = "failed";
@@ -327,22 +313,19 @@ class Simulation : public System<Dim> {
     res.particles = long(ps_.n_owned);
     res.rate_evaluations = rate_evaluations_;
     res.pair_entries = pair_entries_;
-    ExactComparison cmp;
-    if (setup_.riemann && model_.eos->ideal_gamma())
-      cmp = compare_with_riemann(ps_, *setup_.riemann, *model_.eos->ideal_gamma(), t, s_.window);
-    if (cmp.valid) res.errors = cmp.errors;
+    for (auto& pp : model_.postprocessors) {
+      pp->finish(ps_, setup_.walls, t);
+      res.errors.merge(pp->errors());
+    }
     res.wall_seconds = seconds_since(start);
     res.phase_seconds = timer_.totals();
     if (!opts_.write_output) return;
     const auto t0 = Clock::now();
     write_text_atomically((fs::path(res.output_dir) / "final.csv").string(), csv_text(ps_));
     if (vtk) vtk->write_walls(setup_.walls, bounding_box());
-    if (wall_probe_ && wall_probe_->active())
-      write_text_atomically((fs::path(res.output_dir) / "wall_pressure.csv").string(),
-                            wall_probe_->csv());
     timer_.add("output", t0);
     res.wall_seconds = seconds_since(start);
-    write_summary(res, initial, bad, cmp, vtk);
+    write_summary(res, initial, bad, vtk);
   }
 
   /// The particles and the walls' reference points, with a margin of the largest support: the
@@ -358,7 +341,7 @@ class Simulation : public System<Dim> {
   }
 
   void write_summary(const RunResult& res, const Totals<Dim>& initial, const Instability<Dim>* bad,
-                     const ExactComparison& cmp, VtkOutput<Dim>* vtk) {
+                     VtkOutput<Dim>* vtk) {
     std::map<std::string, double> stats = model_.approximation->statistics();
     for (const auto& st : model_.stabilizers) stats.merge(st->statistics());
     for (const auto& b : model_.boundaries) stats.merge(b->statistics());
@@ -374,12 +357,10 @@ class Simulation : public System<Dim> {
         .plugins = model_.used,
         .statistics = stats,
         .walls = setup_.walls,
-        .has_riemann = setup_.riemann.has_value(),
-        .exact = cmp,
-        .reflection_probe = probe_ ? &*probe_ : nullptr,
-        .radial_probe = radial_ ? &*radial_ : nullptr,
-        .wall_probe = wall_probe_ && wall_probe_->active() ? &*wall_probe_ : nullptr,
-        .wall_work = wall_work_,
+        .add_parts =
+            [&](Json& summary) {
+              for (const auto& pp : model_.postprocessors) pp->write(summary, res.output_dir);
+            },
         .phase_seconds = timer_.totals(),
         .rate_evaluations = rate_evaluations_,
         .dt_min = dt_min_,
@@ -409,10 +390,6 @@ class Simulation : public System<Dim> {
   double pair_entries_ = 0;
   double dt_min_ = INFINITY, dt_max_ = 0;
   double last_frame_time_ = 0;
-  std::optional<ReflectionProbe> probe_;
-  std::optional<RadialProbe> radial_;
-  std::optional<WallPressureProbe<Dim>> wall_probe_;
-  WallWork<Dim> wall_work_;
 };
 
 template <class F>

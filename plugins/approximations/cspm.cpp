@@ -1,13 +1,11 @@
 // CSPM gradients (METHOD.md section 4, Eq. 24-27): (grad f)_i = M_i^-1 b_i with the correction
 // matrix M_i solved in any dimension; an ill-conditioned M_i falls back to M_i = I (counted).
-#include <omp.h>
-
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <cspm/approximation.hpp>
 #include <cspm/big_vector.hpp>
-#include <cspm/parallel.hpp>
+#include <cspm/execution.hpp>
 #include <cspm/plugin.hpp>
 #include <vector>
 
@@ -20,6 +18,14 @@ class Cspm : public Approximation<Dim> {
   using V4 = double __attribute__((vector_size(32)));
 
  public:
+  static ParamList params() {
+    ParamList p;
+    p.real("min_rcond", 1e-3,
+           "Reciprocal condition number of M_i below which the plain SPH gradient is used")
+        .min(0)
+        .max(1);
+    return p;
+  }
   explicit Cspm(const Params& p) : max_cond_(1.0 / p.real("min_rcond")) {}
 
   void gradients(const Particles<Dim>& ps, const Neighbours<Dim>& nb, Rates<Dim>& out) override {
@@ -46,10 +52,9 @@ class Cspm : public Approximation<Dim> {
           bp.setZero();
           const double pi = ps.p[i];
           const Vec<Dim> vi = ps.v.col(i);
-          for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
-            const Index j = nb.j[std::size_t(e)];
-            const Vec<Dim> dx = nb.dx(i, e),
-                           gv = dx * nb.dwdr_r[std::size_t(e)] * volume_[std::size_t(j)];
+          for (const auto pair : nb.row(i)) {
+            const Index j = pair.j();
+            const Vec<Dim> dx = pair.dx(), gv = dx * pair.dwdr_r() * volume_[std::size_t(j)];
             m.noalias() -= gv * dx.transpose();
             bp += (ps.p[j] - pi) * gv;
             bv.noalias() += gv * (ps.v.col(j) - vi).transpose();
@@ -69,10 +74,10 @@ class Cspm : public Approximation<Dim> {
     solve_rows(ps, out, pack, [&](Index i, Mat<1>& m, Vec<1>& bp, Mat<1>& bv) {
       const V4 pi = rec[i];
       V4 acc = {};
-      for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
-        const V4 pj = rec[nb.j[std::size_t(e)]];
+      for (const auto pair : nb.row(i)) {
+        const V4 pj = rec[pair.j()];
         const V4 d = pj - pi;
-        const double gv = -d[0] * nb.dwdr_r[std::size_t(e)] * pj[3];
+        const double gv = -d[0] * pair.dwdr_r() * pj[3];
         acc += gv * d;
       }
       m(0, 0) = acc[0];
@@ -95,12 +100,12 @@ class Cspm : public Approximation<Dim> {
     solve_rows(ps, out, pack, [&](Index i, Mat<2>& m, Vec<2>& bp, Mat<2>& bv) {
       const V8 pi = rec[i];
       V8 acc = {}, accp = {};  // (gv_0 d_0..3, gv_1 d_0..3); gv_0 d_4 in lane 0, gv_1 d_4 in 4
-      for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
-        const V8 pj = rec[nb.j[std::size_t(e)]];
+      for (const auto pair : nb.row(i)) {
+        const V8 pj = rec[pair.j()];
         const V8 d = pj - pi;
         const V8 dx = -__builtin_shufflevector(d, d, 0, 0, 0, 0, 1, 1, 1, 1);
         const V8 vol = __builtin_shufflevector(pj, pj, 5, 5, 5, 5, 5, 5, 5, 5);
-        const V8 gv = dx * nb.dwdr_r[std::size_t(e)] * vol;
+        const V8 gv = dx * pair.dwdr_r() * vol;
         acc += gv * __builtin_shufflevector(d, d, 0, 1, 2, 3, 0, 1, 2, 3);
         accp += gv * __builtin_shufflevector(d, d, 4, 4, 4, 4, 4, 4, 4, 4);
       }
@@ -126,7 +131,7 @@ class Cspm : public Approximation<Dim> {
   }
 
   /// The pack(b, e) of solve_rows for a record path: sizes `store` to every point, then
-  /// store[j] = make(j, V_j) for the thread's points.
+  /// store[j] = make(j, V_j) for the points [b, e).
   template <class V, class Make>
   static auto packer(const Particles<Dim>& ps, BigVector<V>& store, Make make) {
     if (store.size() < std::size_t(ps.size())) store.resize(std::size_t(ps.size()));
@@ -135,45 +140,32 @@ class Cspm : public Approximation<Dim> {
     };
   }
 
-  /// What the paths share: pack(b, e) for the thread's points, then for every owned row i its
+  /// What the paths share: pack(b, e) over ranges of all the points, then for every owned row i its
   /// sums (M_i, b_p, b_v) and grad p_i = M_i^-1 b_p, grad v_i = M_i^-1 b_v, or the sums themselves
   /// where M_i is ill-conditioned (a fallback, counted).
   template <class Pack, class Sums>
   void solve_rows(const Particles<Dim>& ps, Rates<Dim>& out, Pack&& pack, Sums&& sums) {
     const Index n = ps.n_owned, all = ps.size();
-    long fallbacks = 0;
-    BusyTimes busy;
-    rows_.reset(n, split_.begin(n, 1, 2));
-    parallel_region([&](int t, int nt) {
-      points_of(n, all, t, nt, pack);
-      region_barrier();
-      const double start = omp_get_wtime();
-      long mine = 0;  // fallbacks of this thread's rows
-      const auto rows = [&](Index b, Index e) {
-        for (Index i = b; i < e; ++i) {
-          Mat<Dim> m, bv, inv;
-          Vec<Dim> bp;
-          sums(i, m, bp, bv);
-          if (invert(m, inv)) {
-            out.grad_p.col(i) = inv * bp;
-            out.grad_v[std::size_t(i)] = inv * bv;
-          } else {
-            ++mine;
-            out.grad_p.col(i) = bp;
-            out.grad_v[std::size_t(i)] = bv;
-          }
+    for_each_range(all, pack);
+    // The rows; how many fell back (an integer sum: the same in any order).
+    const auto rows = [&](Index b, Index e) {
+      long fallbacks = 0;
+      for (Index i = b; i < e; ++i) {
+        Mat<Dim> m, bv, inv;
+        Vec<Dim> bp;
+        sums(i, m, bp, bv);
+        if (invert(m, inv)) {
+          out.grad_p.col(i) = inv * bp;
+          out.grad_v[std::size_t(i)] = inv * bv;
+        } else {
+          ++fallbacks;
+          out.grad_p.col(i) = bp;
+          out.grad_v[std::size_t(i)] = bv;
         }
-      };
-      if (nt == 2)
-        rows_.run(t, 16, rows);
-      else
-        rows(split_.begin(n, t, nt), split_.begin(n, t + 1, nt));
-      busy.record(t, nt, start);
-#pragma omp atomic
-      fallbacks += mine;
-    });
-    const double shares[2] = {rows_.share(0), rows_.share(1)};
-    busy.update(split_, shares);
+      }
+      return fallbacks;
+    };
+    const long fallbacks = reduce(n, 0L, rows, [](long a, long b) { return a + b; });
     fallbacks_ += fallbacks;
     max_fallbacks_ = std::max(max_fallbacks_, fallbacks);
     calls_ += 1;
@@ -208,24 +200,12 @@ class Cspm : public Approximation<Dim> {
   BigVector<V8> records_;       // 2D: (x, v, p, V, 0, 0) (huge pages: 67 MB at 10^6)
   BigVector<V4> records4_;      // 1D: (x, v, p, V)
   long fallbacks_ = 0, max_fallbacks_ = 0, calls_ = 0;
-  // The rows' split, balanced by their own times: at the Verlet filter's, whose rows next to
-  // the plate cost more (its filter), core 1 took 9 % longer here than core 0. On 2 threads
-  // each also helps with the other's rows (rows_).
-  Split split_;
-  TwoThreadRows rows_;
 };
 
 }  // namespace
 
-void register_cspm(Registry& r) {
-  ParamList p;
-  p.real("min_rcond", 1e-3,
-         "Reciprocal condition number of M_i below which the plain SPH gradient is used")
-      .min(0)
-      .max(1);
-  register_plugin<Approximation, Cspm, 1, 2, 3>(
-      r, "cspm", "Corrective SPM: first derivatives corrected by the moment matrix M_i^-1",
-      std::move(p));
-}
+CSPM_REGISTER_PLUGIN(Approximation, Cspm, "cspm",
+                     "Corrective SPM: first derivatives corrected by the moment matrix M_i^-1", 1,
+                     2, 3);
 
 }  // namespace cspm

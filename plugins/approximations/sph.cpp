@@ -1,7 +1,7 @@
 // Standard SPH gradients: symmetric pressure gradient (momentum conserving) and the difference
 // form of the velocity gradient, so Eq. 1-3 become the classical SPH equations of the paper.
 #include <cspm/approximation.hpp>
-#include <cspm/parallel.hpp>
+#include <cspm/execution.hpp>
 #include <cspm/plugin.hpp>
 
 namespace cspm {
@@ -14,13 +14,13 @@ class Sph : public Approximation<Dim> {
 
   void gradients(const Particles<Dim>& ps, const Neighbours<Dim>& nb, Rates<Dim>& out) override {
     const Index n = ps.n_owned;
-    parallel_for(n, [&](Index i) {
+    for_each_particle(n, [&](Index i) {
       const double pi_rho2 = ps.p[i] / (ps.rho[i] * ps.rho[i]);
       Vec<Dim> gp = Vec<Dim>::Zero();
       Mat<Dim> gv = Mat<Dim>::Zero();
-      for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
-        const Index j = nb.j[std::size_t(e)];
-        const Vec<Dim> g = nb.gradw(i, e);
+      for (const auto pair : nb.row(i)) {
+        const Index j = pair.j();
+        const Vec<Dim> g = pair.gradw();
         gp += ps.m[j] * (pi_rho2 + ps.p[j] / (ps.rho[j] * ps.rho[j])) * g;
         gv += ps.m[j] * g * (ps.v.col(j) - ps.v.col(i)).transpose();
       }
@@ -32,9 +32,8 @@ class Sph : public Approximation<Dim> {
 
 }  // namespace
 
-void register_sph(Registry& r) {
-  register_plugin<Approximation, Sph, 1, 2, 3>(
-      r, "sph", "Standard SPH: symmetric pressure gradient, difference-form velocity gradient", {});
-}
+CSPM_REGISTER_PLUGIN(Approximation, Sph, "sph",
+                     "Standard SPH: symmetric pressure gradient, difference-form velocity gradient",
+                     1, 2, 3);
 
 }  // namespace cspm

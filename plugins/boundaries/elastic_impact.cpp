@@ -12,6 +12,14 @@ namespace {
 template <int Dim>
 class ElasticImpact : public BoundaryTreatment<Dim> {
  public:
+  static ParamList params() {
+    ParamList p;
+    p.real(
+         "reach", 0.5,
+         "A particle reaches the wall when closer than reach x local spacing dn_i and approaching")
+        .positive();
+    return p;
+  }
   explicit ElasticImpact(const Params& p) : reach_(p.real("reach")) {}
 
   void after_step(Particles<Dim>& ps, const StepContext<Dim>& ctx) override {
@@ -42,15 +50,8 @@ class ElasticImpact : public BoundaryTreatment<Dim> {
 
 }  // namespace
 
-void register_elastic_impact(Registry& r) {
-  ParamList p;
-  p.real("reach", 0.5,
-         "A particle reaches the wall when closer than reach x local spacing dn_i and approaching")
-      .positive();
-  register_plugin<BoundaryTreatment, ElasticImpact, 1, 2, 3>(
-      r, "elastic_impact",
-      "Approaching particles bounce elastically off the (moving) wall (METHOD.md 3c)",
-      std::move(p));
-}
+CSPM_REGISTER_PLUGIN(
+    BoundaryTreatment, ElasticImpact, "elastic_impact",
+    "Approaching particles bounce elastically off the (moving) wall (METHOD.md 3c)", 1, 2, 3);
 
 }  // namespace cspm

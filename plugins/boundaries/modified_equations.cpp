@@ -18,6 +18,20 @@ namespace {
 template <int Dim>
 class ModifiedEquations : public BoundaryTreatment<Dim> {
  public:
+  static ParamList params() {
+    ParamList p;
+    p.boolean("zero_normal_velocity", false,
+              "Also impose zero normal relative velocity after each step (the paper's stable "
+              "combination (a)+(b))");
+    p.real("reach", 1.0, "Boundary particles: closer to the wall than reach x local spacing dn_i")
+        .positive();
+    p.string(
+         "length", "distance",
+         "Length of the one-sided difference: distance (from the particle to the wall, at least "
+         "0.05 dn_i) or spacing (dn_i = V_i^(1/D), the paper's literal Eq. 10-11, 17-19)")
+        .choices({"distance", "spacing"});
+    return p;
+  }
   explicit ModifiedEquations(const Params& p)
       : zero_normal_(p.boolean("zero_normal_velocity")),
         reach_(p.real("reach")),
@@ -71,22 +85,9 @@ class ModifiedEquations : public BoundaryTreatment<Dim> {
 
 }  // namespace
 
-void register_modified_equations(Registry& r) {
-  ParamList p;
-  p.boolean("zero_normal_velocity", false,
-            "Also impose zero normal relative velocity after each step (the paper's stable "
-            "combination (a)+(b))");
-  p.real("reach", 1.0, "Boundary particles: closer to the wall than reach x local spacing dn_i")
-      .positive();
-  p.string("length", "distance",
-           "Length of the one-sided difference: distance (from the particle to the wall, at least "
-           "0.05 dn_i) or spacing (dn_i = V_i^(1/D), the paper's literal Eq. 10-11, 17-19)")
-      .choices({"distance", "spacing"});
-  register_plugin<BoundaryTreatment, ModifiedEquations, 1, 2, 3>(
-      r, "modified_equations",
-      "Wall-normal velocity gradient replaced by its one-sided value through the wall (Eq. 10-11, "
-      "17-19)",
-      std::move(p));
-}
+CSPM_REGISTER_PLUGIN(BoundaryTreatment, ModifiedEquations, "modified_equations",
+                     "Wall-normal velocity gradient replaced by its one-sided value through the "
+                     "wall (Eq. 10-11, 17-19)",
+                     1, 2, 3);
 
 }  // namespace cspm

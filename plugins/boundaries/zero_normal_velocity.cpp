@@ -11,6 +11,12 @@ namespace {
 template <int Dim>
 class ZeroNormalVelocity : public BoundaryTreatment<Dim> {
  public:
+  static ParamList params() {
+    ParamList p;
+    p.real("reach", 1.0, "Boundary particles: closer to the wall than reach x local spacing dn_i")
+        .positive();
+    return p;
+  }
   explicit ZeroNormalVelocity(const Params& p) : reach_(p.real("reach")) {}
 
   void after_step(Particles<Dim>& ps, const StepContext<Dim>& ctx) override {
@@ -31,14 +37,9 @@ class ZeroNormalVelocity : public BoundaryTreatment<Dim> {
 
 }  // namespace
 
-void register_zero_normal_velocity(Registry& r) {
-  ParamList p;
-  p.real("reach", 1.0, "Boundary particles: closer to the wall than reach x local spacing dn_i")
-      .positive();
-  register_plugin<BoundaryTreatment, ZeroNormalVelocity, 1, 2, 3>(
-      r, "zero_normal_velocity",
-      "Normal velocity of boundary particles set to the wall's after each step (METHOD.md 3b)",
-      std::move(p));
-}
+CSPM_REGISTER_PLUGIN(
+    BoundaryTreatment, ZeroNormalVelocity, "zero_normal_velocity",
+    "Normal velocity of boundary particles set to the wall's after each step (METHOD.md 3b)", 1, 2,
+    3);
 
 }  // namespace cspm

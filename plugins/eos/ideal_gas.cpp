@@ -2,13 +2,19 @@
 // c = sqrt(gamma p / rho) (Eq. 30); u = p / ((gamma - 1) rho) is its inverse.
 #include <cmath>
 #include <cspm/eos.hpp>
-#include <cspm/registry.hpp>
+#include <cspm/plugin.hpp>
 
 namespace {
 
 template <int Dim>
 class IdealGas : public cspm::EquationOfState<Dim> {
  public:
+  static cspm::ParamList params() {
+    cspm::ParamList params;
+    // positive() makes the bound exclusive, min(1) moves it to 1: gamma > 1.
+    params.real("gamma", 1.4, "ratio of specific heats c_p/c_v").positive().min(1.0);
+    return params;
+  }
   explicit IdealGas(const cspm::Params& p) : gamma_(p.real("gamma")), gm1_(gamma_ - 1.0) {}
 
   double pressure(double rho, double u) const override { return gm1_ * rho * u; }
@@ -38,10 +44,5 @@ class IdealGas : public cspm::EquationOfState<Dim> {
 
 }  // namespace
 
-void register_ideal_gas(cspm::Registry& r) {
-  cspm::ParamList params;
-  // positive() makes the bound exclusive, min(1) moves it to 1: gamma > 1.
-  params.real("gamma", 1.4, "ratio of specific heats c_p/c_v").positive().min(1.0);
-  cspm::register_plugin<cspm::EquationOfState, IdealGas, 1, 2, 3>(
-      r, "ideal_gas", "Ideal gas p = (gamma-1) rho u, c = sqrt(gamma p/rho)", params);
-}
+CSPM_REGISTER_PLUGIN(EquationOfState, IdealGas, "ideal_gas",
+                     "Ideal gas p = (gamma-1) rho u, c = sqrt(gamma p/rho)", 1, 2, 3);

@@ -1,7 +1,7 @@
 // Forward Euler in the paper's order (METHOD.md section 6, Table 1): rates at t, update v, rho,
 // u, close with the EOS and h, then move with the new velocity (symplectic Euler in x).
+#include <cspm/execution.hpp>
 #include <cspm/integrator.hpp>
-#include <cspm/parallel.hpp>
 #include <cspm/plugin.hpp>
 
 namespace cspm {
@@ -14,7 +14,7 @@ class Euler : public Integrator<Dim> {
 
   void step(Particles<Dim>& ps, double dt, System<Dim>& system) override {
     system.rates(ps, rates_);
-    parallel_chunks(ps.n_owned, [&](Index b, Index e) {
+    for_each_range(ps.n_owned, [&](Index b, Index e) {
       const Index l = e - b;
       ps.v.middleCols(b, l) += dt * rates_.dv.middleCols(b, l);
       ps.rho.segment(b, l) += dt * rates_.drho.segment(b, l);
@@ -31,9 +31,8 @@ class Euler : public Integrator<Dim> {
 
 }  // namespace
 
-void register_euler(Registry& r) {
-  register_plugin<Integrator, Euler, 1, 2, 3>(
-      r, "euler", "Forward Euler, the paper's order: v, rho, u first, then x with the new v", {});
-}
+CSPM_REGISTER_PLUGIN(Integrator, Euler, "euler",
+                     "Forward Euler, the paper's order: v, rho, u first, then x with the new v", 1,
+                     2, 3);
 
 }  // namespace cspm

@@ -2,8 +2,8 @@
 // stage k: y <- a_k y0 + (1 - a_k) (y + dt f(y)); SSP-RK2 (Heun) a = {0, 1/2}, SSP-RK3 {0, 3/4,
 // 1/3}.
 #include <cspm/big_vector.hpp>
+#include <cspm/execution.hpp>
 #include <cspm/integrator.hpp>
-#include <cspm/parallel.hpp>
 #include <cspm/plugin.hpp>
 #include <vector>
 
@@ -21,7 +21,7 @@ class SspRk : public Integrator<Dim> {
     resize_big(v0_, Dim, n);
     resize_big(rho0_, n, 1);
     resize_big(u0_, n, 1);
-    parallel_chunks(n, [&](Index b, Index e) {
+    for_each_range(n, [&](Index b, Index e) {
       x0_.middleCols(b, e - b) = ps.x.middleCols(b, e - b);
       v0_.middleCols(b, e - b) = ps.v.middleCols(b, e - b);
       rho0_.segment(b, e - b) = ps.rho.segment(b, e - b);
@@ -30,7 +30,7 @@ class SspRk : public Integrator<Dim> {
     for (double a : a_) {
       system.rates(ps, rates_);
       const double c = 1 - a;
-      parallel_chunks(n, [&](Index b, Index e) {
+      for_each_range(n, [&](Index b, Index e) {
         const Index l = e - b;
         auto x = ps.x.middleCols(b, l), v = ps.v.middleCols(b, l);
         auto rho = ps.rho.segment(b, l), u = ps.u.segment(b, l);
@@ -64,14 +64,11 @@ struct SspRk3 : SspRk<Dim> {
 
 }  // namespace
 
-void register_ssp_rk(Registry& r) {
-  register_plugin<Integrator, SspRk2, 1, 2, 3>(
-      r, "ssp_rk2", "Second-order SSP Runge-Kutta (Heun), two rate evaluations per step", {});
-  register_plugin<Integrator, SspRk3, 1, 2, 3>(
-      r, "ssp_rk3",
-      "Third-order SSP Runge-Kutta (Shu-Osher), three rate evaluations; stable for central "
-      "derivatives up to CFL ~ sqrt(3)",
-      {});
-}
+CSPM_REGISTER_PLUGIN(Integrator, SspRk2, "ssp_rk2",
+                     "Second-order SSP Runge-Kutta (Heun), two rate evaluations per step", 1, 2, 3);
+CSPM_REGISTER_PLUGIN(Integrator, SspRk3, "ssp_rk3",
+                     "Third-order SSP Runge-Kutta (Shu-Osher), three rate evaluations; stable for "
+                     "central derivatives up to CFL ~ sqrt(3)",
+                     1, 2, 3);
 
 }  // namespace cspm

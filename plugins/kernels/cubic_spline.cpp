@@ -2,7 +2,7 @@
 // kernel of the paper (METHOD.md section 4). W = sigma/h^D * [(2-q)_+^3 / 4 - (1-q)_+^3], q = r/h.
 #include <algorithm>
 #include <cspm/kernel.hpp>
-#include <cspm/registry.hpp>
+#include <cspm/plugin.hpp>
 #include <numbers>
 
 namespace {
@@ -43,7 +43,5 @@ class CubicSpline : public cspm::Kernel<Dim> {
 
 }  // namespace
 
-void register_cubic_spline(cspm::Registry& r) {
-  cspm::register_plugin<cspm::Kernel, CubicSpline, 1, 2, 3>(
-      r, "cubic_spline", "Cubic B-spline (Monaghan & Lattanzio 1985), support 2h", {});
-}
+CSPM_REGISTER_PLUGIN(Kernel, CubicSpline, "cubic_spline",
+                     "Cubic B-spline (Monaghan & Lattanzio 1985), support 2h", 1, 2, 3);

@@ -2,7 +2,7 @@
 // 1D: W = 5/(8h) (1-q/2)^3 (3q/2+1); 2D/3D: W = sigma/h^D (1-q/2)^4 (2q+1), q = r/h.
 #include <algorithm>
 #include <cspm/kernel.hpp>
-#include <cspm/registry.hpp>
+#include <cspm/plugin.hpp>
 #include <numbers>
 
 namespace {
@@ -48,7 +48,5 @@ class WendlandC2 : public cspm::Kernel<Dim> {
 
 }  // namespace
 
-void register_wendland_c2(cspm::Registry& r) {
-  cspm::register_plugin<cspm::Kernel, WendlandC2, 1, 2, 3>(
-      r, "wendland_c2", "Wendland C2 (1D: its 1D form), support 2h", {});
-}
+CSPM_REGISTER_PLUGIN(Kernel, WendlandC2, "wendland_c2", "Wendland C2 (1D: its 1D form), support 2h",
+                     1, 2, 3);

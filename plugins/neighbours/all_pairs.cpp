@@ -1,7 +1,7 @@
 // Neighbour search "all_pairs": the O(N^2) reference that tests every pair (any dimension).
 // Rows as in neighbours.hpp: every j != i with |x_i - x_j| < support * (h_i + h_j) / 2, ascending.
 #include <cspm/neighbours.hpp>
-#include <cspm/registry.hpp>
+#include <cspm/plugin.hpp>
 
 #include "pair_criterion.hpp"
 
@@ -36,7 +36,5 @@ class AllPairs : public cspm::NeighbourSearch<Dim> {
 
 }  // namespace
 
-void register_all_pairs(cspm::Registry& r) {
-  cspm::register_plugin<cspm::NeighbourSearch, AllPairs, 1, 2, 3>(
-      r, "all_pairs", "Reference O(N^2) search over all pairs (for tests and tiny runs)", {});
-}
+CSPM_REGISTER_PLUGIN(NeighbourSearch, AllPairs, "all_pairs",
+                     "Reference O(N^2) search over all pairs (for tests and tiny runs)", 1, 2, 3);

@@ -2,15 +2,13 @@
 // >= support * max h: a row-major grid, or a hashed table where the grid would be sparse); each
 // particle scans its 3^Dim adjacent cells, O(N). In 1D: particles sorted by x, each pair found
 // from its right end by a bounded scan to the left.
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cspm/errors.hpp>
+#include <cspm/execution.hpp>
 #include <cspm/neighbours.hpp>
-#include <cspm/parallel.hpp>
-#include <cspm/registry.hpp>
-#include <cspm/thread_rows.hpp>
+#include <cspm/plugin.hpp>
+#include <cspm_internal/chunks.hpp>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -26,13 +24,13 @@ using cspm::Index;
 /// The same rows as all_pairs (same criterion) at O(N) cost whatever the layout. Where the cells
 /// of the bounding box (with a border of one) number at most 2 N, each is its own bucket of a
 /// row-major grid: the cells of a row are then contiguous in the sorted order, so a particle's
-/// adjacent cells are 3^(Dim-1) runs of memory (at 10^5 particles the hashed table's scattered
-/// cells made the search 1.5-2x slower). Otherwise cells are hashed into a table of about 2 N
+/// adjacent cells are 3^(Dim-1) runs of memory (a hashed table's scattered cells cost the
+/// search many more cache misses). Otherwise cells are hashed into a table of about 2 N
 /// buckets, so far-away particles cost neither time nor memory.
 /// Each row is in scan order (adjacent cells, then ascending index within a cell): it depends on
-/// the positions only. One pass fills the rows (thread 0's in place, the others' in buffers of
-/// their own, appended after). Buffers are kept between calls: no allocation after the first
-/// call at the same size.
+/// the positions only. One pass fills the rows (the first range's in place, the others' in
+/// buffers of their own, appended after). Buffers are kept between calls: no allocation after the
+/// first call at the same size.
 template <int Dim>
 class CellList : public cspm::NeighbourSearch<Dim> {
  public:
@@ -47,7 +45,7 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     out.offset[0] = 0;
     if (!(support > 0)) throw std::invalid_argument("cell_list: the kernel support must be > 0");
     double lo[Dim] = {}, hi[Dim] = {};
-    const double hmax = n > 0 ? bounding_box(x, h, rows, lo, hi) : 0.0;
+    const double hmax = n > 0 ? bounding_box(x, h, lo, hi) : 0.0;
     const double reach = support * hmax;  // the largest pair distance that can be a neighbour
     if (n == 0 || !(reach > 0)) {
       std::fill(out.offset.begin(), out.offset.end(), Index(0));
@@ -72,24 +70,30 @@ class CellList : public cspm::NeighbourSearch<Dim> {
   }
 
  private:
-  /// Rows [0, rows) into out: one pass, thread 0 writing its rows into out.j and the others
-  /// into buffers of their own (contiguous row ranges), then the buffers appended. Alone, a
-  /// thread copied every entry once more: 4 ms per search of the 10^5 explosion.
+  /// Rows [0, rows) into out: one pass, range 0 of the rows writing into out.j and the others
+  /// into buffers of their own, then the buffers appended (on one thread, no copy at all).
   void fill_rows(double support, Index rows, cspm::Neighbours<Dim>& out) {
-    const int threads = omp_get_max_threads();
-    if (buffers_.size() < std::size_t(threads)) buffers_.resize(std::size_t(threads));
-    base_.assign(std::size_t(threads) + 1, 0);
+    const int nc = cspm::internal::chunk_count();
+    if (buffers_.size() < std::size_t(nc)) buffers_.resize(std::size_t(nc));
+    entries_.assign(std::size_t(nc), 0);
     Index* offset = out.offset.data();
-    cspm::parallel_region([&](int t, int nt) {
-      const Index first = cspm::chunk_begin(rows, t, nt), last = cspm::chunk_begin(rows, t + 1, nt);
-      cspm::BigVector<cspm::NeighbourIndex>& buf = t == 0 ? out.j : buffers_[std::size_t(t)];
+    cspm::internal::for_each_chunk(rows, nc, [&](int c, Index first, Index last) {
+      cspm::BigVector<cspm::NeighbourIndex>& buf = c == 0 ? out.j : buffers_[std::size_t(c)];
       Index end = 0;
       for (Index i = first; i < last; ++i) {
         end = scan(pos_[std::size_t(i)], support, buf, end);
         offset[i + 1] = end;
       }
-      cspm::join_thread_rows(t, nt, first, last, buf.data(), end, base_, out);
+      entries_[std::size_t(c)] = end;
     });
+    // Range 0's entries kept where they are, with room to grow (a few more next time).
+    cspm::internal::join_chunk_rows(
+        rows, nc, entries_.data(), base_, offset,
+        [&](Index total) { cspm::resize_with_room(out.j, std::size_t(total)); },
+        [&](int c, Index at) {
+          const auto& buf = buffers_[std::size_t(c)];
+          std::copy(buf.begin(), buf.begin() + entries_[std::size_t(c)], out.j.begin() + at);
+        });
   }
 
   /// 1D: id_ = the particles by ascending (x, index), pos_ its inverse, xs_ and hs_ in that
@@ -164,43 +168,35 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     }
   }
 
-  /// Corners of the box of x into lo and hi; returns max h. Each thread takes the points it
-  /// works on (points_of, rows being the owned ones): on thread 0 alone, the pass read every
-  /// point's lines, and the other core's next writes of its own then waited (parallel.hpp).
-  /// Non-finite input is an error (a NaN would make the cell index undefined).
-  double bounding_box(const cspm::Points<Dim>& x, const cspm::Scalars& h, Index rows, double* lo,
-                      double* hi) {
+  /// Corners of the box of x into lo and hi; returns max h. Non-finite input is an error (a NaN
+  /// would make the cell index undefined).
+  double bounding_box(const cspm::Points<Dim>& x, const cspm::Scalars& h, double* lo, double* hi) {
     const Index n = x.cols();
     const double* xs = x.data();
-    boxes_.resize(std::size_t(omp_get_max_threads()));
-    int team = 1;
-    cspm::parallel_region([&](int t, int nt) {
-      if (t == 0) team = nt;
+    const auto box_of = [&](Index b, Index e) {
       Box box;
-      cspm::points_of(rows, n, t, nt, [&](Index b, Index e) {
-        for (Index i = b; i < e; ++i) {
-          for (int d = 0; d < Dim; ++d) {
-            const double v = xs[Dim * i + d];
-            box.finite = box.finite && std::isfinite(v);
-            box.lo[d] = std::min(box.lo[d], v);
-            box.hi[d] = std::max(box.hi[d], v);
-          }
-          box.finite = box.finite && std::isfinite(h[i]);
-          box.hmax = std::max(box.hmax, h[i]);
+      for (Index i = b; i < e; ++i) {
+        for (int d = 0; d < Dim; ++d) {
+          const double v = xs[Dim * i + d];
+          box.finite = box.finite && std::isfinite(v);
+          box.lo[d] = std::min(box.lo[d], v);
+          box.hi[d] = std::max(box.hi[d], v);
         }
-      });
-      boxes_[std::size_t(t)] = box;
-    });
-    Box all;
-    for (int t = 0; t < team; ++t) {
-      const Box& b = boxes_[std::size_t(t)];
+        box.finite = box.finite && std::isfinite(h[i]);
+        box.hmax = std::max(box.hmax, h[i]);
+      }
+      return box;
+    };
+    const auto join = [](Box all, const Box& b) {
       for (int d = 0; d < Dim; ++d) {
         all.lo[d] = std::min(all.lo[d], b.lo[d]);
         all.hi[d] = std::max(all.hi[d], b.hi[d]);
       }
       all.hmax = std::max(all.hmax, b.hmax);
       all.finite = all.finite && b.finite;
-    }
+      return all;
+    };
+    const Box all = cspm::reduce(n, Box{}, box_of, join);
     if (!all.finite) {
       for (Index i = 0; i < n; ++i) {
         bool ok = std::isfinite(h[i]);
@@ -259,7 +255,7 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     constexpr double kMaxCoord = 1e15;  // far outliers share a cell: slow for them, never wrong
     coord_.resize(std::size_t(Dim * n));
     bucket_of_.resize(std::size_t(n));
-    cspm::parallel_for(n, [&](Index i) {
+    cspm::for_each_particle(n, [&](Index i) {
       std::int64_t* c = coord_.data() + Dim * i;
       for (int d = 0; d < Dim; ++d)  // from 1: the grid's cell 0 is the border
         c[d] = 1 + std::int64_t(std::min((xs[Dim * i + d] - lo[d]) * inv_cell_, kMaxCoord));
@@ -279,7 +275,7 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     xs_.resize(std::size_t(Dim * n));
     hs_.resize(std::size_t(n));
     scoord_.resize(std::size_t(Dim * n));
-    cspm::parallel_for(n, [&](Index k) {
+    cspm::for_each_particle(n, [&](Index k) {
       const Index i = id_[std::size_t(k)];
       for (int d = 0; d < Dim; ++d) {
         xs_[std::size_t(Dim * k + d)] = xs[Dim * i + d];
@@ -334,8 +330,8 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     return end;
   }
 
-  /// One thread's share of bounding_box (a cache line of its own).
-  struct alignas(64) Box {
+  /// A range's share of bounding_box.
+  struct Box {
     double lo[Dim], hi[Dim], hmax = 0;
     bool finite = true;
     Box() {
@@ -345,8 +341,6 @@ class CellList : public cspm::NeighbourSearch<Dim> {
       }
     }
   };
-  std::vector<Box> boxes_;  // bounding_box's, per thread
-
   double inv_cell_ = 0;
   bool dense_ = false;             // cells are buckets of a row-major grid (else hashed)
   std::size_t stride_[Dim] = {};   // the grid's strides
@@ -361,17 +355,15 @@ class CellList : public cspm::NeighbourSearch<Dim> {
   cspm::BigVector<std::int64_t> scoord_;    // cell coordinates of sorted position k
   cspm::BigVector<double> xs_;              // positions in sorted order
   cspm::BigVector<double> hs_;              // smoothing lengths in sorted order
-  std::vector<cspm::BigVector<cspm::NeighbourIndex>> buffers_;  // per-thread rows, then joined
-  std::vector<Index> base_;                     // where each thread's rows start in out.j
+  std::vector<cspm::BigVector<cspm::NeighbourIndex>> buffers_;  // per-range rows, then joined
+  std::vector<Index> entries_, base_;  // each range's entries, where its rows start in out.j
   std::vector<std::pair<Index, Index>> pairs_;  // 1D: pairs (m < k) in sorted positions
   std::vector<Index> count_;                    // 1D: neighbours per sorted position
 };
 
 }  // namespace
 
-void register_cell_list(cspm::Registry& r) {
-  cspm::register_plugin<cspm::NeighbourSearch, CellList, 1, 2, 3>(
-      r, "cell_list",
-      "Cell-list search, particles sorted by hashed cell (counting sort), O(N); rows as all_pairs",
-      {});
-}
+CSPM_REGISTER_PLUGIN(
+    NeighbourSearch, CellList, "cell_list",
+    "Cell-list search, particles sorted by hashed cell (counting sort), O(N); rows as all_pairs", 1,
+    2, 3);

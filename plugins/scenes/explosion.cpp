@@ -11,6 +11,27 @@ namespace {
 template <int Dim>
 class Explosion : public Scene<Dim> {
  public:
+  static ParamList params() {
+    ParamList p;
+    p.real("radius", 0.6, "Radius of the high-pressure disk [m]").positive();
+    p.real("rho_in", 1.0, "Density inside the disk").positive();
+    p.real("p_in", 1.0, "Pressure inside the disk").positive();
+    p.real("rho_out", 0.25, "Density outside").positive();
+    p.real("p_out", 0.1795, "Pressure outside").positive();
+    p.real("spacing", 0.031, "Lattice spacing [m] (0.031: about 9200 particles in the box)")
+        .positive();
+    p.string("lattice", "square", "Particle lattice: square, or hex (2D)")
+        .choices({"square", "hex"});
+    p.real("half_width", 1.5, "The box [-half_width, half_width]^D, closed by slip walls [m]")
+        .positive();
+    p.string("wall", "none",
+             "none; infinite: a wall at x = wall_x across the box, gas on its left only; finite: a "
+             "wall segment at x = wall_x, |y| <= wall_half_length, gas on both sides")
+        .choices({"none", "infinite", "finite"});
+    p.real("wall_x", 0.7, "Position of the wall [m]");
+    p.real("wall_half_length", 0.2, "Half the length of the finite wall [m]").positive();
+    return p;
+  }
   explicit Explosion(const Params& p)
       : radius_(p.real("radius")),
         in_{p.real("rho_in"), 0, p.real("p_in")},
@@ -98,6 +119,7 @@ class Explosion : public Scene<Dim> {
     } else {
       s.radial = RadialSetup{in_, out_, radius_, half_width_, s0};
     }
+    s.postprocessors = {"shock_radius", "wall_pressure", "wall_work"};
     return s;
   }
 
@@ -123,27 +145,8 @@ class Explosion : public Scene<Dim> {
 
 }  // namespace
 
-void register_explosion(Registry& r) {
-  ParamList p;
-  p.real("radius", 0.6, "Radius of the high-pressure disk [m]").positive();
-  p.real("rho_in", 1.0, "Density inside the disk").positive();
-  p.real("p_in", 1.0, "Pressure inside the disk").positive();
-  p.real("rho_out", 0.25, "Density outside").positive();
-  p.real("p_out", 0.1795, "Pressure outside").positive();
-  p.real("spacing", 0.031, "Lattice spacing [m] (0.031: about 9200 particles in the box)")
-      .positive();
-  p.string("lattice", "square", "Particle lattice: square, or hex (2D)").choices({"square", "hex"});
-  p.real("half_width", 1.5, "The box [-half_width, half_width]^D, closed by slip walls [m]")
-      .positive();
-  p.string("wall", "none",
-           "none; infinite: a wall at x = wall_x across the box, gas on its left only; finite: a "
-           "wall segment at x = wall_x, |y| <= wall_half_length, gas on both sides")
-      .choices({"none", "infinite", "finite"});
-  p.real("wall_x", 0.7, "Position of the wall [m]");
-  p.real("wall_half_length", 0.2, "Half the length of the finite wall [m]").positive();
-  register_plugin<Scene, Explosion, 2, 3>(
-      r, "explosion", "Cylindrical (spherical) explosion in a closed box, optional wall (sec. 7.5)",
-      std::move(p));
-}
+CSPM_REGISTER_PLUGIN(Scene, Explosion, "explosion",
+                     "Cylindrical (spherical) explosion in a closed box, optional wall (sec. 7.5)",
+                     2, 3);
 
 }  // namespace cspm

@@ -14,6 +14,34 @@ namespace {
 template <int Dim>
 class ShockTube : public Scene<Dim> {
  public:
+  static ParamList params() {
+    ParamList p;
+    p.reals("edges", std::nullopt,
+            "Region edges x_0 < x_1 < ... [m] (two regions: a Riemann problem)");
+    p.reals("rho", std::nullopt, "Density of each region").positive();
+    p.reals("p", std::nullopt, "Pressure of each region").positive();
+    p.reals("v", "", "Velocity of each region (default 0)");
+    p.reals("particles", "", "Particle count of each region (or of the first, with equal_mass)")
+        .min(1);
+    p.optional_real("spacing", "Particle spacing of the first region [m] (instead of particles)")
+        .positive();
+    p.boolean("equal_mass", false,
+              "All particles of equal mass: the counts of later regions follow from the first");
+    p.boolean("centred", false,
+              "Particles at the centres of their intervals (false: Liu & Liu's layout, which "
+              "leaves a gap of dx_L + dx_R at each inner edge)");
+    p.string("ends", "free", "free: nothing beyond the outer particles; closed: a wall at each end")
+        .choices({"free", "closed"});
+    p.reals("wall_velocity", "0 0",
+            "Velocity of the left and right end walls once they move [m/s]");
+    p.strings(
+        "wall_start", "shock shock",
+        "When each end wall starts to move: 'shock' (when the incident shock arrives: a "
+        "particle within 2h has p above wall_trigger_ratio x its initial p), 'never', or a time");
+    p.real("wall_trigger_ratio", 1.5, "Pressure ratio that signals the shock's arrival at a wall")
+        .positive();
+    return p;
+  }
   explicit ShockTube(const Params& p)
       : edges_(p.reals("edges")),
         rho_(p.reals("rho")),
@@ -155,6 +183,8 @@ class ShockTube : public Scene<Dim> {
       rs.x_max = ps.x(0, total - 1);
       s.riemann = rs;
     }
+    // The order of their parts in summary.json.
+    s.postprocessors = {"reflection_probe", "wall_pressure", "exact_riemann", "wall_work"};
     return s;
   }
 
@@ -170,34 +200,8 @@ class ShockTube : public Scene<Dim> {
 
 }  // namespace
 
-void register_shock_tube(Registry& r) {
-  ParamList p;
-  p.reals("edges", std::nullopt,
-          "Region edges x_0 < x_1 < ... [m] (two regions: a Riemann problem)");
-  p.reals("rho", std::nullopt, "Density of each region").positive();
-  p.reals("p", std::nullopt, "Pressure of each region").positive();
-  p.reals("v", "", "Velocity of each region (default 0)");
-  p.reals("particles", "", "Particle count of each region (or of the first, with equal_mass)")
-      .min(1);
-  p.optional_real("spacing", "Particle spacing of the first region [m] (instead of particles)")
-      .positive();
-  p.boolean("equal_mass", false,
-            "All particles of equal mass: the counts of later regions follow from the first");
-  p.boolean("centred", false,
-            "Particles at the centres of their intervals (false: Liu & Liu's layout, which "
-            "leaves a gap of dx_L + dx_R at each inner edge)");
-  p.string("ends", "free", "free: nothing beyond the outer particles; closed: a wall at each end")
-      .choices({"free", "closed"});
-  p.reals("wall_velocity", "0 0", "Velocity of the left and right end walls once they move [m/s]");
-  p.strings(
-      "wall_start", "shock shock",
-      "When each end wall starts to move: 'shock' (when the incident shock arrives: a "
-      "particle within 2h has p above wall_trigger_ratio x its initial p), 'never', or a time");
-  p.real("wall_trigger_ratio", 1.5, "Pressure ratio that signals the shock's arrival at a wall")
-      .positive();
-  register_plugin<Scene, ShockTube, 1>(
-      r, "shock_tube", "1D tube of uniform regions, free or closed ends (the paper's section 7.1)",
-      std::move(p));
-}
+CSPM_REGISTER_PLUGIN(Scene, ShockTube, "shock_tube",
+                     "1D tube of uniform regions, free or closed ends (the paper's section 7.1)",
+                     1);
 
 }  // namespace cspm

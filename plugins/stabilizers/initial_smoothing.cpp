@@ -21,6 +21,11 @@ constexpr double kMaxExponent = 50.0;
 template <int Dim>
 class InitialSmoothing : public Stabilizer<Dim> {
  public:
+  static ParamList params() {
+    ParamList p;
+    p.real("width", 1.0, "d in units of half the larger adjacent particle spacing").positive();
+    return p;
+  }
   explicit InitialSmoothing(const Params& p) : width_(p.real("width")) {}
 
   void initialize(Particles<Dim>& ps, const StepContext<Dim>& ctx) override {
@@ -77,13 +82,9 @@ class InitialSmoothing : public Stabilizer<Dim> {
 
 }  // namespace
 
-void register_initial_smoothing(Registry& r) {
-  ParamList p;
-  p.real("width", 1.0, "d in units of half the larger adjacent particle spacing").positive();
-  register_plugin<Stabilizer, InitialSmoothing, 1, 2, 3>(
-      r, "initial_smoothing",
-      "Initial smoothing of rho and u across the initial discontinuity (Monaghan 1997, Eq. 32)",
-      std::move(p));
-}
+CSPM_REGISTER_PLUGIN(
+    Stabilizer, InitialSmoothing, "initial_smoothing",
+    "Initial smoothing of rho and u across the initial discontinuity (Monaghan 1997, Eq. 32)", 1, 2,
+    3);
 
 }  // namespace cspm

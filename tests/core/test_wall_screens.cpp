@@ -5,6 +5,8 @@
 #include <omp.h>
 
 #include <cmath>
+#include <cspm/eos.hpp>
+#include <cspm/postprocessor.hpp>
 #include <cspm/wall_contact.hpp>
 #include <random>
 #include <sstream>
@@ -12,7 +14,38 @@
 #include <vector>
 
 #include "../../core/src/monitor.hpp"
-#include "../../core/src/wall_probe.hpp"
+#include "support.hpp"
+
+namespace {
+
+/// The wall_pressure postprocessor on walls ws, fed as the run feeds it: observe(ps, walls, t)
+/// after a step, csv() the wall_pressure.csv it writes at the end.
+class WallPressureProbe {
+ public:
+  explicit WallPressureProbe(const std::vector<cspm::Wall<2>>& ws)
+      : walls_(ws), pp_(cspm::test::make<cspm::Postprocessor, 2>("wall_pressure")) {
+    const auto eos = cspm::test::make<cspm::EquationOfState, 2>("ideal_gas");
+    const cspm::Particles<2> none;
+    const cspm::SceneSetup<2> scene;
+    const std::vector<double> times{1.0}, window;
+    pp_->initialize({none, walls_, scene, *eos, 1.0, times, window, ""});
+  }
+  void observe(const cspm::Particles<2>& ps, const std::vector<cspm::Wall<2>>& ws, double t) {
+    pp_->observe(ps, ws, t, 0.0, false);
+  }
+  std::string csv() const {
+    const std::string dir = cspm::test::scratch_dir("wall_screens_probe");
+    cspm::Json summary = cspm::Json::object();
+    pp_->write(summary, dir);
+    return cspm::test::read_text(dir + "/wall_pressure.csv");
+  }
+
+ private:
+  std::vector<cspm::Wall<2>> walls_;
+  std::unique_ptr<cspm::Postprocessor<2>> pp_;
+};
+
+}  // namespace
 
 namespace {
 
@@ -95,8 +128,8 @@ TEST(WallScreens, ContactsAreThoseOfTheExactTest) {
     }
 }
 
-// for_each_wall_contact acts once on each contact of find_wall_contacts, on 1 and 2 threads
-// (and in a team), and sums the tallies: act records, per particle, the walls it was called
+// for_each_wall_contact acts once on each contact of find_wall_contacts, on 1, 2 and 3 threads,
+// and sums the tallies: act records, per particle, the walls it was called
 // for (each particle only by the thread acting on it).
 TEST(WallScreens, ForEachContactActsOnceOnEachContact) {
   const auto ws = walls();
@@ -107,26 +140,18 @@ TEST(WallScreens, ForEachContactActsOnceOnEachContact) {
   std::vector<std::vector<int>> want(std::size_t(ps.n_owned));
   for (const auto& c : list) want[std::size_t(c.particle)].push_back(c.wall);
   const int saved = omp_get_max_threads();
-  for (const int threads : {1, 2})
-    for (const bool team : {false, true}) {
-      SCOPED_TRACE(std::to_string(threads) + " threads" + (team ? ", in a team" : ""));
-      omp_set_num_threads(threads);
-      std::vector<std::vector<int>> got(std::size_t(ps.n_owned));
-      long count = 0;
-      const auto run = [&] {
-        count = cspm::for_each_wall_contact(ps, ws, t, reach, 5L,
-                                            [&](const cspm::WallContact<2>& c, long& n) {
-                                              got[std::size_t(c.particle)].push_back(c.wall);
-                                              ++n;
-                                            });
-      };
-      if (team)
-        cspm::with_team(run);
-      else
-        run();
-      EXPECT_EQ(count, 5 + long(list.size()));
-      EXPECT_EQ(got, want);
-    }
+  for (const int threads : {1, 2, 3}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    omp_set_num_threads(threads);
+    std::vector<std::vector<int>> got(std::size_t(ps.n_owned));
+    const long count = cspm::for_each_wall_contact(ps, ws, t, reach, 5L,
+                                                   [&](const cspm::WallContact<2>& c, long& n) {
+                                                     got[std::size_t(c.particle)].push_back(c.wall);
+                                                     ++n;
+                                                   });
+    EXPECT_EQ(count, 5 + long(list.size()));
+    EXPECT_EQ(got, want);
+  }
   omp_set_num_threads(saved);
 }
 
@@ -147,7 +172,7 @@ TEST(WallScreens, ProbeFindsTheLargestPressureNextToEachWall) {
       ps.p[i] = 1 + away / dn;
       if (away < 2 * dn && w.covers(y, t, dn)) want = std::max(want, ps.p[i]);
     }
-    cspm::WallPressureProbe<2> probe(ws);
+    WallPressureProbe probe(ws);
     probe.observe(ps, ws, t);
     const std::string csv = probe.csv();  // "t,p_max_wallK\n0.3,<p>\n"
     const double got = std::stod(csv.substr(csv.rfind(',') + 1));
@@ -169,7 +194,7 @@ TEST(WallScreens, ProbeSeriesHasARowPerStepAndAColumnPerProbedWall) {
       probed.push_back(k);
     }
   for (Index i = 0; i < ps.n_owned; ++i) ps.p[i] = 1 + 1e-3 * double(i);
-  cspm::WallPressureProbe<2> probe(ws);
+  WallPressureProbe probe(ws);
   const double t[2] = {0.3, 0.35}, scale[2] = {1, 2};
   std::vector<std::vector<double>> want(2);
   for (int s = 0; s < 2; ++s) {

@@ -1,6 +1,8 @@
 // The command line: help, version, plugins listing, check, and the distinct exit codes
-// (0 completed, 1 internal, 2 bad input, 3 unstable) of DESIGN.md.
+// (0 completed, 1 internal, 2 bad input, 3 unstable) of docs/user/command-line.md.
 #include <gtest/gtest.h>
+
+#include <cspm/registry.hpp>
 
 #include "support.hpp"
 
@@ -34,6 +36,55 @@ TEST(Cli, PluginsListsFamiliesAndDescribesOne) {
   EXPECT_NE(out.find("alpha (a real number >= 0; default 1)"), std::string::npos) << out;
   EXPECT_EQ(cspm("plugins artificial_viscosty", &out), 2);
   EXPECT_NE(out.find("Did you mean 'artificial_viscosity'?"), std::string::npos) << out;
+}
+
+// --format markdown is the plugin reference of docs/reference/ (Docs.PluginReferenceUpToDate
+// compares it with the checked-in copy); text stays the default.
+TEST(Cli, PluginsFormatMarkdownIsTheReference) {
+  std::string out, text;
+  EXPECT_EQ(cspm("--help", &out), 0);
+  EXPECT_NE(out.find("--format"), std::string::npos) << out;
+  EXPECT_EQ(cspm("plugins", &text), 0);
+  EXPECT_EQ(cspm("plugins --format text", &out), 0);
+  EXPECT_EQ(out, text);
+  EXPECT_EQ(cspm("plugins --format markdown", &out), 0) << out;
+  EXPECT_EQ(out.rfind("# Plugin reference\n", 0), 0u) << out;
+  std::size_t at = 0;  // one section per family, in the order of families()
+  for (const auto& family : families()) {
+    const auto p = out.find("\n## " + family + "\n", at);
+    ASSERT_NE(p, std::string::npos) << family << "\n" << out;
+    at = p;
+  }
+  EXPECT_NE(out.find("### artificial_viscosity\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("| Parameter | Type | Default | Allowed | Description |"), std::string::npos);
+  EXPECT_NE(out.find("| `alpha` | real | `1` | >= 0 |"), std::string::npos) << out;
+  EXPECT_NE(out.find("Library: `cspm_stabilizers.so`"), std::string::npos) << out;
+  EXPECT_NE(out.find("required"), std::string::npos) << out;
+  // Deterministic: no build path, the same text on another thread count.
+  EXPECT_EQ(out.find(CSPM_BINARY_DIR), std::string::npos) << out;
+  std::string again;
+  EXPECT_EQ(
+      test::run_command(
+          "OMP_NUM_THREADS=3 " + std::string(CSPM_PROGRAM) + " plugins --format markdown", &again),
+      0);
+  EXPECT_EQ(again, out);
+  // NAME still works, in either format.
+  EXPECT_EQ(cspm("plugins artificial_viscosity --format markdown", &out), 0) << out;
+  EXPECT_EQ(
+      out.rfind("<a id=\"stabilizer-artificial_viscosity\"></a>\n\n### artificial_viscosity", 0),
+      0u)
+      << out;
+  EXPECT_NE(out.find("| `beta` |"), std::string::npos) << out;
+  EXPECT_EQ(out.find("# Plugin reference"), std::string::npos) << out;
+  EXPECT_EQ(cspm("plugins artificial_viscosity --format text", &out), 0) << out;
+  EXPECT_NE(out.find("alpha (a real number >= 0; default 1)"), std::string::npos) << out;
+  // An unknown format is bad input, naming the valid ones.
+  EXPECT_EQ(cspm("plugins --format html", &out), 2);
+  EXPECT_NE(out.find("--format html: unknown format. Valid formats are: (text, markdown)"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(cspm("plugins --format markdwn", &out), 2);
+  EXPECT_NE(out.find("Did you mean 'markdown'?"), std::string::npos) << out;
 }
 
 TEST(Cli, CheckAcceptsGoodDeckAndRejectsBadOnes) {

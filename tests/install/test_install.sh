@@ -47,6 +47,21 @@ echo "$searched"
   fail "installed cspm searches the build tree's plugin folder $build/lib/cspm/plugins"
 grep -q "elastic_impact" <<<"$plugins_out" || fail "built-in boundary plugins not listed"
 
+step "installed headers: exactly the public SDK (core/include/cspm), no internal header"
+source_dir=$(cd "$(dirname "$0")/../.." && pwd)
+public=$(cd "$source_dir/core/include" && find cspm -type f \( -name '*.hpp' -o -name '*.hpp.in' \) |
+  sed 's/\.in$//' | LC_ALL=C sort)
+installed=$(cd "$prefix/include" && find cspm -type f | LC_ALL=C sort)
+if [[ $installed != "$public" ]]; then
+  diff <(echo "$public") <(echo "$installed") >&2 || true
+  fail "the installed headers (>) are not the public ones (<)"
+fi
+while read -r internal; do
+  name=$(basename "$internal")
+  if find "$prefix/include" -name "$name" | grep -q .; then fail "internal header $internal is installed"; fi
+done < <(cd "$source_dir/core" && find internal src -name '*.hpp' 2>/dev/null)
+[[ -f $prefix/share/doc/cspm/plugin-guide.md ]] || fail "the plugin guide is not installed"
+
 src=$prefix/share/cspm/examples/custom_boundary
 step "copy the installed example $src to $example"
 [[ -d $src ]] || fail "example not installed at $src"

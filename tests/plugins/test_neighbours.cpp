@@ -7,8 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cspm/neighbours.hpp>
-#include <cspm/parallel.hpp>
-#include <cspm/verlet_list.hpp>
+#include <cspm_internal/verlet_list.hpp>
 #include <limits>
 #include <map>
 #include <random>
@@ -313,8 +312,7 @@ struct DropSome : cspm::PairFilter {
 
 // The Verlet list's update (candidates reused while the particles move less than the skin
 // allows, then searched again) gives the rows of a fresh search, through a pair filter, and
-// the same pair data as compute_pairs bit for bit, on 1, 2 and 3 threads alike, and on 2 threads
-// whichever thread takes rows of the other's.
+// the same pair data as compute_pairs bit for bit, on 1, 2 and 3 threads alike.
 TEST(VerletList, SameRowsAndPairDataAsAFreshSearch) {
   auto cl = search<2>("cell_list");
   const auto kernel = cspm::test::make<cspm::Kernel, 2>("cubic_spline");
@@ -326,8 +324,6 @@ TEST(VerletList, SameRowsAndPairDataAsAFreshSearch) {
   cspm::VerletList<2> verlet;
   const DropSome drop;
   const int threads = omp_get_max_threads();
-  const double skewed[3] = {1.0, 3.0, 1.0};  // unequal shares for the 3-thread updates
-  cspm::rebalance(skewed, 3);
   for (int call = 0; call < 8; ++call) {
     SCOPED_TRACE("call " + std::to_string(call));
     Neighbours<2> ref;
@@ -342,19 +338,13 @@ TEST(VerletList, SameRowsAndPairDataAsAFreshSearch) {
       kept.offset.push_back(Index(kept.j.size()));
     }
     kept.compute_pairs(l.x, l.h, *kernel, cspm::PairData::gradients);
-    // On 2 threads also with the split pushed to either bound, so that the thread with a
-    // quarter of the rows takes some of the other's (TwoEndedRows): both directions.
-    for (const double slow : {0.0, 3.0, 1 / 3.0, -1.0}) {
-      const int nt = slow < 0 ? 3 : slow == 0 && call % 2 ? 1 : 2;
-      const double seconds[2] = {slow, 1.0};
-      for (int k = 0; slow > 0 && k < 8; ++k) cspm::rebalance(seconds, 2);
+    for (const int nt : {1, 2, 3, 2}) {
       omp_set_num_threads(nt);
       Neighbours<2> got;
       verlet.update(*cl, l.x, l.h, kSupport, skin, rows, 0, got, &drop, kernel.get(),
                     cspm::PairData::gradients);
       expect_same_rows(kept, got);
-      EXPECT_EQ(pair_map(kept, kept.dwdr_r), pair_map(got, got.dwdr_r))
-          << nt << " threads, thread 0 " << slow << " x slower";
+      EXPECT_EQ(pair_map(kept, kept.dwdr_r), pair_map(got, got.dwdr_r)) << nt << " threads";
       EXPECT_EQ(got.x, &l.x);
     }
     omp_set_num_threads(threads);
@@ -371,7 +361,6 @@ TEST(VerletList, SameRowsAndPairDataAsAFreshSearch) {
     if (call % 3 == 2)
       for (Index i = 0; i < l.x.cols(); i += 97) l.x(0, i) += 3 * l.h[i];
   }
-  cspm::reset_balance();
   EXPECT_EQ(verlet.updates(), 8 * 5);
   EXPECT_GT(verlet.builds(), 2);                 // the big moves searched again
   EXPECT_LT(verlet.builds(), verlet.updates());  // the small ones did not

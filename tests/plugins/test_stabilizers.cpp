@@ -33,10 +33,11 @@ template <int Dim>
 struct Tools {
   std::unique_ptr<Kernel<Dim>> kernel = test::make<Kernel, Dim>("cubic_spline");
   std::unique_ptr<NeighbourSearch<Dim>> search = test::make<NeighbourSearch, Dim>("cell_list");
+  test::PlainNeighbourSet<Dim> set{*search, *kernel};
   StepContext<Dim> ctx;
   Tools() {
     ctx.kernel = kernel.get();
-    ctx.search = search.get();
+    ctx.wall_search = &set;
   }
 };
 

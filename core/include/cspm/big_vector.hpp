@@ -14,12 +14,11 @@
 
 namespace cspm {
 
-/// Arrays of at least this size go on huge pages. A page fault costs 6-9 us on the test machine
-/// (a paravirtualised guest): mapping the arrays of 10^6 particles 4 KiB at a time took 15-20 %
-/// of a short run, and 2 MiB pages take 512x fewer faults. MADV_HUGEPAGE is advice: where
-/// transparent huge pages are off, the pages stay 4 KiB. From 1 MiB, not 4: a BigVector of 1-4
-/// MiB then maps (and zeroes) up to 1 MiB more, but the 10^4 explosion's run took 6271 -> 4430
-/// faults (its resident peak 33.8 -> 38.5 MB; at 10^6 every such array is larger anyway).
+/// Arrays of at least this size go on huge pages: mapping the arrays of 10^6 particles 4 KiB at
+/// a time is a sizeable part of a short run where page faults are dear (virtual machines), and
+/// 2 MiB pages take 512x fewer faults. MADV_HUGEPAGE is advice: where transparent huge pages are
+/// off, the pages stay 4 KiB. From 1 MiB: a BigVector of 1-4 MiB then maps (and zeroes) up to
+/// 1 MiB more, in exchange for fewer faults in mid-sized runs.
 inline constexpr std::size_t kHugeBytes = std::size_t(1) << 20;
 inline constexpr std::size_t kHugePage = std::size_t(2) << 20;  // x86-64's huge page
 

@@ -19,8 +19,8 @@ class System {
   /// Closes the state after rho and u changed: p and c from the EOS, h from the density.
   virtual void close(Particles<Dim>& ps) = 0;
   /// The same for the owned particles [begin, end) only, for an integrator that updates its
-  /// state in parallel_chunks and closes each range as it goes: one pass and one region per
-  /// stage. Threads call it at once for disjoint ranges (plugin ABI 7).
+  /// state in for_each_range (execution.hpp) and closes each range as it goes: one pass and one
+  /// region per stage. Threads call it at once for disjoint ranges (plugin ABI 7).
   virtual void close(Particles<Dim>& ps, Index begin, Index end) = 0;
 };
 

@@ -22,10 +22,63 @@ inline constexpr Index kMaxNeighbourPoints = std::numeric_limits<NeighbourIndex>
 /// Throws std::length_error naming `who` if a search is given more points than rows can index.
 void check_neighbour_points(Index points, const char* who);
 
+template <int Dim>
+struct Neighbours;
+
+/// One neighbour j of particle i in a row, with the pair's kernel data: for a plugin that reads
+/// the neighbours (`for (const auto n : nb.row(i))`), no offsets or entry numbers.
+template <int Dim>
+class NeighbourPair {
+ public:
+  NeighbourPair(const Neighbours<Dim>& nb, Index i, Index e) : nb_(&nb), i_(i), e_(e) {}
+  /// The neighbour's index (an owned particle, or a ghost beyond n_owned).
+  Index j() const { return nb_->j[std::size_t(e_)]; }
+  /// x_i - x_j.
+  Vec<Dim> dx() const { return nb_->dx(i_, e_); }
+  /// grad_i W(x_i - x_j, h_ij), h_ij = (h_i + h_j) / 2 (rows given PairData::gradients).
+  Vec<Dim> gradw() const { return nb_->gradw(i_, e_); }
+  /// dW/dr(r_ij, h_ij) / r_ij, 0 at r = 0: gradw() = dx() * dwdr_r() (PairData::gradients).
+  double dwdr_r() const { return nb_->dwdr_r[std::size_t(e_)]; }
+  /// W(r_ij, h_ij) (rows given PairData::values).
+  double w() const { return nb_->w[std::size_t(e_)]; }
+
+ private:
+  const Neighbours<Dim>* nb_;
+  Index i_, e_;
+};
+
+/// The neighbours of particle i, to iterate over as NeighbourPairs.
+template <int Dim>
+class NeighbourRow {
+ public:
+  class iterator {
+   public:
+    iterator(const Neighbours<Dim>& nb, Index i, Index e) : nb_(&nb), i_(i), e_(e) {}
+    NeighbourPair<Dim> operator*() const { return {*nb_, i_, e_}; }
+    iterator& operator++() {
+      ++e_;
+      return *this;
+    }
+    bool operator!=(const iterator& o) const { return e_ != o.e_; }
+
+   private:
+    const Neighbours<Dim>* nb_;
+    Index i_, e_;
+  };
+  NeighbourRow(const Neighbours<Dim>& nb, Index i, Index b, Index e)
+      : nb_(&nb), i_(i), b_(b), e_(e) {}
+  iterator begin() const { return {*nb_, i_, b_}; }
+  iterator end() const { return {*nb_, i_, e_}; }
+  Index size() const { return e_ - b_; }
+
+ private:
+  const Neighbours<Dim>* nb_;
+  Index i_, b_, e_;
+};
+
 /// Row i (i < rows()) lists every j != i among all points with |x_i - x_j| < support * h_ij,
 /// h_ij = (h_i + h_j) / 2, in an order that depends on the positions only (never on threads).
-/// The rows are consecutive from offset[0], which the Verlet filter leaves above 0 (entries
-/// before it are unused): loop over [offset[i], offset[i+1]), never from 0.
+/// The rows are consecutive from offset[0] = 0: loop over [offset[i], offset[i+1]) (or row(i)).
 template <int Dim>
 struct Neighbours {
   BigVector<Index> offset;         // row i is [offset[i], offset[i+1])
@@ -36,6 +89,11 @@ struct Neighbours {
 
   Index rows() const { return offset.empty() ? 0 : Index(offset.size()) - 1; }
   Index entries() const { return offset.empty() ? 0 : offset.back() - offset.front(); }
+  /// The neighbours of particle i (i < rows()): `for (const auto n : nb.row(i))` gives n.j(),
+  /// n.dx(), n.gradw(), n.dwdr_r(), n.w(). What plugins use; the arrays below are the storage.
+  NeighbourRow<Dim> row(Index i) const {
+    return {*this, i, offset[std::size_t(i)], offset[std::size_t(i) + 1]};
+  }
 
   /// x_i - x_j of entry e of row i, from the positions given to the last compute_pairs (they
   /// must still exist). Computed, not stored: recomputing is cheaper than the memory traffic.
@@ -51,7 +109,7 @@ struct Neighbours {
 };
 
 /// Entries are given pair data in blocks of whole rows of about this many entries: their r_ij
-/// and h_ij in per-thread scratch, then one kernel call per block.
+/// and h_ij in scratch, then one kernel call per block.
 inline constexpr Index kPairBlock = 256;
 /// The end of the block that starts at row b (rows up to `last`, row i's entries from off[i]):
 /// whole rows, at least one, of at most kPairBlock entries together.
@@ -59,12 +117,6 @@ inline Index pair_block_end(const Index* off, Index b, Index last) {
   Index end = b + 1;
   while (end < last && off[end + 1] - off[b] <= kPairBlock) ++end;
   return end;
-}
-/// The same walking backward: the start of the block that ends at row `end` (rows from `first`).
-inline Index pair_block_begin(const Index* off, Index end, Index first) {
-  Index b = end - 1;
-  while (b > first && off[end] - off[b - 1] <= kPairBlock) --b;
-  return b;
 }
 
 /// r_ij^2 and h_ij of the entries of rows [first, end) into r2 and hij from index 0: row i's

@@ -3,7 +3,7 @@
 #pragma once
 
 #include <cspm/big_vector.hpp>
-#include <cspm/parallel.hpp>
+#include <cspm/execution.hpp>
 #include <cspm/types.hpp>
 #include <cstdint>
 #include <map>
@@ -85,9 +85,9 @@ struct Particles {
   }
 
   /// Copies every array entry [0, n) of `from` into this store (at least n long, with the
-  /// fields of `from`), in parallel chunks; n_owned is left alone.
+  /// fields of `from`), in parallel ranges; n_owned is left alone.
   void copy_from(const Particles& from, Index n) {
-    parallel_chunks(n, [&](Index b, Index e) { copy_range(from, b, e); });
+    for_each_range(n, [&](Index b, Index e) { copy_range(from, b, e); });
   }
 
   /// Entries [b, e) of every array from `from` (shaped like this), on the calling thread.

@@ -6,6 +6,7 @@
 #include <array>
 #include <cspm/errors.hpp>
 #include <cspm/params.hpp>
+#include <cspm/study_column.hpp>
 #include <functional>
 #include <map>
 #include <memory>
@@ -30,6 +31,8 @@ template <int Dim>
 class BoundaryTreatment;
 template <int Dim>
 class Scene;
+template <int Dim>
+class Postprocessor;
 
 /// Family name of an interface ("kernel", "neighbours", ...): used in decks and messages.
 template <template <int> class Iface>
@@ -47,6 +50,7 @@ CSPM_FAMILY(Integrator, "integrator");
 CSPM_FAMILY(Stabilizer, "stabilizer");
 CSPM_FAMILY(BoundaryTreatment, "boundary");
 CSPM_FAMILY(Scene, "scene");
+CSPM_FAMILY(Postprocessor, "postprocessor");
 #undef CSPM_FAMILY
 
 /// The families in the order `cspm plugins` lists them.
@@ -59,6 +63,7 @@ struct PluginEntry {
   ParamList params;
   std::string library;                // file it was loaded from
   std::array<std::any, 4> factories;  // [Dim]: std::function<std::unique_ptr<Iface<Dim>>(Params)>
+  std::vector<StudyColumn> study_columns;  // a postprocessor's columns of study.csv
 
   bool supports(int dim) const { return dim >= 1 && dim <= 3 && factories[dim].has_value(); }
   std::string dimensions() const;  // "1, 2, 3"
@@ -92,6 +97,15 @@ class Registry {
   std::map<std::string, std::map<std::string, PluginEntry>> entries_;
 };
 
+/// Impl's study.csv columns: its static `std::vector<StudyColumn> study_columns()`, or none.
+template <template <int> class Impl, int Dim, int...>
+std::vector<StudyColumn> study_columns_of() {
+  if constexpr (requires { Impl<Dim>::study_columns(); })
+    return Impl<Dim>::study_columns();
+  else
+    return {};
+}
+
 /// Registers Impl<Dim> for each of Dims as plugin `name` of Iface's family. Impl<Dim> must be
 /// constructible from `const Params&`.
 template <template <int> class Iface, template <int> class Impl, int... Dims>
@@ -101,6 +115,7 @@ void register_plugin(Registry& r, std::string name, std::string description, Par
   e.name = std::move(name);
   e.description = std::move(description);
   e.params = std::move(params);
+  e.study_columns = study_columns_of<Impl, Dims...>();
   ((e.factories[Dims] = std::function<std::unique_ptr<Iface<Dims>>(const Params&)>(
         [](const Params& p) -> std::unique_ptr<Iface<Dims>> {
           return std::make_unique<Impl<Dims>>(p);

@@ -1,5 +1,5 @@
-// Scene interface: builds the initial particles, the walls and, when the scene is a Riemann
-// problem, the exact-solution data the summary compares against (METHOD.md section 7).
+// Scene interface: builds the initial particles, the walls, the exact or reference solution the
+// postprocessors compare against where it has one, and their default list (METHOD.md section 7).
 #pragma once
 
 #include <cspm/discontinuity.hpp>
@@ -8,6 +8,7 @@
 #include <cspm/particles.hpp>
 #include <cspm/wall.hpp>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace cspm {
@@ -32,8 +33,11 @@ struct SceneSetup {
   Particles<Dim> particles;  // x, v, m, rho, u, h set; p, c are filled by the EOS
   std::vector<Wall<Dim>> walls;
   std::vector<Discontinuity<Dim>> discontinuities;  // initial jumps (for initial smoothing)
+  // The exact or reference solution the scene offers the postprocessors, if any.
   std::optional<RiemannSetup> riemann;
   std::optional<RadialSetup> radial;  // set when the scene is radially symmetric (no wall)
+  /// The postprocessors a deck without a [postprocessors] list runs, in order.
+  std::vector<std::string> postprocessors;
 };
 
 /// What a scene needs of the rest of the deck.

@@ -1,5 +1,5 @@
 // Running a deck: builds the plugins the deck names, the scene, and runs the time loop of
-// METHOD.md section 6 with the stability monitor, output and exact-solution comparison.
+// METHOD.md section 6 with the stability monitor, output and the postprocessors.
 #pragma once
 
 #include <cspm/deck.hpp>
@@ -26,7 +26,7 @@ struct RunResult {
   double t_final = 0;
   long steps = 0;
   double wall_seconds = 0;
-  std::map<std::string, double> errors;  // "rho", "v", "p", "u": mean |f - f_exact| in window
+  std::map<std::string, double> errors;  // the postprocessors' errors against an exact solution
   long particles = 0;
   long rate_evaluations = 0;
   double pair_entries = 0;  // neighbour entries summed over rate evaluations

@@ -1,6 +1,6 @@
 // What stabilizers and boundary treatments see of the run besides the particles: time, step,
-// the walls, the scene's initial discontinuities, the kernel and neighbour search (e.g. for a
-// second neighbour set of their own, with the walls applied as in the rates).
+// the walls, the scene's initial discontinuities, the kernel, and a neighbour set of their own
+// on request (with the walls applied as in the rates).
 #pragma once
 
 #include <cspm/discontinuity.hpp>
@@ -34,9 +34,7 @@ struct StepContext {
   const std::vector<Wall<Dim>>* walls = nullptr;
   const std::vector<Discontinuity<Dim>>* discontinuities = nullptr;  // posed by the scene
   const Kernel<Dim>* kernel = nullptr;
-  NeighbourSearch<Dim>* search = nullptr;
-  WallAwareSearch<Dim>* wall_search = nullptr;  // set by the run; null in unit tests
-  double neighbour_skin = 0;  // Verlet skin for a neighbour set of their own (verlet_list.hpp)
+  WallAwareSearch<Dim>* wall_search = nullptr;  // a neighbour set of their own (set by the run)
 };
 
 }  // namespace cspm

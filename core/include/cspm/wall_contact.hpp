@@ -5,7 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cspm/parallel.hpp>
+#include <cspm/execution.hpp>
 #include <cspm/particles.hpp>
 #include <cspm/wall.hpp>
 #include <cstdint>
@@ -62,8 +62,8 @@ void screen_near(const Particles<Dim>& ps, const Wall<Dim>& wall, double t, doub
 /// found(contact) for each contact of the owned particles of block `block` (particles from
 /// block x kScreenBlock) with the walls at time t, as find_wall_contacts defines them, in its
 /// order. The block is screened wall by wall (bit w of near[k]: particle k may touch wall w),
-/// then the exact test where a particle may. Every particle through the exact test took 2.6 %
-/// of the 10^4 explosion's samples on 1 thread (5 walls).
+/// then the exact test where a particle may (every particle through the exact test would cost
+/// more than the screen).
 template <int Dim, class Found>
 void block_wall_contacts(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t,
                          double reach, Index block, Found&& found) {
@@ -105,34 +105,35 @@ inline Index wall_contact_blocks(Index n) {
 template <int Dim>
 void find_wall_contacts(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t,
                         double reach, std::vector<WallContact<Dim>>& out) {
-  parallel_collect(wall_contact_blocks(ps.n_owned), out, [&](Index block, auto& list) {
+  collect(wall_contact_blocks(ps.n_owned), out, [&](Index block, auto& list) {
     block_wall_contacts(ps, walls, t, reach, block,
                         [&](const WallContact<Dim>& c) { list.push_back(c); });
   });
 }
 
-/// act(c, tally) for every contact c of find_wall_contacts, in parallel, on the thread that
-/// found it, once its block's contacts are found: act may change c's particle and the tally
-/// (a T with +=) only. Returns `tally` plus the threads' tallies. A list of the contacts made
-/// for thread 0 to act on (the 10^4 explosion's 5 walls: about 400 contacts per step) took 10 us
-/// per step on 2 threads, since thread 0 then read the list and particles the other core wrote.
+/// act(c, tally) for every contact c of find_wall_contacts, in parallel, once its block's
+/// contacts are found (no list of them all is made): act may change c's particle and the tally
+/// (a T with +=) only. Returns `tally` plus the tallies of the ranges of blocks, joined in
+/// order (as reduce, with up to one range per block: a block is a few hundred particles).
 template <int Dim, class T, class Act>
 T for_each_wall_contact(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t,
                         double reach, T tally, Act&& act) {
-  const Index blocks = wall_contact_blocks(ps.n_owned);
-  parallel_region([&](int th, int nth) {
+  const auto blocks = [&](Index b, Index e) {
     static thread_local std::vector<WallContact<Dim>> found;  // a block's (kept between calls)
     T mine{};
-    for (Index b = chunk_begin(blocks, th, nth), e = chunk_begin(blocks, th + 1, nth); b < e; ++b) {
+    for (; b < e; ++b) {
       found.clear();
       block_wall_contacts(ps, walls, t, reach, b,
                           [&](const WallContact<Dim>& c) { found.push_back(c); });
       for (const WallContact<Dim>& c : found) act(c, mine);
     }
-#pragma omp critical(cspm_for_each_wall_contact)
-    tally += mine;
+    return mine;
+  };
+  const Index n = wall_contact_blocks(ps.n_owned);
+  return detail::reduce_in(n, n, std::move(tally), blocks, [](T a, const T& b) {
+    a += b;
+    return a;
   });
-  return tally;
 }
 
 }  // namespace cspm

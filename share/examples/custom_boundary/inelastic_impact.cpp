@@ -1,7 +1,8 @@
 // Example out-of-tree plugin: boundary/inelastic_impact, a partly elastic wall impact.
-// The model of a cspm plugin: one class template on the dimension, its parameters, a descriptor.
+// The model of a cspm plugin: one class template on the dimension, its parameters, one line
+// that registers it.
 #include <cspm/boundary.hpp>      // BoundaryTreatment<Dim>: the interface this plugin implements
-#include <cspm/plugin.hpp>        // CSPM_PLUGIN_LIBRARY, Registry, register_plugin, ParamList
+#include <cspm/plugin.hpp>        // CSPM_REGISTER_PLUGIN, ParamList
 #include <cspm/wall_contact.hpp>  // find_wall_contacts: the particles next to each wall
 #include <map>
 #include <string>
@@ -19,6 +20,22 @@ namespace {
 template <int Dim>
 class InelasticImpact : public cspm::BoundaryTreatment<Dim> {
  public:
+  // The parameters it accepts (typed, with defaults, ranges and docs): the deck is checked
+  // against them, and `cspm plugins inelastic_impact` shows them.
+  static cspm::ParamList params() {
+    cspm::ParamList p;
+    p.real("restitution", 0.9,
+           "Coefficient of restitution e: the normal velocity relative to the wall after impact "
+           "is -e times the one before (1: elastic_impact)")
+        .min(0)
+        .max(1);
+    p.real("reach", 0.5,
+           "A particle reaches the wall when closer than reach x local spacing dn_i and "
+           "approaching")
+        .positive();
+    return p;
+  }
+
   explicit InelasticImpact(const cspm::Params& p)
       : restitution_(p.real("restitution")), reach_(p.real("reach")) {}
 
@@ -51,27 +68,12 @@ class InelasticImpact : public cspm::BoundaryTreatment<Dim> {
   std::vector<cspm::WallContact<Dim>> contacts_;  // reused from step to step
 };
 
-// Registers the plugin: its name, a one-line description, the parameters it accepts (typed,
-// with defaults, ranges and docs: the deck is checked against them, `cspm plugins NAME` shows
-// them) and the dimensions it is built for (one factory per Dim).
-void register_all(cspm::Registry& r) {
-  cspm::ParamList p;
-  p.real("restitution", 0.9,
-         "Coefficient of restitution e: the normal velocity relative to the wall after impact is "
-         "-e times the one before (1: elastic_impact)")
-      .min(0)
-      .max(1);
-  p.real("reach", 0.5,
-         "A particle reaches the wall when closer than reach x local spacing dn_i and approaching")
-      .positive();
-  cspm::register_plugin<cspm::BoundaryTreatment, InelasticImpact, 1, 2, 3>(
-      r, "inelastic_impact",
-      "Approaching particles bounce off the (moving) wall with restitution e (example plugin)",
-      std::move(p));
-}
-
 }  // namespace
 
-// The library's descriptor (once per library): the "family/name" list it registers and the
-// function that registers them. The loader checks its ABI, core version and build flavour first.
-CSPM_PLUGIN_LIBRARY("boundary/inelastic_impact", register_all)
+// Registers the plugin: its family, class, name, a one-line description and the dimensions it is
+// built for. The library's descriptor, which the loader checks before using it, is added by
+// cspm_add_plugin (CMakeLists.txt) from these lines.
+CSPM_REGISTER_PLUGIN(BoundaryTreatment, InelasticImpact, "inelastic_impact",
+                     "Approaching particles bounce off the (moving) wall with restitution e "
+                     "(example plugin)",
+                     1, 2, 3);

@@ -1,0 +1,174 @@
+// Probe of the free explosion against the 1D radial finite-volume reference (METHOD.md section
+// 7.5): shock radius along the x and y axes and the diagonal, pressure errors along the x axis.
+#include <algorithm>
+#include <cmath>
+#include <cspm/exact/radial_euler.hpp>
+#include <cspm/plugin.hpp>
+#include <cspm/postprocessor.hpp>
+
+namespace cspm {
+namespace {
+
+/// The last output time of summary.json's radial_probe, or nullptr.
+const Json* last_sample(const Json& s) {
+  const Json* rad = s.find("radial_probe");
+  const Json* times = rad ? rad->find("times") : nullptr;
+  return times && !times->items().empty() ? &times->items().back().second : nullptr;
+}
+
+double last_value(const Json& s, const char* key) {
+  const Json* last = last_sample(s);
+  const Json* v = last ? last->find(key) : nullptr;
+  return v ? v->number() : NAN;
+}
+
+/// How it measures, at each output time: the particles in a strip one spacing wide beside a ray
+/// (x axis, y axis, diagonal; its counter-clockwise side) sorted by radius form a profile; its
+/// shock radius uses the reference's definition (exact::shock_radius: half-jump crossing below the
+/// post-shock peak). The pressure error is the mean of |p - p_ref(r)| / p_ref(r) over the x-axis
+/// particles more than three smoothing lengths from the reference shock (outside its smeared
+/// width). The reference is solved once, at the output times (4000 cells, second order).
+template <int Dim>
+class ShockRadius : public Postprocessor<Dim> {
+ public:
+  explicit ShockRadius(const Params&) {}
+
+  static std::vector<StudyColumn> study_columns() {
+    return {
+        {"probe_time", "the last output time the radial probe compared [s]",
+         [](const Json& s) { return last_value(s, "t"); }},
+        {"shock_radius_error",
+         "largest |r_ray - r_ref| / r_ref over the x, y and diagonal rays at probe_time",
+         [](const Json& s) {
+           const double ref = last_value(s, "shock_radius_reference");
+           double worst = 0;  // NaN (an empty cell) if a ray found no shock
+           for (const char* ray : {"shock_radius_x", "shock_radius_y", "shock_radius_diagonal"}) {
+             const double e = std::abs(last_value(s, ray) - ref) / ref;
+             worst = std::isnan(e) || e > worst ? e : worst;
+             if (std::isnan(worst)) break;
+           }
+           return last_sample(s) ? worst : NAN;
+         }},
+        {"radial_p_error", "mean |p - p_ref| / p_ref along the x axis at probe_time",
+         [](const Json& s) { return last_value(s, "pressure_mean_relative_error_x"); }},
+    };
+  }
+
+  void initialize(const PostprocessContext<Dim>& ctx) override {
+    const auto gamma = ctx.eos.ideal_gamma();
+    if (!ctx.scene.radial || !gamma) return;
+    setup_ = *ctx.scene.radial;
+    exact::RadialProblem pb;
+    pb.r_max = setup_.r_max;
+    pb.r0 = setup_.r0;
+    pb.inner = setup_.inner;
+    pb.outer = setup_.outer;
+    pb.gamma = *gamma;
+    pb.geometry = Dim - 1;
+    pb.cells = 4000;
+    reference_ = exact::solve_radial(pb, ctx.output_times);
+    active_ = true;
+  }
+
+  void observe(const Particles<Dim>& ps, const std::vector<Wall<Dim>>&, double t, double,
+               bool output_time) override {
+    if (active_ && output_time) record(ps, t);
+  }
+
+  void write(Json& summary, const std::string&) const override {
+    if (!active_) return;
+    Json j = Json::object();
+    j.set("method",
+          "reference: 1D radial MUSCL-Hancock/HLLC, 4000 cells; shock radius: half-jump crossing "
+          "below the post-shock peak, along rays (a strip one spacing wide beside each); errors: "
+          "mean |f - f_ref|/f_ref along the x axis outside 3 h of the shock");
+    j.set("spacing", setup_.spacing);
+    Json& times = j["times"] = Json::array();
+    for (const auto& s : samples_) {
+      Json& o = times.push(Json::object());
+      o.set("t", s.t);
+      o.set("shock_radius_reference", s.r_ref);
+      o.set("shock_radius_x", s.r_rays[0]);
+      o.set("shock_radius_y", s.r_rays[1]);
+      o.set("shock_radius_diagonal", s.r_rays[2]);
+      double worst = 0;
+      for (double r : s.r_rays) worst = std::max(worst, std::abs(r - s.r_ref));
+      o.set("worst_radius_error_in_spacings", worst / setup_.spacing);
+      o.set("pressure_mean_relative_error_x", s.p_rel_error);
+      o.set("density_mean_relative_error_x", s.rho_rel_error);
+      o.set("particles_compared_x", s.particles_x);
+    }
+    summary.set("radial_probe", std::move(j));
+  }
+
+ private:
+  struct Sample {
+    double t, r_ref, p_ambient;
+    std::vector<double> r_rays;  // x, y, diagonal
+    double p_rel_error = NAN, rho_rel_error = NAN;
+    long particles_x = 0;
+  };
+
+  void record(const Particles<Dim>& ps, double t) {
+    const auto ref = std::min_element(reference_.begin(), reference_.end(), [&](auto& a, auto& b) {
+      return std::abs(a.t - t) < std::abs(b.t - t);
+    });
+    if (ref == reference_.end() || std::abs(ref->t - t) > 1e-9) return;
+    Sample s{t, exact::shock_radius(*ref, setup_.outer.p), setup_.outer.p, {}};
+    const double half = 0.5 * setup_.spacing;
+    std::vector<Vec<Dim>> rays(3, Vec<Dim>::Zero());
+    rays[0][0] = 1;
+    rays[1][1] = 1;
+    rays[2][0] = rays[2][1] = std::sqrt(0.5);
+    for (std::size_t k = 0; k < rays.size(); ++k) {
+      std::vector<std::pair<double, Index>> on;
+      for (Index i = 0; i < ps.n_owned; ++i) {
+        const Vec<Dim> y = ps.x.col(i);
+        const double along = y.dot(rays[k]);
+        // A strip one spacing wide on the ray's counter-clockwise side (in 2D; 3D: around it),
+        // so a lattice row at half a spacing from an axis is taken once, not with its mirror.
+        const double side = Dim == 2 ? rays[k][0] * y[1] - rays[k][1] * y[0] : 0.0;
+        const bool in_strip =
+            Dim == 2 ? side >= 0 && side < 2 * half : (y - along * rays[k]).norm() < 2 * half;
+        if (along > 0 && in_strip) on.push_back({along, i});
+      }
+      std::sort(on.begin(), on.end());
+      exact::RadialProfile prof;
+      for (const auto& [r, i] : on) {
+        prof.r.push_back(r);
+        prof.rho.push_back(ps.rho[i]);
+        prof.v.push_back(ps.v.col(i).dot(rays[k]));
+        prof.p.push_back(ps.p[i]);
+      }
+      s.r_rays.push_back(prof.r.empty() ? NAN : exact::shock_radius(prof, setup_.outer.p));
+      if (k != 0) continue;
+      double ep = 0, er = 0;
+      for (const auto& [r, i] : on) {
+        if (std::abs(r - s.r_ref) < 3 * ps.h[i]) continue;
+        const exact::GasState g = exact::sample(*ref, r);
+        ep += std::abs(ps.p[i] - g.p) / g.p;
+        er += std::abs(ps.rho[i] - g.rho) / g.rho;
+        ++s.particles_x;
+      }
+      if (s.particles_x) {
+        s.p_rel_error = ep / double(s.particles_x);
+        s.rho_rel_error = er / double(s.particles_x);
+      }
+    }
+    samples_.push_back(s);
+  }
+
+  bool active_ = false;  // the scene is radially symmetric and the gas ideal
+  RadialSetup setup_;
+  std::vector<exact::RadialProfile> reference_;
+  std::vector<Sample> samples_;
+};
+
+}  // namespace
+
+CSPM_REGISTER_PLUGIN(Postprocessor, ShockRadius, "shock_radius",
+                     "Explosion against the 1D radial reference at the output times: shock radius "
+                     "along 3 rays, pressure and density errors (summary.json radial_probe)",
+                     2, 3);
+
+}  // namespace cspm

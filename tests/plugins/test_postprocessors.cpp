@@ -1,0 +1,134 @@
+// The postprocessor family in decks: an unknown name in [postprocessors] list is an error naming
+// the file, the key, the valid names and the closest one; an explicit list gets only its outputs.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <boost/property_tree/json_parser.hpp>
+#include <cspm/deck.hpp>
+#include <cspm/errors.hpp>
+#include <cspm/registry.hpp>
+#include <cspm/simulation.hpp>
+#include <filesystem>
+#include <fstream>
+
+#include "support.hpp"
+
+namespace cspm {
+namespace {
+
+namespace fs = std::filesystem;
+namespace pt = boost::property_tree;
+
+const std::string kDecks = std::string(CSPM_SOURCE_DIR) + "/share/decks/";
+
+/// A copy of shipped deck `deck` in a scratch folder with `extra` appended; returns its path.
+std::string deck_with(const std::string& deck, const std::string& extra, const std::string& dir) {
+  const std::string path = dir + "/" + deck;
+  std::ofstream(path) << test::read_text(kDecks + deck) << "\n" << extra;
+  return path;
+}
+
+std::string check_error(const std::string& path) {
+  try {
+    check_deck(Deck::load(path));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// Runs `path` into dir/out and returns its summary.json.
+pt::ptree run(const std::string& path, const std::string& dir) {
+  std::string out;
+  const int code = test::run_command(std::string(CSPM_PROGRAM) + " run " + path + " -o " + dir +
+                                         "/out --no-progress -q --set output.frames=false",
+                                     &out);
+  EXPECT_EQ(code, 0) << out;
+  pt::ptree t;
+  pt::read_json(dir + "/out/summary.json", t);
+  return t;
+}
+
+TEST(Postprocessors, UnknownNameNamesFileKeyValidNamesAndClosest) {
+  test::load_plugins();
+  const std::string dir = test::scratch_dir("unknown");
+  const std::string path = deck_with("shock_tube_1d_fixed_wall.ini",
+                                     "[postprocessors]\nlist = exact_riemann wall_presure\n", dir);
+  const std::string msg = check_error(path);
+  const std::string text = test::read_text(path);
+  const int lines = int(std::count(text.begin(), text.end(), '\n'));  // the list: the last line
+  EXPECT_NE(msg.find(path + ":" + std::to_string(lines) + ": [postprocessors] list"),
+            std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("unknown postprocessor 'wall_presure'"), std::string::npos) << msg;
+  std::string valid;
+  for (const auto& n : Registry::instance().names("postprocessor"))
+    valid += (valid.empty() ? "" : ", ") + n;
+  EXPECT_NE(msg.find("Valid postprocessor names are: (" + valid + ")"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("Did you mean 'wall_pressure'?"), std::string::npos) << msg;
+}
+
+TEST(Postprocessors, ParametersAreCheckedInTheirOwnSection) {
+  const std::string dir = test::scratch_dir("params");
+  const std::string msg = check_error(
+      deck_with("shock_tube_1d_fixed_wall.ini", "[postprocessor.wall_pressure]\nfoo = 1\n", dir));
+  EXPECT_NE(msg.find("[postprocessor.wall_pressure] foo: unknown key 'foo'"), std::string::npos)
+      << msg;
+  const std::string typo =
+      check_error(deck_with("shock_tube_1d_fixed_wall.ini", "[postprocessor.wall_presure]\n", dir));
+  EXPECT_NE(typo.find("unknown section [postprocessor.wall_presure]"), std::string::npos) << typo;
+}
+
+// The tube with a fixed wall runs the scene's default list: the reflection probe, the wall
+// pressure probe and the exact comparison. Named explicitly, only the named ones write.
+TEST(Postprocessors, AnExplicitListGetsOnlyItsOutputs) {
+  const std::string deck = "shock_tube_1d_fixed_wall.ini";
+  {
+    const std::string dir = test::scratch_dir("default");
+    const pt::ptree s = run(kDecks + deck, dir);
+    EXPECT_TRUE(s.get_child_optional("reflection_probe"));
+    EXPECT_TRUE(s.get_child_optional("wall_pressure_probe"));
+    EXPECT_TRUE(s.get_child_optional("exact_riemann"));
+    EXPECT_TRUE(fs::exists(dir + "/out/wall_pressure.csv"));
+  }
+  {
+    const std::string dir = test::scratch_dir("wall_pressure");
+    const pt::ptree s = run(deck_with(deck, "[postprocessors]\nlist = wall_pressure\n", dir), dir);
+    EXPECT_FALSE(s.get_child_optional("reflection_probe"));
+    EXPECT_TRUE(s.get_child_optional("wall_pressure_probe"));
+    EXPECT_FALSE(s.get_child_optional("exact_riemann"));
+    EXPECT_TRUE(fs::exists(dir + "/out/wall_pressure.csv"));
+  }
+  {
+    const std::string dir = test::scratch_dir("exact_riemann");
+    const pt::ptree s = run(deck_with(deck, "[postprocessors]\nlist = exact_riemann\n", dir), dir);
+    EXPECT_FALSE(s.get_child_optional("reflection_probe"));
+    EXPECT_FALSE(s.get_child_optional("wall_pressure_probe"));
+    EXPECT_TRUE(s.get_child_optional("exact_riemann"));
+    EXPECT_FALSE(fs::exists(dir + "/out/wall_pressure.csv"));
+  }
+  for (const char* none : {"list = none\n", "list =\n"}) {
+    const std::string dir = test::scratch_dir("none");
+    const pt::ptree s = run(deck_with(deck, std::string("[postprocessors]\n") + none, dir), dir);
+    for (const char* part : {"reflection_probe", "wall_pressure_probe", "exact_riemann"})
+      EXPECT_FALSE(s.get_child_optional(part)) << none << part;
+    EXPECT_FALSE(fs::exists(dir + "/out/wall_pressure.csv")) << none;
+    EXPECT_TRUE(fs::exists(dir + "/out/final.csv")) << none;
+  }
+}
+
+// The wall work extends the core's conservation.energy, and only when it runs.
+TEST(Postprocessors, WallWorkExtendsTheEnergyBalance) {
+  const std::string deck = "shock_tube_1d_moving_wall_0p2.ini";
+  const std::string dir = test::scratch_dir("wall_work");
+  const pt::ptree with = run(kDecks + deck, dir);
+  EXPECT_TRUE(with.get_child_optional("conservation.energy.wall_work"));
+  EXPECT_TRUE(with.get_child_optional("conservation.energy.relative_drift_net_of_wall_work"));
+  const pt::ptree without =
+      run(deck_with(deck, "[postprocessors]\nlist = wall_pressure\n", dir), dir);
+  EXPECT_FALSE(without.get_child_optional("conservation.energy.wall_work"));
+  EXPECT_TRUE(without.get_child_optional("conservation.energy.relative_drift"));
+}
+
+}  // namespace
+}  // namespace cspm
