@@ -34,8 +34,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 
 # No code here reads errno after a math call; without it GCC inlines sqrt and vectorises the
-# loops that call it (measured: -2.2 % instructions on the 1D tube, -0.8 % in 2D; every output
-# byte-identical).
+# loops that call it (every output byte-identical; docs/performance.md).
 add_compile_options(-fno-math-errno)
 
 # Code for the machine that builds it (AVX2/AVX-512 and FMA where it has them): the kernel,

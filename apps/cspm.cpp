@@ -39,14 +39,15 @@ Usage:
                                      time, particle-steps/s, pair interactions/s, the time share
                                      of each phase and the peak memory
   cspm study STUDY.ini [--jobs N] [-o DIR] [--dry-run] [--force] [--no-charts]
-                                     run a matrix of cases (README "Studies") in parallel,
+                                     run a matrix of cases (docs/user/studies.md) in parallel,
                                      skipping cached ones; write DIR/study.csv and its charts
-  cspm plugins [NAME] [--format F]   list the plugins by family, or describe one (its parameters);
+  cspm plugins [NAME...] [--format F] list the plugins by family, or describe some (parameters);
                                      --format markdown writes the plugin reference
                                      (docs/reference/plugins.md)
   cspm --help | --version
 
-A deck is an INI (.ini) or XML (.xml) file; see share/decks/ and README.md.
+A deck is an INI (.ini) or XML (.xml) file: share/decks/ has examples, docs/user/decks.md
+the keys.
 Exit codes: 0 completed, 1 internal error, 2 bad input, 3 run stopped as unstable.
 Plugins are loaded from <libdir>/cspm/plugins, then CSPM_PLUGIN_PATH (':'-separated folders),
 then the deck's [plugins] paths and libraries.
@@ -65,6 +66,8 @@ void describe(const cspm::PluginEntry& e) {
                       : "default " + (s.default_value->empty() ? "empty" : *s.default_value))
               << ")\n      " << s.doc << "\n";
   }
+  for (const auto& c : e.study_columns)
+    std::cout << "  study.csv column " << c.name << ": " << c.doc << "\n";
 }
 
 // `cspm plugins --format markdown`: the plugin reference (docs/reference/plugins.md). It depends
@@ -136,14 +139,19 @@ void describe_markdown(const cspm::PluginEntry& e) {
             << library << "`.\n\n";
   if (e.params.specs().empty()) {
     std::cout << "No parameters.\n\n";
-    return;
+  } else {
+    std::cout << "| Parameter | Type | Default | Allowed | Description |\n"
+              << "| --- | --- | --- | --- | --- |\n";
+    for (const auto& s : e.params.specs())
+      std::cout << "| `" << s.name << "` | " << cspm::to_string(s.type) << " | "
+                << md_cell(md_default(s)) << " | " << md_cell(md_allowed(s)) << " | "
+                << md_cell(s.doc) << " |\n";
+    std::cout << "\n";
   }
-  std::cout << "| Parameter | Type | Default | Allowed | Description |\n"
-            << "| --- | --- | --- | --- | --- |\n";
-  for (const auto& s : e.params.specs())
-    std::cout << "| `" << s.name << "` | " << cspm::to_string(s.type) << " | "
-              << md_cell(md_default(s)) << " | " << md_cell(md_allowed(s)) << " | "
-              << md_cell(s.doc) << " |\n";
+  if (e.study_columns.empty()) return;
+  std::cout << "Columns it adds to `study.csv`:\n\n| Column | Description |\n| --- | --- |\n";
+  for (const auto& c : e.study_columns)
+    std::cout << "| `" << c.name << "` | " << md_cell(c.doc) << " |\n";
   std::cout << "\n";
 }
 

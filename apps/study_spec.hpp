@@ -1,6 +1,6 @@
 // A study file (INI): a base deck, fixed --set overrides and axes whose product is the case
-// matrix (minus exclusions); each case is a labelled list of overrides of a deck (README
-// "Studies").
+// matrix (minus exclusions); each case is a labelled list of overrides of a deck
+// (docs/user/studies.md).
 #pragma once
 
 #include <map>

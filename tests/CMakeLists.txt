@@ -76,7 +76,8 @@ set_tests_properties(Scripts.PlotStudy PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 7
 # The plugin ABI number covers the public headers: a change of their code without a bump of
 # CSPM_PLUGIN_ABI_VERSION (and a CHANGELOG.md entry) fails (docs/developer/abi-policy.md).
 add_test(NAME Abi.PublicHeadersChecksum
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_abi_checksum.sh ${PROJECT_SOURCE_DIR})
+  COMMAND ${CMAKE_COMMAND} -E env CXX=${CMAKE_CXX_COMPILER}
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_abi_checksum.sh ${PROJECT_SOURCE_DIR})
 
 # The plugin reference docs/reference/plugins.md is `cspm plugins --format markdown` of the
 # registry: a stale checked-in copy fails with the difference and the regeneration command.

@@ -27,9 +27,10 @@ ParamList simulation_params() {
            "variable: h = h0 (rho0/rho)^(1/D) (METHOD.md section 6); constant: h = h0")
       .choices({"variable", "constant"});
   p.integer("max_steps", 100000000, "Stop (as failed) after this many steps").min(1);
-  p.string("mirror_ghosts", "auto",
-           "Mirror ghost particles behind walls, seen as neighbours (see README, Walls): on, off, "
-           "auto (on in 2D and 3D, off in 1D)")
+  p.string(
+       "mirror_ghosts", "auto",
+       "Mirror ghost particles behind walls, seen as neighbours (docs/user/models.md): on, off, "
+       "auto (on in 2D and 3D, off in 1D)")
       .choices({"auto", "on", "off"});
   p.real("neighbour_skin", 0.15,
          "Verlet skin: neighbour candidates within (1 + skin) x support x h, searched again only "
@@ -217,6 +218,8 @@ std::vector<std::unique_ptr<Postprocessor<Dim>>> Model<Dim>::make_postprocessors
   std::vector<UsedPlugin> unlisted;
   for (const auto& name : names) {
     if (name == "none") continue;
+    if (std::count(names.begin(), names.end(), name) > 1)
+      throw InputError(where + ": postprocessor '" + name + "' is listed twice");
     out.push_back(make<Postprocessor, Dim>(deck, "postprocessor." + name, name, where, unlisted));
   }
   return out;

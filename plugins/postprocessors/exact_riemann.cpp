@@ -40,7 +40,10 @@ class ExactRiemann : public Postprocessor<Dim> {
     active_ = true;
     gamma_ = ctx.eos.ideal_gamma();
     window_ = ctx.window;
-    if (!gamma_) spdlog::warn("the exact Riemann comparison needs an ideal gas; skipped");
+    if (!gamma_) {
+      spdlog::warn("the exact Riemann comparison needs an ideal gas; skipped");
+      note_ = "the exact Riemann solution needs an ideal gas";
+    }
   }
 
   void finish(const Particles<Dim>& ps, const std::vector<Wall<Dim>>&, double t) override {

@@ -23,7 +23,8 @@ class VelocitySmoothing : public Stabilizer<Dim> {
     ParamList p;
     p.real("h_factor", 0.6,
            "h' = h_factor x h: the field-smoothing length of Eq. 31 (calibrated on the 1D tube "
-           "with h = one spacing, see README; too large damps too much, <= 0.5 does nothing)")
+           "with h = one spacing, docs/validation/shock_tube_1d_fixed_wall.md; too large damps too "
+           "much, <= 0.5 does nothing)")
         .positive();
     return p;
   }

@@ -42,7 +42,8 @@ void PrintTo(const Case& c, std::ostream* os) {
 
 // Velocity smoothing as the only stabilizer holds a wall only with the mirror ghosts (a
 // one-sided Shepard average leaves the wall layer free to ring) and only in a narrow band of h'
-// (README, Stabilizers): 0.68 h goes unstable with zero_normal_velocity, 0.70 h is 2.7 % low.
+// (docs/validation/shock_tube_1d_fixed_wall.md): 0.68 h goes unstable with zero_normal_velocity,
+// 0.70 h is 2.7 % low.
 const std::string kSmoothingAlone =
     "--set stabilizer.velocity_smoothing.h_factor=0.69 --set simulation.mirror_ghosts=on";
 

@@ -68,6 +68,17 @@ TEST(Postprocessors, UnknownNameNamesFileKeyValidNamesAndClosest) {
   EXPECT_NE(msg.find("Did you mean 'wall_pressure'?"), std::string::npos) << msg;
 }
 
+TEST(Postprocessors, ANameListedTwiceIsAnError) {
+  test::load_plugins();
+  const std::string dir = test::scratch_dir("twice");
+  const std::string path =
+      deck_with("shock_tube_1d_fixed_wall.ini",
+                "[postprocessors]\nlist = wall_work exact_riemann wall_work\n", dir);
+  const std::string msg = check_error(path);
+  EXPECT_NE(msg.find("[postprocessors] list"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("postprocessor 'wall_work' is listed twice"), std::string::npos) << msg;
+}
+
 TEST(Postprocessors, ParametersAreCheckedInTheirOwnSection) {
   const std::string dir = test::scratch_dir("params");
   const std::string msg = check_error(

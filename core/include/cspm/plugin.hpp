@@ -6,7 +6,6 @@
 #include <cspm/registry.hpp>
 #include <cspm/version.hpp>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 extern "C" {
@@ -44,16 +43,11 @@ struct PluginRegistrar {
   }
 };
 
-template <class T, class = void>
-struct HasParams : std::false_type {};
-template <class T>
-struct HasParams<T, std::void_t<decltype(T::params())>> : std::true_type {};
-
 /// Impl's declared parameters: its static `ParamList params()` (the same for every dimension), or
 /// none when it declares no such function.
 template <template <int> class Impl, int Dim, int...>
 ParamList params_of() {
-  if constexpr (HasParams<Impl<Dim>>::value)
+  if constexpr (requires { Impl<Dim>::params(); })
     return Impl<Dim>::params();
   else
     return {};

@@ -44,7 +44,7 @@ struct RadialProblem {
 ///  - the initial cell straddling r0 gets the volume-weighted average of the two conserved states;
 ///  - cells outside an active window (on either side one uniform state at rest, e.g. ahead of the
 ///    shock) are skipped: they provably do not change, so the result is bit-identical to updating
-///    every cell (about 2.5x faster for the explosion up to 0.5 s).
+///    every cell, at a fraction of the cost while the waves cover a small part of the grid.
 /// Returns one profile per requested time, in ascending order of time (times are sorted first;
 /// the steps are shortened to hit each time exactly; t = 0 gives the initial state).
 /// Throws std::invalid_argument for invalid input (r_max <= 0, r0 outside (0, r_max), cells < 4,
