@@ -2,6 +2,9 @@
 // Paths of the source and build trees come from CMake.
 #pragma once
 
+#include <gtest/gtest.h>
+
+#include <cctype>
 #include <cmath>
 #include <cspm/deck.hpp>
 #include <cspm/particles.hpp>
@@ -10,6 +13,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 namespace cspm::test {
 
@@ -45,6 +49,33 @@ class PlainNeighbourSet : public WallAwareSearch<Dim> {
   const Kernel<Dim>& kernel_;
   Scalars h_;
 };
+
+/// A case of a test over the registry: a plugin and one dimension it supports.
+struct Case {
+  std::string name;
+  int dim = 1;
+};
+inline void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.name << " in " << c.dim << "D";
+}
+/// Every (entry, dimension) of `family`, in the registry's order.
+inline std::vector<Case> cases(const std::string& family) {
+  load_plugins();
+  std::vector<Case> out;
+  for (const std::string& name : Registry::instance().names(family)) {
+    const PluginEntry* e = Registry::instance().find(family, name);
+    for (int d = 1; d <= 3; ++d)
+      if (e && e->supports(d)) out.push_back({name, d});
+  }
+  return out;
+}
+/// gtest case name: "<plugin>_<dim>D", other characters than [A-Za-z0-9_] as '_'.
+inline std::string case_name(const testing::TestParamInfo<Case>& info) {
+  std::string s = info.param.name + "_" + std::to_string(info.param.dim) + "D";
+  for (char& ch : s)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return s;
+}
 
 /// Lattice coordinate k_d of particle i of a lattice with per_axis points per axis.
 template <int Dim>

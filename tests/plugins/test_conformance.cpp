@@ -44,34 +44,9 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 // The cases: one per registered entry of a family and dimension it supports.
 
-struct Case {
-  std::string name;
-  int dim = 1;
-};
-
-void PrintTo(const Case& c, std::ostream* os) {
-  *os << c.name << " in " << c.dim << "D";
-}
-
-/// Every (entry, dimension) of `family`, in the registry's order.
-std::vector<Case> cases(const std::string& family) {
-  test::load_plugins();
-  std::vector<Case> out;
-  for (const std::string& name : Registry::instance().names(family)) {
-    const PluginEntry* e = Registry::instance().find(family, name);
-    for (int d = 1; d <= 3; ++d)
-      if (e && e->supports(d)) out.push_back({name, d});
-  }
-  return out;
-}
-
-/// gtest case name: "<plugin>_<dim>D", other characters than [A-Za-z0-9_] as '_'.
-std::string case_name(const testing::TestParamInfo<Case>& info) {
-  std::string s = info.param.name + "_" + std::to_string(info.param.dim) + "D";
-  for (char& ch : s)
-    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-  return s;
-}
+using test::Case;  // the cases: test::cases(family), named by test::case_name
+using test::case_name;
+using test::cases;
 
 /// Calls f.template operator()<Dim>() for the runtime dimension.
 template <class F>

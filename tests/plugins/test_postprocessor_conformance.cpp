@@ -14,24 +14,6 @@
 namespace cspm {
 namespace {
 
-struct PostprocessorCase {
-  std::string name;
-  int dim = 1;
-};
-
-void PrintTo(const PostprocessorCase& c, std::ostream* os) {
-  *os << c.name << " in " << c.dim << "D";
-}
-
-std::vector<PostprocessorCase> postprocessor_cases() {
-  test::load_plugins();
-  std::vector<PostprocessorCase> out;
-  for (const std::string& name : Registry::instance().names("postprocessor"))
-    for (int d = 1; d <= 3; ++d)
-      if (Registry::instance().find("postprocessor", name)->supports(d)) out.push_back({name, d});
-  return out;
-}
-
 /// A standard scene with something for every shipped postprocessor: 1D the tube against a
 /// receding wall (an exact Riemann problem, a probed, moving wall), 2D and 3D the explosion
 /// against a wall and a free one (a radial reference), coarse and short.
@@ -82,13 +64,13 @@ void expect_extends(const Json& core, const Json& with, const std::string& path)
   }
 }
 
-class PostprocessorAlone : public testing::TestWithParam<PostprocessorCase> {};
+class PostprocessorAlone : public testing::TestWithParam<test::Case> {};
 
 // Alone, against the same deck with none: the same final.csv (observing changes nothing), the
 // core's summary.json members unchanged (it only adds or extends), and its summary.json in the
 // core's layout (the text is what its parsed value writes).
 TEST_P(PostprocessorAlone, OnlyAddsToTheSummary) {
-  const PostprocessorCase& c = GetParam();
+  const test::Case& c = GetParam();
   int k = 0;
   for (const auto& [file, sets] : decks(c.dim)) {
     SCOPED_TRACE(file);
@@ -102,10 +84,8 @@ TEST_P(PostprocessorAlone, OnlyAddsToTheSummary) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Conformance, PostprocessorAlone, testing::ValuesIn(postprocessor_cases()),
-                         [](const testing::TestParamInfo<PostprocessorCase>& info) {
-                           return info.param.name + "_" + std::to_string(info.param.dim) + "D";
-                         });
+INSTANTIATE_TEST_SUITE_P(Conformance, PostprocessorAlone,
+                         testing::ValuesIn(test::cases("postprocessor")), test::case_name);
 
 // A study has one column of each name: two postprocessors may not declare the same one.
 TEST(PostprocessorColumns, AreUniqueAcrossPostprocessors) {
