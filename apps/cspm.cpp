@@ -8,8 +8,6 @@
 
 #include <algorithm>
 #include <boost/program_options.hpp>
-#include <charconv>
-#include <cmath>
 #include <cspm/deck.hpp>
 #include <cspm/errors.hpp>
 #include <cspm/loader.hpp>
@@ -88,13 +86,6 @@ std::string md_cell(const std::string& s) {
   return out;
 }
 
-/// Shortest text that reads back to the same double.
-std::string md_number(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 std::string md_default(const cspm::ParamSpec& s) {
   if (s.required()) return "required";
   if (s.optional()) return "optional, no default";
@@ -113,16 +104,8 @@ std::string md_allowed(const cspm::ParamSpec& s) {
       out += (i ? ", `" : "`") + s.choices[i] + "`";
     return out;
   }
-  const bool has_min = std::isfinite(s.min), has_max = std::isfinite(s.max);
-  std::string range;
-  if (has_min && has_max)
-    range = (s.min_exclusive ? "(" : "[") + md_number(s.min) + ", " + md_number(s.max) + "]";
-  else if (has_min)
-    range = (s.min_exclusive ? "> " : ">= ") + md_number(s.min);
-  else if (has_max)
-    range = "<= " + md_number(s.max);
-  else
-    return "any";
+  const std::string range = s.range();
+  if (range.empty()) return "any";
   return (s.type == ParamType::RealList ? "each " : "") + range;
 }
 

@@ -2,11 +2,10 @@
 // descent reader for a study reading the cases' summary.json back.
 #include <cmath>
 #include <cspm/json.hpp>
+#include <cspm_internal/number_text.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
-
-#include "number_text.hpp"
 
 namespace cspm {
 

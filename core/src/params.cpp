@@ -4,10 +4,9 @@
 #include <cmath>
 #include <cspm/deck.hpp>
 #include <cspm/params.hpp>
+#include <cspm_internal/number_text.hpp>
 #include <cstdlib>
 #include <stdexcept>
-
-#include "number_text.hpp"
 
 namespace cspm {
 
@@ -79,15 +78,18 @@ std::string ParamSpec::expected() const {
     case ParamType::StringList:
       return choices.empty() ? "a list of names" : "a list of names from (" + join(choices) + ")";
   }
+  const std::string r = range();
+  if (!r.empty()) s += (std::isfinite(min) && std::isfinite(max) ? " in " : " ") + r;
+  return s;
+}
+
+std::string ParamSpec::range() const {
   const bool has_min = std::isfinite(min), has_max = std::isfinite(max);
   if (has_min && has_max)
-    s += std::string(" in ") + (min_exclusive ? "(" : "[") + fmt_number(min) + ", " +
-         fmt_number(max) + "]";
-  else if (has_min)
-    s += (min_exclusive ? " > " : " >= ") + fmt_number(min);
-  else if (has_max)
-    s += " <= " + fmt_number(max);
-  return s;
+    return (min_exclusive ? "(" : "[") + fmt_number(min) + ", " + fmt_number(max) + "]";
+  if (has_min) return (min_exclusive ? "> " : ">= ") + fmt_number(min);
+  if (has_max) return "<= " + fmt_number(max);
+  return "";
 }
 
 Params::Value parse_value(const ParamSpec& spec, const std::string& text) {

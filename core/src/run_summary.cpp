@@ -3,9 +3,9 @@
 #include "run_summary.hpp"
 
 #include <cspm/version.hpp>
+#include <cspm_internal/number_text.hpp>
 
 #include "json_writer.hpp"
-#include "number_text.hpp"
 
 namespace cspm {
 

@@ -1,24 +1,17 @@
 // Probe of the pressure on walls over time: for each wall marked `probe`, the largest pressure
 // of the particles within two local spacings of its face, at every step (wall_pressure.csv).
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cspm/atomic_file.hpp>
 #include <cspm/execution.hpp>
 #include <cspm/plugin.hpp>
 #include <cspm/postprocessor.hpp>
 #include <cspm/wall_contact.hpp>
+#include <cspm_internal/number_text.hpp>
 #include <filesystem>
 
 namespace cspm {
 namespace {
-
-/// The shortest text that reads back to v exactly, as in the run's other files.
-void append_number(std::string& out, double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, r.ptr);
-}
 
 /// A scan of the owned particles per probed wall and step; the peak over time, when and where
 /// it happened go to summary.json (wall_pressure_probe), the time series to wall_pressure.csv.

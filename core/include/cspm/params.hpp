@@ -31,6 +31,8 @@ struct ParamSpec {
   bool optional() const { return is_optional; }
   /// Human description of the accepted values, e.g. "a real number > 0".
   std::string expected() const;
+  /// The numeric bounds: "[a, b]", "(a, b]", "> a", ">= a", "<= b", or "" when unbounded.
+  std::string range() const;
 };
 
 /// Builder for a plugin's parameter declarations.
