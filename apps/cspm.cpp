@@ -10,10 +10,10 @@
 #include <boost/program_options.hpp>
 #include <cspm/deck.hpp>
 #include <cspm/errors.hpp>
-#include <cspm/loader.hpp>
 #include <cspm/registry.hpp>
 #include <cspm/simulation.hpp>
 #include <cspm/version.hpp>
+#include <cspm_internal/loader.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>

@@ -13,7 +13,7 @@ namespace {
 void NeighbourBuild(benchmark::State& state) {
   Scene s(int(state.range(0)));
   for (auto _ : state) {
-    s.search->build(s.ps.x, s.ps.h, s.kernel->support(), s.ps.size(), s.nb);
+    build_rows(*s.search, s.ps.x, s.ps.h, s.kernel->support(), s.ps.size(), s.nb);
     benchmark::DoNotOptimize(s.nb.j.data());
   }
   state.SetItemsProcessed(state.iterations() * s.ps.size());

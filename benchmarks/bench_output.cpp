@@ -2,7 +2,7 @@
 // written atomically to a scratch folder under the system's temporary directory.
 #include <benchmark/benchmark.h>
 
-#include <cspm/vtk_output.hpp>
+#include <cspm_internal/vtk_output.hpp>
 #include <filesystem>
 
 #include "fixture.hpp"

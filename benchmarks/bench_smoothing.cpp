@@ -19,11 +19,13 @@ void VelocitySmoothing(benchmark::State& state) {
   WallNeighbours<2> set(false, *s.search, *s.kernel, 0.15, walls);
   StepContext<2> ctx;
   ctx.kernel = s.kernel.get();
-  ctx.wall_search = &set;
+  const NeighbourRequest req = *smoothing->step_neighbours();
+  NeighbourStore<2> nb;
   const Points<2> v0 = s.ps.v;
   for (auto _ : state) {
     s.ps.v = v0;
-    smoothing->after_step(s.ps, ctx);
+    set.build(s.ps, 0.0, req.scale, req.what, nb);
+    smoothing->after_step(s.ps, nb.view(), ctx);
     benchmark::DoNotOptimize(s.ps.v.data());
   }
   state.SetItemsProcessed(state.iterations() * s.ps.size());

@@ -4,10 +4,11 @@
 
 #include <cmath>
 #include <cspm/deck.hpp>
-#include <cspm/loader.hpp>
 #include <cspm/neighbours.hpp>
 #include <cspm/particles.hpp>
 #include <cspm/registry.hpp>
+#include <cspm_internal/loader.hpp>
+#include <cspm_internal/neighbour_store.hpp>
 #include <memory>
 #include <random>
 #include <string>
@@ -55,10 +56,10 @@ struct Scene {
   Particles<2> ps;
   std::unique_ptr<Kernel<2>> kernel = make<Kernel>("cubic_spline");
   std::unique_ptr<NeighbourSearch<2>> search = make<NeighbourSearch>("cell_list");
-  Neighbours<2> nb;
+  NeighbourStore<2> nb;
 
   explicit Scene(int per_axis) : ps(lattice(per_axis)) {
-    search->build(ps.x, ps.h, kernel->support(), ps.size(), nb);
+    build_rows(*search, ps.x, ps.h, kernel->support(), ps.size(), nb);
     nb.compute_pairs(ps.x, ps.h, *kernel, PairData::gradients);
   }
 };

@@ -6,7 +6,7 @@
 #include <sys/wait.h>
 
 #include <array>
-#include <cspm/loader.hpp>
+#include <cspm_internal/loader.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>

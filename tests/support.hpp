@@ -9,7 +9,8 @@
 #include <cspm/deck.hpp>
 #include <cspm/particles.hpp>
 #include <cspm/registry.hpp>
-#include <cspm/step_context.hpp>
+#include <cspm/stabilizer.hpp>
+#include <cspm_internal/neighbour_store.hpp>
 #include <memory>
 #include <random>
 #include <string>
@@ -30,25 +31,21 @@ std::unique_ptr<Iface<Dim>> make(const std::string& name, const std::string& par
   return reg.create<Iface, Dim>(e, deck.params("p", e.params));
 }
 
-/// A neighbour set of a stabilizer's own without walls (what the run's wall search gives when
-/// the scene has none): the search's rows of the owned particles with scale x h.
+/// Stabilizer::after_step as the run calls it when the scene has no walls: with the neighbour
+/// set the stabilizer asks for (the search's rows of the owned particles over scale x h, with
+/// the pair data asked for), else an empty one. ctx.kernel must be set.
 template <int Dim>
-class PlainNeighbourSet : public WallAwareSearch<Dim> {
- public:
-  PlainNeighbourSet(NeighbourSearch<Dim>& search, const Kernel<Dim>& kernel)
-      : search_(search), kernel_(kernel) {}
-  void build(Particles<Dim>& ps, double, double scale, PairData what,
-             Neighbours<Dim>& out) override {
-    h_ = scale * ps.h;
-    search_.build(ps.x, h_, kernel_.support(), ps.n_owned, out);
-    out.compute_pairs(ps.x, h_, kernel_, what);
+void after_step(Stabilizer<Dim>& st, Particles<Dim>& ps, NeighbourSearch<Dim>& search,
+                const StepContext<Dim>& ctx) {
+  NeighbourStore<Dim> nb;
+  Scalars h;
+  if (const auto req = st.step_neighbours()) {
+    h = req->scale * ps.h;
+    build_rows(search, ps.x, h, ctx.kernel->support(), ps.n_owned, nb);
+    nb.compute_pairs(ps.x, h, *ctx.kernel, req->what);
   }
-
- private:
-  NeighbourSearch<Dim>& search_;
-  const Kernel<Dim>& kernel_;
-  Scalars h_;
-};
+  st.after_step(ps, nb.view(), ctx);
+}
 
 /// A case of a test over the registry: a plugin and one dimension it supports.
 struct Case {

@@ -7,8 +7,8 @@
 #include <boost/dll/shared_library.hpp>
 #include <cspm/deck.hpp>
 #include <cspm/errors.hpp>
-#include <cspm/loader.hpp>
 #include <cspm/plugin.hpp>
+#include <cspm_internal/loader.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <set>

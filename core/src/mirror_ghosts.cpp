@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cspm/execution.hpp>
 #include <cspm_internal/chunks.hpp>
+#include <cspm_internal/particle_arrays.hpp>
 #include <cstdint>
 #include <cstring>
 #include <tuple>
@@ -38,7 +39,7 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
     wall_.clear();
     spare_.clear();
     rows_for_ = -1;
-    ps.resize_ghosts(0);
+    internal::resize_ghosts(ps, 0);
     if (scaled) conservative_resize_big(*scaled, n, 1);
     max_h_ = plates_.empty() || n == 0 ? 0.0 : ps.h.head(n).maxCoeff();
     return;
@@ -57,7 +58,7 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
     });
   if (rows != Rows::keep) choose(walls, n, nc, rows == Rows::renew);
   const Index g = Index(source_.size());
-  ps.resize_ghosts(g);  // the owned particles first, then the ghosts
+  internal::resize_ghosts(ps, g);  // the owned particles first, then the ghosts
   if (scaled) conservative_resize_big(*scaled, n + g, 1);
   spare_.resize(std::size_t(g));
   // Then the ghost rows, each from its source particle (t is the time here).
@@ -320,14 +321,14 @@ void WallNeighbours<Dim>::candidates(Particles<Dim>& ps, double t, double scale)
 }
 
 template <int Dim>
-void WallNeighbours<Dim>::pairs(PairData what, Neighbours<Dim>& out) {
+void WallNeighbours<Dim>::pairs(PairData what, NeighbourStore<Dim>& out) {
   verlet_.filter(ps_->x, *h_used_, kernel_.support(), out, plates_->any() ? &*plates_ : nullptr,
                  &kernel_, what);
 }
 
 template <int Dim>
 void WallNeighbours<Dim>::build(Particles<Dim>& ps, double t, double scale, PairData what,
-                                Neighbours<Dim>& out) {
+                                NeighbourStore<Dim>& out) {
   candidates(ps, t, scale);
   pairs(what, out);
 }

@@ -6,7 +6,6 @@
 #include <cspm/kernel.hpp>
 #include <cspm/neighbours.hpp>
 #include <cspm/particles.hpp>
-#include <cspm/step_context.hpp>
 #include <cspm/wall.hpp>
 #include <cspm_internal/verlet_list.hpp>
 #include <optional>
@@ -124,24 +123,25 @@ class MirrorGhosts {
 
 /// The run's neighbours with the walls applied: the ghosts and the plate filter over the run's
 /// neighbour search, with a Verlet list of its own. The rates use one (scale 1); a stabilizer's
-/// own neighbour set (velocity smoothing) another, as the WallAwareSearch of step_context.hpp.
-/// One smoothing-length scale per instance (the Verlet list keeps it).
+/// own neighbour set (Stabilizer::step_neighbours, velocity smoothing) another. One
+/// smoothing-length scale per instance (the Verlet list keeps it).
 template <int Dim>
-class WallNeighbours : public WallAwareSearch<Dim> {
+class WallNeighbours {
  public:
   WallNeighbours(bool ghosts, NeighbourSearch<Dim>& search, const Kernel<Dim>& kernel, double skin,
                  const std::vector<Wall<Dim>>& walls)
       : ghosts_(ghosts), search_(search), kernel_(kernel), skin_(skin), walls_(walls) {}
-  /// candidates, then pairs.
-  void build(Particles<Dim>& ps, double t, double scale, PairData what,
-             Neighbours<Dim>& out) override;
+  /// candidates, then pairs: the ghosts of ps's owned particles at t appended to ps (the arrays
+  /// may move), and the rows of the owned particles among them all over scale x h, with the
+  /// pair data `what`, into out.
+  void build(Particles<Dim>& ps, double t, double scale, PairData what, NeighbourStore<Dim>& out);
   /// The search half: the ghosts of ps's owned particles at t appended to ps
   /// (MirrorGhosts::append) and the Verlet candidates (searched again if needed), with
   /// smoothing lengths scale x h.
   void candidates(Particles<Dim>& ps, double t, double scale);
   /// The pair half, after candidates: the exact rows, through the plate filter, with their
   /// pair data.
-  void pairs(PairData what, Neighbours<Dim>& out);
+  void pairs(PairData what, NeighbourStore<Dim>& out);
   const VerletList<Dim>& verlet() const { return verlet_; }
 
  private:

@@ -1,8 +1,10 @@
-// Pair geometry and kernel values cached per neighbour entry, computed once per rate evaluation
-// and shared by the approximation and the stabilizers (grad_i W_ij = dW/dr (x_i - x_j) / r).
+// The core's neighbour rows (neighbour_store.hpp): rows from a search, joined in row order, and
+// the pair data cached per entry once per rate evaluation (grad_i W_ij = dW/dr (x_i - x_j) / r).
+#include <algorithm>
 #include <cmath>
 #include <cspm/execution.hpp>
-#include <cspm/neighbours.hpp>
+#include <cspm_internal/chunks.hpp>
+#include <cspm_internal/neighbour_store.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -22,7 +24,7 @@ namespace {
 /// r_ij^2, h_ij of a block gathered into scratch of the thread's, then pair_data straight into the
 /// entry arrays.
 template <int Dim>
-void pair_pass(Neighbours<Dim>& nb, const Points<Dim>& x, const Scalars& h,
+void pair_pass(NeighbourStore<Dim>& nb, const Points<Dim>& x, const Scalars& h,
                const Kernel<Dim>& kernel, PairData what) {
   const Index rows = nb.rows();
   const double* xs = x.data();
@@ -44,7 +46,55 @@ void pair_pass(Neighbours<Dim>& nb, const Points<Dim>& x, const Scalars& h,
   });
 }
 
+/// A row writer over one of the store's buffers: it grows the buffer (never shrinks it), so the
+/// room a search asks for is mapped once and reused from build to build.
+class BufferWriter final : public RowWriter {
+ public:
+  explicit BufferWriter(BigVector<NeighbourIndex>& buf) : buf_(buf) {
+    data_ = buf.data();
+    capacity_ = Index(buf.size());
+  }
+  Index end() const { return end_; }
+
+ private:
+  void grow(Index need) override {
+    buf_.resize(std::max(std::size_t(need), buf_.capacity()));  // new entries not zeroed
+    data_ = buf_.data();
+    capacity_ = Index(buf_.size());
+  }
+  BigVector<NeighbourIndex>& buf_;
+};
+
 }  // namespace
+
+template <int Dim>
+void build_rows(NeighbourSearch<Dim>& search, const Points<Dim>& x, const Scalars& h,
+                double support, Index rows, NeighbourStore<Dim>& out) {
+  check_neighbour_points(x.cols(), "the neighbour search");
+  if (rows < 0 || rows > x.cols()) throw std::invalid_argument("build_rows: rows out of range");
+  search.prepare(x, h, support, rows);
+  out.offset.resize(std::size_t(rows) + 1);
+  const int nc = internal::chunk_count();
+  if (out.range_rows.size() < std::size_t(nc)) out.range_rows.resize(std::size_t(nc));
+  out.range_entries.assign(std::size_t(nc), 0);
+  Index* offset = out.offset.data();
+  // Range 0 writes into out.j itself, the others into buffers of their own, appended after.
+  internal::for_each_chunk(rows, nc, [&](int c, Index first, Index last) {
+    BufferWriter to(c == 0 ? out.j : out.range_rows[std::size_t(c)]);
+    for (Index i = first; i < last; ++i) {
+      search.row(i, to);
+      offset[i + 1] = to.end();
+    }
+    out.range_entries[std::size_t(c)] = to.end();
+  });
+  internal::join_chunk_rows(
+      rows, nc, out.range_entries.data(), out.range_base, offset,
+      [&](Index total) { resize_with_room(out.j, std::size_t(total)); },
+      [&](int c, Index at) {
+        const auto& buf = out.range_rows[std::size_t(c)];
+        std::copy(buf.begin(), buf.begin() + out.range_entries[std::size_t(c)], out.j.begin() + at);
+      });
+}
 
 template <int Dim>
 void pair_data(const Kernel<Dim>& kernel, PairData what, double* r2, const double* hij, Index n,
@@ -67,8 +117,8 @@ void pair_data(const Kernel<Dim>& kernel, PairData what, double* r2, const doubl
 }
 
 template <int Dim>
-void Neighbours<Dim>::compute_pairs(const Points<Dim>& x, const Scalars& h,
-                                    const Kernel<Dim>& kernel, PairData what) {
+void NeighbourStore<Dim>::compute_pairs(const Points<Dim>& x, const Scalars& h,
+                                        const Kernel<Dim>& kernel, PairData what) {
   const std::size_t n = j.size();
   this->x = &x;
   (what == PairData::gradients ? dwdr_r : w).resize(n);  // capacity kept: no page faults
@@ -81,8 +131,14 @@ template void pair_data(const Kernel<2>&, PairData, double*, const double*, Inde
                         double*);
 template void pair_data(const Kernel<3>&, PairData, double*, const double*, Index, double*,
                         double*);
-template struct Neighbours<1>;
-template struct Neighbours<2>;
-template struct Neighbours<3>;
+template struct NeighbourStore<1>;
+template struct NeighbourStore<2>;
+template struct NeighbourStore<3>;
+template void build_rows(NeighbourSearch<1>&, const Points<1>&, const Scalars&, double, Index,
+                         NeighbourStore<1>&);
+template void build_rows(NeighbourSearch<2>&, const Points<2>&, const Scalars&, double, Index,
+                         NeighbourStore<2>&);
+template void build_rows(NeighbourSearch<3>&, const Points<3>&, const Scalars&, double, Index,
+                         NeighbourStore<3>&);
 
 }  // namespace cspm

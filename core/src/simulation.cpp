@@ -9,9 +9,10 @@
 #include <cspm/atomic_file.hpp>
 #include <cspm/errors.hpp>
 #include <cspm/execution.hpp>
-#include <cspm/loader.hpp>
 #include <cspm/simulation.hpp>
-#include <cspm/vtk_output.hpp>
+#include <cspm_internal/loader.hpp>
+#include <cspm_internal/particle_arrays.hpp>
+#include <cspm_internal/vtk_output.hpp>
 #include <cstdlib>
 #include <filesystem>
 
@@ -43,7 +44,7 @@ class PhaseTimer {
 };
 
 template <int Dim>
-class Simulation : public System<Dim> {
+class Simulation {
  public:
   Simulation(const Deck& deck, const RunOptions& opts)
       : deck_(deck), opts_(opts), model_(Model<Dim>::build(deck)), s_(model_.settings) {
@@ -57,9 +58,11 @@ class Simulation : public System<Dim> {
     ctx_.kernel = model_.kernel.get();
     rate_search_.emplace(s_.mirror_ghosts, *model_.search, *model_.kernel, s_.neighbour_skin,
                          setup_.walls);
-    wall_search_.emplace(s_.mirror_ghosts, *model_.search, *model_.kernel, s_.neighbour_skin,
-                         setup_.walls);
-    ctx_.wall_search = &*wall_search_;
+    for (const auto& st : model_.stabilizers)
+      if (st->step_neighbours())
+        own_sets_.push_back({st.get(), std::make_unique<WallNeighbours<Dim>>(
+                                           s_.mirror_ghosts, *model_.search, *model_.kernel,
+                                           s_.neighbour_skin, setup_.walls)});
     close(ps_);
     if (!model_.postprocessors_listed)
       model_.postprocessors = Model<Dim>::make_postprocessors(
@@ -69,22 +72,23 @@ class Simulation : public System<Dim> {
 
   Index particles() const { return ps_.n_owned; }
 
-  // System: rates at state ps.
-  void rates(Particles<Dim>& ps, Rates<Dim>& out) override {
+  /// The rates of every owned particle at the state ps (neighbours, approximation, boundaries,
+  /// stabilizers). The ghosts go into ps itself, until the step ends: no copy of the owned
+  /// particles next to them per evaluation; between plugin calls, so no plugin sees them move.
+  void rates(Particles<Dim>& ps, Rates<Dim>& out) {
     auto t0 = Clock::now();
-    // The ghosts go into ps itself, until the step ends: no copy of the owned particles next
-    // to them per evaluation.
     rate_search_->candidates(ps, ctx_.t, 1.0);
     timer_.add("neighbours", t0);
     t0 = Clock::now();
     rate_search_->pairs(PairData::gradients, nb_);  // the cutoff test and the kernel per pair
     timer_.add("pairs", t0);
     t0 = Clock::now();
-    out.size_for_overwrite(ps.n_owned);  // every value is written below before it is read
-    model_.approximation->gradients(ps, nb_, out);
+    internal::size_for_overwrite(out, ps.n_owned);  // every value is written before it is read
+    const Neighbours<Dim> nb = nb_.view();
+    model_.approximation->gradients(ps, nb, out);
     timer_.add("approximation", t0);
     t0 = Clock::now();
-    for (auto& b : model_.boundaries) b->modify_gradients(ps, nb_, out, ctx_);
+    for (auto& b : model_.boundaries) b->modify_gradients(ps, nb, out, ctx_);
     // Eq. 1-3 from the gradients. Through restrict pointers: the arrays cannot alias, and
     // the compiler may then vectorise the divisions (else they stay scalar).
     for_each_range(ps.n_owned, [&](Index b, Index e) {
@@ -101,17 +105,18 @@ class Simulation : public System<Dim> {
         for (int d = 0; d < Dim; ++d) dv[Dim * i + d] = -gp[Dim * i + d] / rho[i];
       }
     });
-    for (auto& st : model_.stabilizers) st->add_rates(ps, nb_, out, ctx_);
+    for (auto& st : model_.stabilizers) st->add_rates(ps, nb, out, ctx_);
     timer_.add("rates", t0);
     ++rate_evaluations_;
     pair_entries_ += double(nb_.entries());
   }
 
-  void close(Particles<Dim>& ps) override {
+  /// Closes the state after rho and u changed: p and c from the EOS, h from the density.
+  void close(Particles<Dim>& ps) {
     for_each_range(ps.n_owned, [&](Index b, Index e) { close(ps, b, e); });
   }
   // The EOS and h in one pass over the range, while its particles are in the caches.
-  void close(Particles<Dim>& ps, Index b, Index e) override {
+  void close(Particles<Dim>& ps, Index b, Index e) {
     model_.eos->update(ps, b, e);
     if (s_.variable_h)
       for (Index i = b; i < e; ++i) {
@@ -203,17 +208,15 @@ class Simulation : public System<Dim> {
         dt_max_ = std::max(dt_max_, dt);
         ctx_.t = t;
         ctx_.dt = dt;
-        if (!last_good.shaped_like(ps_, ps_.size())) {  // arrays on huge pages (big_vector.hpp)
-          last_good.fields = ps_.fields;
-          last_good.size_for_overwrite(ps_.size());
-        }
-        last_good.copy_from(ps_, ps_.size());
-        last_good.n_owned = ps_.n_owned;
+        internal::copy_particles(ps_, last_good);
         t0 = Clock::now();
         for_each_particle(ps_.n_owned, [&](Index i) { ps_.flags[i] &= ~kFlagBoundary; });
         try {
-          model_.integrator->step(ps_, dt, *this);
-          ps_.resize_ghosts(0);  // the rates' ghosts
+          take_step(
+              *model_.integrator, ps_, dt, rates_,
+              [&](Particles<Dim>& ps, Rates<Dim>& out) { rates(ps, out); },
+              [&](Particles<Dim>& ps, Index b, Index e) { close(ps, b, e); });
+          internal::resize_ghosts(ps_, 0);  // the rates' ghosts
         } catch (const NumericalBreakdown& e) {
           ps_ = std::move(last_good);
           instability = Instability<Dim>{std::string(e.what()) + " in step " +
@@ -224,10 +227,7 @@ class Simulation : public System<Dim> {
         timer_.add("integrate", t0);
         // Stabilizers first, so the wall conditions have the last word.
         t0 = Clock::now();
-        for (auto& st : model_.stabilizers) {
-          st->after_step(ps_, ctx_);
-          ps_.resize_ghosts(0);  // of its own neighbour set, if any
-        }
+        for (auto& st : model_.stabilizers) after_step(*st);
         timer_.add("smoothing", t0);
         t0 = Clock::now();
         for (auto& b : model_.boundaries) b->after_step(ps_, ctx_);
@@ -292,6 +292,21 @@ class Simulation : public System<Dim> {
     }
   }
 
+  /// A stabilizer's after_step, with the neighbour set it asks for (its ghosts in ps_ for the
+  /// call).
+  void after_step(Stabilizer<Dim>& st) {
+    const auto own = std::find_if(own_sets_.begin(), own_sets_.end(),
+                                  [&](const OwnSet& o) { return o.stabilizer == &st; });
+    if (own == own_sets_.end()) {
+      st.after_step(ps_, Neighbours<Dim>{}, ctx_);
+      return;
+    }
+    const NeighbourRequest req = *st.step_neighbours();
+    own->search->build(ps_, ctx_.t + ctx_.dt, req.scale, req.what, own_nb_);
+    st.after_step(ps_, own_nb_.view(), ctx_);
+    internal::resize_ghosts(ps_, 0);
+  }
+
   void prepare_output_dir(const std::string& dir) {
     fs::create_directories(dir);
     // Frames of an earlier run in the same folder would mix with this one's in ParaView.
@@ -347,8 +362,13 @@ class Simulation : public System<Dim> {
     for (const auto& b : model_.boundaries) stats.merge(b->statistics());
     stats["neighbour_searches"] = double(rate_search_->verlet().builds());
     stats["neighbour_list_updates"] = double(rate_search_->verlet().updates());
-    stats["stabilizer_neighbour_searches"] = double(wall_search_->verlet().builds());
-    stats["stabilizer_neighbour_list_updates"] = double(wall_search_->verlet().updates());
+    double own_builds = 0, own_updates = 0;
+    for (const auto& o : own_sets_) {
+      own_builds += double(o.search->verlet().builds());
+      own_updates += double(o.search->verlet().updates());
+    }
+    stats["stabilizer_neighbour_searches"] = own_builds;
+    stats["stabilizer_neighbour_list_updates"] = own_updates;
     const Totals<Dim> final_t = totals(ps_);
     const SummaryInput<Dim> in{
         .result = res,
@@ -381,9 +401,17 @@ class Simulation : public System<Dim> {
   SceneSetup<Dim> setup_;
   Particles<Dim> ps_;
   Scalars h0_, rho0_;
-  Neighbours<Dim> nb_;
+  NeighbourStore<Dim> nb_;  // the rates' rows
+  Rates<Dim> rates_;
   std::optional<WallNeighbours<Dim>> rate_search_;  // the rates' neighbours, ghosts and plates
-  std::optional<WallNeighbours<Dim>> wall_search_;  // the same for a stabilizer's own set
+  /// The same for each stabilizer that asks for a set of its own (one each: a Verlet list keeps
+  /// one smoothing-length scale).
+  struct OwnSet {
+    const Stabilizer<Dim>* stabilizer;
+    std::unique_ptr<WallNeighbours<Dim>> search;
+  };
+  std::vector<OwnSet> own_sets_;
+  NeighbourStore<Dim> own_nb_;
   StepContext<Dim> ctx_;
   PhaseTimer timer_;
   long rate_evaluations_ = 0;

@@ -1,7 +1,6 @@
 // Verlet list (verlet_list.hpp): validity check, candidate build, and the per-update filter of
 // the candidates into exact rows with their pair data (neighbours.hpp), in one pass.
 #include <algorithm>
-#include <cspm/big_vector.hpp>
 #include <cspm/execution.hpp>
 #include <cspm_internal/chunks.hpp>
 #include <cspm_internal/verlet_list.hpp>
@@ -65,7 +64,7 @@ void VerletList<Dim>::prepare(NeighbourSearch<Dim>& search, const Points<Dim>& x
                               double support, double skin, Index rows, long layout) {
   ++updates_;
   if (valid(x, h, support, skin, rows, layout)) return;
-  search.build(x, h, support * (1 + skin), rows, candidates_);
+  build_rows(search, x, h, support * (1 + skin), rows, candidates_);
   resize_big(x0_, Dim, x.cols());
   resize_big(h0_, h.size(), 1);
   for_each_range(x.cols(), [&](Index b, Index e) {
@@ -78,7 +77,7 @@ void VerletList<Dim>::prepare(NeighbourSearch<Dim>& search, const Points<Dim>& x
 
 template <int Dim>
 void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double support,
-                             Neighbours<Dim>& out, const PairFilter* filter,
+                             NeighbourStore<Dim>& out, const PairFilter* filter,
                              const Kernel<Dim>* kernel, PairData what) {
   const Index rows = candidates_.rows();
   const double half = 0.5 * support;

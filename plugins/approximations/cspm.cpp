@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cspm/approximation.hpp>
-#include <cspm/big_vector.hpp>
 #include <cspm/execution.hpp>
 #include <cspm/plugin.hpp>
 #include <vector>
@@ -133,7 +132,7 @@ class Cspm : public Approximation<Dim> {
   /// The pack(b, e) of solve_rows for a record path: sizes `store` to every point, then
   /// store[j] = make(j, V_j) for the points [b, e).
   template <class V, class Make>
-  static auto packer(const Particles<Dim>& ps, BigVector<V>& store, Make make) {
+  static auto packer(const Particles<Dim>& ps, std::vector<V>& store, Make make) {
     if (store.size() < std::size_t(ps.size())) store.resize(std::size_t(ps.size()));
     return [&ps, rec = store.data(), make](Index b, Index e) {
       with_volumes(ps, b, e, [&](Index j, double vol) { rec[j] = make(j, vol); });
@@ -197,8 +196,8 @@ class Cspm : public Approximation<Dim> {
 
   double max_cond_;             // 1 / min_rcond (infinite for 0)
   std::vector<double> volume_;  // V_j = m_j / rho_j of all points, once per evaluation
-  BigVector<V8> records_;       // 2D: (x, v, p, V, 0, 0) (huge pages: 67 MB at 10^6)
-  BigVector<V4> records4_;      // 1D: (x, v, p, V)
+  std::vector<V8> records_;     // 2D: (x, v, p, V, 0, 0)
+  std::vector<V4> records4_;    // 1D: (x, v, p, V)
   long fallbacks_ = 0, max_fallbacks_ = 0, calls_ = 0;
 };
 

@@ -12,26 +12,26 @@ class AllPairs : public cspm::NeighbourSearch<Dim> {
  public:
   explicit AllPairs(const cspm::Params&) {}
 
-  void build(const cspm::Points<Dim>& x, const cspm::Scalars& h, double support, cspm::Index rows,
-             cspm::Neighbours<Dim>& out) override {
-    using cspm::Index;
-    const Index n = x.cols();
-    const double* xs = x.data();
-    const double* hs = h.data();
-    cspm::check_neighbour_points(n, "all_pairs");
-    out.offset.resize(std::size_t(rows) + 1);
-    out.j.clear();  // keeps its capacity
-    out.offset[0] = 0;
-    for (Index i = 0; i < rows; ++i) {
-      const double* xi = xs + Dim * i;
-      for (Index k = 0; k < n; ++k) {
-        if (k != i &&
-            cspm::neighbours::within_support<Dim>(xi, xs + Dim * k, hs[i], hs[k], support))
-          out.j.push_back(cspm::NeighbourIndex(k));
-      }
-      out.offset[std::size_t(i) + 1] = Index(out.j.size());
-    }
+  void prepare(const cspm::Points<Dim>& x, const cspm::Scalars& h, double support,
+               cspm::Index) override {
+    x_ = &x;
+    h_ = &h;
+    support_ = support;
   }
+
+  void row(cspm::Index i, cspm::RowWriter& out) const override {
+    const double* xs = x_->data();
+    const double* hs = h_->data();
+    const double* xi = xs + Dim * i;
+    for (cspm::Index k = 0; k < x_->cols(); ++k)
+      if (k != i && cspm::neighbours::within_support<Dim>(xi, xs + Dim * k, hs[i], hs[k], support_))
+        out.push(cspm::NeighbourIndex(k));
+  }
+
+ private:
+  const cspm::Points<Dim>* x_ = nullptr;  // the points of the build (valid during it)
+  const cspm::Scalars* h_ = nullptr;
+  double support_ = 0;
 };
 
 }  // namespace

@@ -8,7 +8,6 @@
 #include <cspm/execution.hpp>
 #include <cspm/neighbours.hpp>
 #include <cspm/plugin.hpp>
-#include <cspm_internal/chunks.hpp>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -28,37 +27,31 @@ using cspm::Index;
 /// search many more cache misses). Otherwise cells are hashed into a table of about 2 N
 /// buckets, so far-away particles cost neither time nor memory.
 /// Each row is in scan order (adjacent cells, then ascending index within a cell): it depends on
-/// the positions only. One pass fills the rows (the first range's in place, the others' in
-/// buffers of their own, appended after). Buffers are kept between calls: no allocation after the
-/// first call at the same size.
+/// the positions only. prepare bins (sorts, in 1D) the points; row scans one particle's cells
+/// (copies its row, in 1D). Buffers are kept between calls: no allocation after the first call at
+/// the same size.
 template <int Dim>
 class CellList : public cspm::NeighbourSearch<Dim> {
  public:
   explicit CellList(const cspm::Params&) {}
 
-  void build(const cspm::Points<Dim>& x, const cspm::Scalars& h, double support, Index rows,
-             cspm::Neighbours<Dim>& out) override {
+  void prepare(const cspm::Points<Dim>& x, const cspm::Scalars& h, double support,
+               Index rows) override {
     const Index n = x.cols();
-    if (rows < 0 || rows > n) throw std::invalid_argument("cell_list: rows out of range");
-    cspm::check_neighbour_points(n, "cell_list");
-    out.offset.resize(std::size_t(rows) + 1);
-    out.offset[0] = 0;
     if (!(support > 0)) throw std::invalid_argument("cell_list: the kernel support must be > 0");
+    support_ = support;
     double lo[Dim] = {}, hi[Dim] = {};
     const double hmax = n > 0 ? bounding_box(x, h, lo, hi) : 0.0;
     const double reach = support * hmax;  // the largest pair distance that can be a neighbour
-    if (n == 0 || !(reach > 0)) {
-      std::fill(out.offset.begin(), out.offset.end(), Index(0));
-      out.j.clear();
-      return;
-    }
+    empty_ = n == 0 || !(reach > 0);
+    if (empty_) return;
     if constexpr (Dim == 1) {
       // 1D: particles sorted by x (an insertion sort from the last order: they barely move
       // between searches); each pair found once, from its right end, scanning left as far as
       // support (h_k + max h left of k) / 2. Cells of support x max h would hold 4x too many
       // candidates where h varies 4x (the equal-mass tube). Rows by ascending x.
       sort_1d(x, h, n);
-      pairs_1d(support, rows, out);
+      pairs_1d(rows);
       return;
     }
     // The margin keeps two points closer than `reach` in adjacent cells despite the rounding of
@@ -66,36 +59,21 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     inv_cell_ = 1.0 / (reach * (1.0 + 1e-6));
     choose_table(n, lo, hi);
     bin(x, h, n, lo);
-    fill_rows(support, rows, out);
+  }
+
+  void row(Index i, cspm::RowWriter& out) const override {
+    if (empty_) return;
+    if constexpr (Dim == 1) {
+      const auto b = row_j_.begin() + row_offset_[std::size_t(i)];
+      const auto e = row_j_.begin() + row_offset_[std::size_t(i) + 1];
+      std::copy(b, e, out.room(Index(e - b)));
+      out.add(Index(e - b));
+    } else {
+      scan(pos_[std::size_t(i)], out);
+    }
   }
 
  private:
-  /// Rows [0, rows) into out: one pass, range 0 of the rows writing into out.j and the others
-  /// into buffers of their own, then the buffers appended (on one thread, no copy at all).
-  void fill_rows(double support, Index rows, cspm::Neighbours<Dim>& out) {
-    const int nc = cspm::internal::chunk_count();
-    if (buffers_.size() < std::size_t(nc)) buffers_.resize(std::size_t(nc));
-    entries_.assign(std::size_t(nc), 0);
-    Index* offset = out.offset.data();
-    cspm::internal::for_each_chunk(rows, nc, [&](int c, Index first, Index last) {
-      cspm::BigVector<cspm::NeighbourIndex>& buf = c == 0 ? out.j : buffers_[std::size_t(c)];
-      Index end = 0;
-      for (Index i = first; i < last; ++i) {
-        end = scan(pos_[std::size_t(i)], support, buf, end);
-        offset[i + 1] = end;
-      }
-      entries_[std::size_t(c)] = end;
-    });
-    // Range 0's entries kept where they are, with room to grow (a few more next time).
-    cspm::internal::join_chunk_rows(
-        rows, nc, entries_.data(), base_, offset,
-        [&](Index total) { cspm::resize_with_room(out.j, std::size_t(total)); },
-        [&](int c, Index at) {
-          const auto& buf = buffers_[std::size_t(c)];
-          std::copy(buf.begin(), buf.begin() + entries_[std::size_t(c)], out.j.begin() + at);
-        });
-  }
-
   /// 1D: id_ = the particles by ascending (x, index), pos_ its inverse, xs_ and hs_ in that
   /// order. Insertion sort from the previous order (O(N) when particles moved little), or a
   /// full sort for a new size or a shuffled layout. The result depends on the positions only.
@@ -134,9 +112,9 @@ class CellList : public cspm::NeighbourSearch<Dim> {
 
   /// 1D rows from the sorted order: every pair (m < k in sorted position) from k's scan to the
   /// left, bounded by the largest h left of k; then each row gets its left neighbours (in k's
-  /// scan) before its right ones (in later scans), both by ascending x. One thread: this is a
-  /// few operations per pair.
-  void pairs_1d(double support, Index rows, cspm::Neighbours<Dim>& out) {
+  /// scan) before its right ones (in later scans), both by ascending x, into row_offset_ and
+  /// row_j_ (row() copies them out). One thread: this is a few operations per pair.
+  void pairs_1d(Index rows) {
     const Index n = Index(xs_.size());
     const double* xs = xs_.data();
     const double* hs = hs_.data();
@@ -145,26 +123,28 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     double hleft = 0;  // max h over sorted positions < k
     for (Index k = 0; k < n; ++k) {
       const double xk = xs[k], hk = hs[k];
-      const double bound = 0.5 * support * (hk + hleft) * (1.0 + 1e-12);
+      const double bound = 0.5 * support_ * (hk + hleft) * (1.0 + 1e-12);
       Index lo = k;
       while (lo > 0 && xk - xs[lo - 1] <= bound) --lo;
       for (Index m = lo; m < k; ++m)
-        if (cspm::neighbours::within_support<Dim>(xs + k, xs + m, hk, hs[m], support)) {
+        if (cspm::neighbours::within_support<Dim>(xs + k, xs + m, hk, hs[m], support_)) {
           pairs_.push_back({m, k});
           ++count_[std::size_t(m)];
           ++count_[std::size_t(k)];
         }
       hleft = std::max(hleft, hk);
     }
-    Index* off = out.offset.data();
+    row_offset_.resize(std::size_t(rows) + 1);
+    Index* off = row_offset_.data();
+    off[0] = 0;
     for (Index i = 0; i < rows; ++i)
       off[i + 1] = off[i] + count_[std::size_t(pos_[std::size_t(i)])];
-    out.j.resize(std::size_t(off[rows]));
+    row_j_.resize(std::size_t(off[rows]));
     cursor_.assign(off, off + rows);
     for (const auto& [m, k] : pairs_) {
       const Index a = id_[std::size_t(k)], b = id_[std::size_t(m)];
-      if (a < rows) out.j[std::size_t(cursor_[std::size_t(a)]++)] = cspm::NeighbourIndex(b);
-      if (b < rows) out.j[std::size_t(cursor_[std::size_t(b)]++)] = cspm::NeighbourIndex(a);
+      if (a < rows) row_j_[std::size_t(cursor_[std::size_t(a)]++)] = cspm::NeighbourIndex(b);
+      if (b < rows) row_j_[std::size_t(cursor_[std::size_t(b)]++)] = cspm::NeighbourIndex(a);
     }
   }
 
@@ -285,12 +265,11 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     });
   }
 
-  /// Writes every neighbour j (original index) of the particle at sorted position k into buf
-  /// from position `end` on, and returns the new end: the particles of the buckets of its 3^Dim
-  /// adjacent cells, each bucket visited once (two cells may share a hashed bucket; its particles
-  /// are distance-checked anyway). buf never shrinks. Every candidate is written and kept only if
-  /// it passes (end advances then): no branch per candidate.
-  Index scan(Index k, double support, cspm::BigVector<cspm::NeighbourIndex>& buf, Index end) const {
+  /// Writes every neighbour j (original index) of the particle at sorted position k into out:
+  /// the particles of the buckets of its 3^Dim adjacent cells, each bucket visited once (two
+  /// cells may share a hashed bucket; its particles are distance-checked anyway). Every
+  /// candidate is written and kept only if it passes: no branch per candidate.
+  void scan(Index k, cspm::RowWriter& out) const {
     constexpr int kCells = Dim == 1 ? 3 : Dim == 2 ? 9 : 27;
     const std::int64_t* c = scoord_.data() + Dim * k;
     const double* xs = xs_.data();
@@ -298,15 +277,16 @@ class CellList : public cspm::NeighbourSearch<Dim> {
     const Index* id = id_.data();
     const double hk = hs[k];
     // The particles in sorted positions [from, to) (whole buckets).
+    const double support = support_;
     const auto visit = [&](Index from, Index to) {
-      // resize grows the capacity geometrically but writes (and so maps) only what is used
-      if (buf.size() < std::size_t(end + to - from)) buf.resize(std::size_t(end + to - from));
-      cspm::NeighbourIndex* out = buf.data();
+      cspm::NeighbourIndex* room = out.room(to - from);
+      Index kept = 0;
       for (Index m = from; m < to; ++m) {
-        out[end] = cspm::NeighbourIndex(id[m]);
-        end += (m != k) & cspm::neighbours::within_support<Dim>(xs + Dim * k, xs + Dim * m, hk,
-                                                                hs[m], support);
+        room[kept] = cspm::NeighbourIndex(id[m]);
+        kept += (m != k) & cspm::neighbours::within_support<Dim>(xs + Dim * k, xs + Dim * m, hk,
+                                                                 hs[m], support);
       }
+      out.add(kept);
     };
     std::int64_t cc[Dim];
     if (dense_) {  // the 3 cells along axis 0 are 3 consecutive buckets: one run per row
@@ -316,7 +296,7 @@ class CellList : public cspm::NeighbourSearch<Dim> {
         const std::size_t b = bucket(cc);
         visit(start_[b], start_[b + 3]);
       }
-      return end;
+      return;
     }
     std::size_t seen[kCells];
     int nseen = 0;
@@ -327,7 +307,6 @@ class CellList : public cspm::NeighbourSearch<Dim> {
       seen[nseen++] = b;
       visit(start_[b], start_[b + 1]);
     }
-    return end;
   }
 
   /// A range's share of bounding_box.
@@ -341,24 +320,26 @@ class CellList : public cspm::NeighbourSearch<Dim> {
       }
     }
   };
+  double support_ = 0;
+  bool empty_ = true;  // no point, or no reach: every row empty
   double inv_cell_ = 0;
-  bool dense_ = false;             // cells are buckets of a row-major grid (else hashed)
-  std::size_t stride_[Dim] = {};   // the grid's strides
-  std::size_t table_ = 0;          // buckets
-  int shift_ = 60;                 // hashing: 64 - log2(table_)
-  cspm::BigVector<Index> start_;   // bucket b holds sorted positions [start_[b], start_[b+1])
-  cspm::BigVector<Index> cursor_;  // counting-sort cursors
-  cspm::BigVector<std::size_t> bucket_of_;  // bucket of particle i
-  cspm::BigVector<std::int64_t> coord_;     // cell coordinates of particle i
-  cspm::BigVector<Index> id_;               // original index of sorted position k
-  cspm::BigVector<Index> pos_;              // sorted position of particle i
-  cspm::BigVector<std::int64_t> scoord_;    // cell coordinates of sorted position k
-  cspm::BigVector<double> xs_;              // positions in sorted order
-  cspm::BigVector<double> hs_;              // smoothing lengths in sorted order
-  std::vector<cspm::BigVector<cspm::NeighbourIndex>> buffers_;  // per-range rows, then joined
-  std::vector<Index> entries_, base_;  // each range's entries, where its rows start in out.j
+  bool dense_ = false;                  // cells are buckets of a row-major grid (else hashed)
+  std::size_t stride_[Dim] = {};        // the grid's strides
+  std::size_t table_ = 0;               // buckets
+  int shift_ = 60;                      // hashing: 64 - log2(table_)
+  std::vector<Index> start_;            // bucket b holds sorted positions [start_[b], start_[b+1])
+  std::vector<Index> cursor_;           // counting-sort cursors
+  std::vector<std::size_t> bucket_of_;  // bucket of particle i
+  std::vector<std::int64_t> coord_;     // cell coordinates of particle i
+  std::vector<Index> id_;               // original index of sorted position k
+  std::vector<Index> pos_;              // sorted position of particle i
+  std::vector<std::int64_t> scoord_;    // cell coordinates of sorted position k
+  std::vector<double> xs_;              // positions in sorted order
+  std::vector<double> hs_;              // smoothing lengths in sorted order
   std::vector<std::pair<Index, Index>> pairs_;  // 1D: pairs (m < k) in sorted positions
   std::vector<Index> count_;                    // 1D: neighbours per sorted position
+  std::vector<Index> row_offset_;               // 1D: the rows, as row() copies them out
+  std::vector<cspm::NeighbourIndex> row_j_;
 };
 
 }  // namespace

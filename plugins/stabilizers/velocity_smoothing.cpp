@@ -1,7 +1,6 @@
 // Velocity field smoothing (METHOD.md section 5, Eq. 31): after every step the Shepard average
 // v_i <- sum_j v_j W'_ij V_j / sum_j W'_ij V_j (self term included) over h' = h_factor x h.
 #include <algorithm>
-#include <cspm/big_vector.hpp>
 #include <cspm/execution.hpp>
 #include <cspm/plugin.hpp>
 #include <cspm/stabilizer.hpp>
@@ -30,21 +29,23 @@ class VelocitySmoothing : public Stabilizer<Dim> {
   }
   explicit VelocitySmoothing(const Params& p) : h_factor_(p.real("h_factor")) {}
 
-  void after_step(Particles<Dim>& ps, const StepContext<Dim>& ctx) override {
-    if (!ctx.kernel || !ctx.wall_search)
-      throw std::invalid_argument(
-          "velocity_smoothing: the step context has no kernel or neighbour set (wall_search)");
+  /// With the walls as in the rates (mirror ghosts, nothing through a plate), so a wall
+  /// particle's average is not one-sided; at the end of the step.
+  std::optional<NeighbourRequest> step_neighbours() const override {
+    return NeighbourRequest{h_factor_, PairData::values};
+  }
+
+  void after_step(Particles<Dim>& ps, const Neighbours<Dim>& nb,
+                  const StepContext<Dim>& ctx) override {
+    if (!ctx.kernel)
+      throw std::invalid_argument("velocity_smoothing: the step context has no kernel");
     const Kernel<Dim>& kernel = *ctx.kernel;
     const Index n = ps.n_owned;
-    // With the walls as in the rates (mirror ghosts, nothing through a plate), so a wall
-    // particle's average is not one-sided; at the end of the step. The ghosts go into ps.
-    ctx.wall_search->build(ps, ctx.t + ctx.dt, h_factor_, PairData::values, nb_);
-    resize_big(h_, n, 1);  // h' of the owned particles, for the self terms below
-
-    if (zeros_.size() != n) zero_big(zeros_, n, 1);
-    resize_big(w0_, n, 1);
-    resize_big(dw0_, n, 1);
-    resize_big(v_new_, Dim, n);
+    h_.resize(n);  // h' of the owned particles, for the self terms below
+    if (zeros_.size() != n) zeros_.setZero(n);
+    w0_.resize(n);
+    dw0_.resize(n);
+    v_new_.resize(Dim, n);
     volume_.resize(std::size_t(ps.size()));
     // Self terms W'(0, h'_i); then the averages into v_new_ (the old velocities are read
     // throughout), with the largest change; then copied back.
@@ -59,7 +60,7 @@ class VelocitySmoothing : public Stabilizer<Dim> {
         const double self = w0_[i] * volume_[std::size_t(i)];
         Vec<Dim> num = self * ps.v.col(i);
         double den = self;
-        for (const auto pair : nb_.row(i)) {
+        for (const auto pair : nb.row(i)) {
           const Index j = pair.j();
           const double wv = pair.w() * volume_[std::size_t(j)];
           num += wv * ps.v.col(j);
@@ -77,7 +78,7 @@ class VelocitySmoothing : public Stabilizer<Dim> {
 
     calls_ += 1;
     particle_updates_ += double(n);
-    neighbours_ += double(nb_.entries());
+    neighbours_ += double(nb.entries());
     max_change_ = std::max(max_change_, max_change);
   }
 
@@ -90,8 +91,7 @@ class VelocitySmoothing : public Stabilizer<Dim> {
 
  private:
   double h_factor_;
-  Neighbours<Dim> nb_;  // the h' neighbour set (self excluded, as in the main set)
-  Scalars h_;           // h'_i of the owned particles
+  Scalars h_;  // h'_i of the owned particles
   Scalars zeros_, w0_, dw0_;
   Points<Dim> v_new_;
   std::vector<double> volume_;  // V_j = m_j / rho_j

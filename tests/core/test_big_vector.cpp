@@ -3,7 +3,7 @@
 // huge pages where the kernel offers them.
 #include <gtest/gtest.h>
 
-#include <cspm/big_vector.hpp>
+#include <cspm_internal/big_vector.hpp>
 #include <cstdint>
 #include <fstream>
 #include <sstream>

@@ -7,9 +7,9 @@
 #include <cspm/deck.hpp>
 #include <cspm/errors.hpp>
 #include <cspm/kernel.hpp>
-#include <cspm/loader.hpp>
 #include <cspm/registry.hpp>
 #include <cspm/version.hpp>
+#include <cspm_internal/loader.hpp>
 #include <filesystem>
 #include <fstream>
 #include <string>

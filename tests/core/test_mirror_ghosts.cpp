@@ -1,4 +1,4 @@
-// Tests of the ghost rows in the particle store: Particles::resize_ghosts keeps the owned
+// Tests of the ghost rows in the particle store: internal::resize_ghosts keeps the owned
 // particles, MirrorGhosts::append writes the mirror image of each particle near a wall and keeps
 // its rows, within a margin, while they hold every ghost needed; the plate filter drops the
 // pairs through a plate.
@@ -9,6 +9,8 @@
 #include <array>
 #include <cmath>
 #include <cspm/particles.hpp>
+#include <cspm_internal/neighbour_store.hpp>
+#include <cspm_internal/particle_arrays.hpp>
 #include <random>
 #include <utility>
 #include <vector>
@@ -58,7 +60,7 @@ TEST(Particles, ResizeGhostsKeepsTheOwnedParticles) {
   const Particles<2> ref = line_of(n);
   Particles<2> ps = line_of(n);
   for (const Index g : {Index(17), Index(40000), Index(5), Index(0)}) {
-    ps.resize_ghosts(g);
+    internal::resize_ghosts(ps, g);
     ASSERT_EQ(ps.size(), n + g);
     ASSERT_EQ(ps.n_owned, n);
     ASSERT_EQ(ps.x.cols(), n + g);
@@ -167,7 +169,7 @@ TEST(MirrorGhosts, KeepsItsRowsWhileTheyHoldEveryGhostNeeded) {
       EXPECT_TRUE(std::isinf(ps.x(0, n + k)) && std::isinf(ps.x(1, n + k))) << k;
   }
   // Away from the wall by 1 / n: 0 and 1 needed, the rows kept (and written again).
-  ps.resize_ghosts(0);
+  internal::resize_ghosts(ps, 0);
   ps.x.row(0).array() += 1.0 / n;
   ghosts.append(ps, walls, 0, support, margin);
   EXPECT_FALSE(ghosts.renewed());
@@ -188,7 +190,7 @@ TEST(MirrorGhosts, KeepsItsRowsWhileTheyHoldEveryGhostNeeded) {
   // keep: the same rows without a scan, written again from the particles; the spare ones
   // (2-4, beyond support x h since the move away) hidden by append itself.
   EXPECT_TRUE(ghosts.keepable(walls, 0, n));
-  ps.resize_ghosts(0);
+  internal::resize_ghosts(ps, 0);
   ps.x(1, 7) += 1e-3;
   ghosts.append(ps, walls, 0, support, margin, MirrorGhosts<2>::Rows::keep);
   EXPECT_FALSE(ghosts.renewed());
@@ -208,7 +210,7 @@ TEST(MirrorGhosts, KeepsItsRowsWhileTheyHoldEveryGhostNeeded) {
 
 /// Row i of nb as (x_j, y_j, dW/dr / r) of each neighbour, sorted: ghosts compared by position,
 /// since two lists of ghost rows number them differently.
-std::vector<std::array<double, 3>> row(const Neighbours<2>& nb, const Points<2>& x, Index i) {
+std::vector<std::array<double, 3>> row(const NeighbourStore<2>& nb, const Points<2>& x, Index i) {
   std::vector<std::array<double, 3>> r;
   for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
     const Index j = nb.j[std::size_t(e)];
@@ -245,12 +247,12 @@ TEST(WallNeighbours, WithASkinThePairsOfAFullSearch) {
   const int calls = 16;
   for (int call = 0; call < calls; ++call) {
     SCOPED_TRACE("call " + std::to_string(call));
-    Neighbours<2> na, nb;
+    NeighbourStore<2> na, nb;
     kept.build(a, 0.0, 1.0, PairData::gradients, na);
     full.build(b, 0.0, 1.0, PairData::gradients, nb);
     for (Index i = 0; i < n; ++i) ASSERT_EQ(row(na, a.x, i), row(nb, b.x, i)) << "row " << i;
-    a.resize_ghosts(0);
-    b.resize_ghosts(0);
+    internal::resize_ghosts(a, 0);
+    internal::resize_ghosts(b, 0);
     for (Index i = 0; i < n; ++i) {  // moves of up to a quarter of what the skin allows
       const Vec<2> d(kick(rng), kick(rng));
       a.x.col(i) += 0.25 * 0.5 * skin * kernel->support() * a.h[i] * d;
@@ -289,8 +291,8 @@ TEST(WallNeighbours, ThePlateFilterDropsThePairsThroughAPlate) {
     omp_set_num_threads(threads);
     auto search = test::make<NeighbourSearch, 2>("cell_list");
     WallNeighbours<2> wn(true, *search, *kernel, 0.0, walls);
-    ps.resize_ghosts(0);
-    Neighbours<2> nb;
+    internal::resize_ghosts(ps, 0);
+    NeighbourStore<2> nb;
     wn.build(ps, t, 1.0, PairData::gradients, nb);
     // Each plate ghost's source and plate.
     std::vector<std::pair<Index, std::size_t>> of(std::size_t(ps.size() - n), {-1, 0});

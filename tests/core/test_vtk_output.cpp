@@ -16,7 +16,7 @@
 #include <boost/property_tree/ptree.hpp>
 #include <boost/property_tree/xml_parser.hpp>
 #include <cmath>
-#include <cspm/vtk_output.hpp>
+#include <cspm_internal/vtk_output.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <limits>

@@ -5,6 +5,7 @@
 #include <cspm/approximation.hpp>
 #include <cspm/kernel.hpp>
 #include <cspm/neighbours.hpp>
+#include <cspm_internal/neighbour_store.hpp>
 #include <random>
 
 #include "support.hpp"
@@ -15,7 +16,7 @@ namespace {
 template <int Dim>
 struct Fixture {
   Particles<Dim> ps;
-  Neighbours<Dim> nb;
+  NeighbourStore<Dim> nb;
   Rates<Dim> rates;
   Vec<Dim> a;  // linear field coefficients
   Mat<Dim> b;
@@ -24,7 +25,7 @@ struct Fixture {
       : ps(test::lattice<Dim>(per_axis, 0.1, 1.3, jitter, true, 42)) {
     auto kernel = test::make<Kernel, Dim>("cubic_spline");
     auto search = test::make<NeighbourSearch, Dim>("all_pairs");
-    search->build(ps.x, ps.h, kernel->support(), ps.size(), nb);
+    build_rows(*search, ps.x, ps.h, kernel->support(), ps.size(), nb);
     nb.compute_pairs(ps.x, ps.h, *kernel, PairData::gradients);
     for (int d = 0; d < Dim; ++d) a[d] = 0.7 + d;
     b = Mat<Dim>::Identity() * 0.5;
@@ -103,9 +104,10 @@ TEST(Approximation, CspmCountsFallbackForIsolatedParticle) {
   ps.rho.setConstant(1);
   ps.h.setConstant(0.1);
   ps.p << 1, 2, 3;
-  Neighbours<2> nb;
+  NeighbourStore<2> nb;
   auto kernel = test::make<Kernel, 2>("cubic_spline");
-  test::make<NeighbourSearch, 2>("all_pairs")->build(ps.x, ps.h, kernel->support(), ps.size(), nb);
+  build_rows(*test::make<NeighbourSearch, 2>("all_pairs"), ps.x, ps.h, kernel->support(), ps.size(),
+             nb);
   nb.compute_pairs(ps.x, ps.h, *kernel, PairData::gradients);
   auto approx = test::make<Approximation, 2>("cspm");
   Rates<2> r;

@@ -19,6 +19,7 @@
 #include <cspm/scene.hpp>
 #include <cspm/simulation.hpp>
 #include <cspm/stabilizer.hpp>
+#include <cspm_internal/neighbour_store.hpp>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -204,10 +205,10 @@ TEST_P(KernelConformance, SymmetricWithOddGradient) {
                                            0.1, 1.3, 0.4, false, 7);
     for (Index i = 0; i < ps.size(); ++i)
       ps.h[i] = 0.13 * (0.7 + 0.6 * std::abs(std::sin(1.0 + i)));
-    Neighbours<Dim> nb;
-    test::make<NeighbourSearch, Dim>(kSearch)->build(ps.x, ps.h, k->support(), ps.size(), nb);
+    NeighbourStore<Dim> nb;
+    build_rows(*test::make<NeighbourSearch, Dim>(kSearch), ps.x, ps.h, k->support(), ps.size(), nb);
     ASSERT_GT(nb.entries(), 0);
-    Neighbours<Dim> values = nb;
+    NeighbourStore<Dim> values = nb;
     nb.compute_pairs(ps.x, ps.h, *k, PairData::gradients);
     values.compute_pairs(ps.x, ps.h, *k, PairData::values);
     std::map<std::pair<Index, Index>, Index> entry;  // (i, j) -> e
@@ -215,11 +216,13 @@ TEST_P(KernelConformance, SymmetricWithOddGradient) {
       for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e)
         entry[{i, Index(nb.j[std::size_t(e)])}] = e;
     Index pairs = 0;
+    const Neighbours<Dim> view = nb.view();
     for (const auto& [ij, e] : entry) {
       const auto back = entry.find({ij.second, ij.first});
       ASSERT_NE(back, entry.end()) << ij.first << " " << ij.second;
       EXPECT_EQ(values.w[std::size_t(e)], values.w[std::size_t(back->second)]);
-      EXPECT_EQ(nb.gradw(ij.first, e), Vec<Dim>(-nb.gradw(ij.second, back->second)));
+      EXPECT_EQ(NeighbourPair<Dim>(view, ij.first, e).gradw(),
+                Vec<Dim>(-NeighbourPair<Dim>(view, ij.second, back->second).gradw()));
       ++pairs;
     }
     EXPECT_GT(pairs, 0);
@@ -385,12 +388,13 @@ template <int Dim>
 struct LatticeScene {
   static constexpr int kPerAxis = Dim == 1 ? 30 : Dim == 2 ? 14 : 9;
   Particles<Dim> ps = test::lattice<Dim>(kPerAxis, 0.1, 1.3);
-  Neighbours<Dim> nb;
+  NeighbourStore<Dim> nb;
   std::vector<bool> interior;
 
   LatticeScene() {
     const auto kernel = test::make<Kernel, Dim>(kKernel);
-    test::make<NeighbourSearch, Dim>(kSearch)->build(ps.x, ps.h, kernel->support(), ps.size(), nb);
+    build_rows(*test::make<NeighbourSearch, Dim>(kSearch), ps.x, ps.h, kernel->support(), ps.size(),
+               nb);
     nb.compute_pairs(ps.x, ps.h, *kernel, PairData::gradients);
     const double reach = kernel->support() * 0.13, x_max = (kPerAxis - 1) * 0.1;
     for (Index i = 0; i < ps.size(); ++i) {
@@ -492,7 +496,7 @@ std::pair<Points<Dim>, Scalars> random_points(Index n, unsigned seed) {
 TEST_P(NeighbourConformance, SamePairsAsBruteForce) {
   for_dim(GetParam().dim, [&]<int Dim>() {
     const auto search = build<NeighbourSearch, Dim>(GetParam().name);
-    Neighbours<Dim> nb;  // reused across the calls, as the run does
+    NeighbourStore<Dim> nb;  // reused across the calls, as the run does
     // Rows for all points, and for the first ones only (the others are ghosts: they are listed
     // as neighbours but get no row); two supports; sizes that shrink and grow.
     struct Round {
@@ -505,7 +509,7 @@ TEST_P(NeighbourConformance, SamePairsAsBruteForce) {
       SCOPED_TRACE("n = " + std::to_string(rd.n) + ", rows = " + std::to_string(rd.rows) +
                    ", support = " + number(rd.support));
       const auto [x, h] = random_points<Dim>(rd.n, rd.seed);
-      search->build(x, h, rd.support, rd.rows, nb);
+      build_rows(*search, x, h, rd.support, rd.rows, nb);
       ASSERT_EQ(nb.rows(), rd.rows);
       Index pairs = 0;
       for (Index i = 0; i < rd.rows; ++i) {
@@ -540,17 +544,18 @@ TEST(Conformance, IntegratorOrdersNameRegisteredPlugins) {
     EXPECT_NE(Registry::instance().find("integrator", name), nullptr) << name;
 }
 
-/// A System of two ODEs, per particle and component: constant rates (dv = g, drho = 0.3,
-/// du = -0.2), or linear ones (x'' = -x, rho' = -rho, u' = u / 2). Closes with p = rho u.
+/// Two ODEs, per particle and component: constant rates (dv = g, drho = 0.3, du = -0.2), or
+/// linear ones (x'' = -x, rho' = -rho, u' = u / 2). Closes with p = rho u. step() drives an
+/// integrator as the run does (take_step).
 template <int Dim>
-struct OdeSystem : System<Dim> {
+struct OdeSystem {
   bool linear = false;
   Vec<Dim> g;
   int rate_calls = 0;
   OdeSystem() {
     for (int d = 0; d < Dim; ++d) g[d] = 1.0 - 1.5 * d;
   }
-  void rates(Particles<Dim>& ps, Rates<Dim>& out) override {
+  void rates(Particles<Dim>& ps, Rates<Dim>& out) {
     ++rate_calls;
     out.resize(ps.size());
     for (Index i = 0; i < ps.n_owned; ++i) {
@@ -559,13 +564,18 @@ struct OdeSystem : System<Dim> {
       out.du[i] = linear ? 0.5 * ps.u[i] : -0.2;
     }
   }
-  void close(Particles<Dim>& ps) override { close(ps, 0, ps.n_owned); }
-  void close(Particles<Dim>& ps, Index b, Index e) override {
+  void close(Particles<Dim>& ps, Index b, Index e) {
     for (Index i = b; i < e; ++i) {
       ps.p[i] = ps.rho[i] * ps.u[i];
       ps.c[i] = 1.0;
     }
   }
+  void step(Integrator<Dim>& integ, Particles<Dim>& ps, double dt) {
+    take_step(
+        integ, ps, dt, rates_, [&](Particles<Dim>& p, Rates<Dim>& r) { rates(p, r); },
+        [&](Particles<Dim>& p, Index b, Index e) { close(p, b, e); });
+  }
+  Rates<Dim> rates_;
 };
 
 template <int Dim>
@@ -602,7 +612,7 @@ TEST_P(IntegratorConformance, ConstantRatesAndStages) {
     Particles<Dim> ps = p0;
     const int steps = 16;
     const double dt = 1.0 / steps, t = 1.0;
-    for (int s = 0; s < steps; ++s) integ->step(ps, dt, sys);
+    for (int s = 0; s < steps; ++s) sys.step(*integ, ps, dt);
     // stages() is what the CFL bound and the cost report count: one rates call each.
     EXPECT_EQ(sys.rate_calls, steps * integ->stages());
     for (Index i = 0; i < ps.size(); ++i) {
@@ -616,7 +626,7 @@ TEST_P(IntegratorConformance, ConstantRatesAndStages) {
       const Vec<Dim> x = p0.x.col(i) + p0.v.col(i) * t + 0.5 * sys.g * t * t;
       const double tol = order() >= 2 ? 1e-13 : sys.g.norm() * t * dt;
       EXPECT_NEAR((ps.x.col(i) - x).norm(), 0.0, tol) << i;
-      // The state the step leaves is closed (p, c from rho, u), as System::close promises.
+      // The state the step leaves is closed (p, c from rho, u), as the run's close leaves it.
       EXPECT_DOUBLE_EQ(ps.p[i], ps.rho[i] * ps.u[i]) << i;
     }
   });
@@ -631,7 +641,7 @@ TEST_P(IntegratorConformance, ConvergesWithItsOrder) {
       OdeSystem<Dim> sys;
       sys.linear = true;
       Particles<Dim> ps = p0;
-      for (int s = 0; s < steps; ++s) integ->step(ps, 1.0 / steps, sys);
+      for (int s = 0; s < steps; ++s) sys.step(*integ, ps, 1.0 / steps);
       double e = 0;
       for (Index i = 0; i < ps.size(); ++i) {
         const Vec<Dim> x = p0.x.col(i) * std::cos(1.0) + p0.v.col(i) * std::sin(1.0);
@@ -864,8 +874,8 @@ TEST_P(StabilizerConformance, UniformGasAtRestIsLeftAlone) {
     }
     const auto kernel = test::make<Kernel, Dim>(kKernel);
     const auto search = test::make<NeighbourSearch, Dim>("cell_list");
-    Neighbours<Dim> nb;
-    search->build(ps.x, ps.h, kernel->support(), ps.size(), nb);
+    NeighbourStore<Dim> nb;
+    build_rows(*search, ps.x, ps.h, kernel->support(), ps.size(), nb);
     nb.compute_pairs(ps.x, ps.h, *kernel, PairData::gradients);
     const std::vector<Wall<Dim>> walls;
     Discontinuity<Dim> same;  // a plane through the middle with the same state on both sides
@@ -880,8 +890,6 @@ TEST_P(StabilizerConformance, UniformGasAtRestIsLeftAlone) {
     ctx.walls = &walls;
     ctx.discontinuities = &discs;
     ctx.kernel = kernel.get();
-    test::PlainNeighbourSet<Dim> set{*search, *kernel};
-    ctx.wall_search = &set;
 
     Rates<Dim> r;
     r.resize(ps.size());
@@ -904,7 +912,7 @@ TEST_P(StabilizerConformance, UniformGasAtRestIsLeftAlone) {
     for (const char* hook : {"after_step", "initialize"}) {
       SCOPED_TRACE(hook);
       if (hook[0] == 'a')
-        st->after_step(ps, ctx);
+        test::after_step(*st, ps, *search, ctx);
       else
         st->initialize(ps, ctx);
       ASSERT_EQ(ps.size(), start.size());

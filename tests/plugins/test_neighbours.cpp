@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cspm/neighbours.hpp>
+#include <cspm_internal/neighbour_store.hpp>
 #include <cspm_internal/verlet_list.hpp>
 #include <limits>
 #include <map>
@@ -18,10 +19,11 @@
 
 namespace {
 
+using cspm::build_rows;
 using cspm::Index;
 using cspm::NeighbourIndex;
-using cspm::Neighbours;
 using cspm::NeighbourSearch;
+using cspm::NeighbourStore;
 
 constexpr double kSupport = 2.0;
 
@@ -81,7 +83,8 @@ std::unique_ptr<NeighbourSearch<Dim>> search(const std::string& name) {
 /// Same rows; as sets (sorted) unless `exact`, since cell_list lists a row in scan order. The
 /// rows may start at different offset[0] (the Verlet filter's are above 0).
 template <int Dim>
-void expect_same_rows(const Neighbours<Dim>& a, const Neighbours<Dim>& b, bool exact = false) {
+void expect_same_rows(const NeighbourStore<Dim>& a, const NeighbourStore<Dim>& b,
+                      bool exact = false) {
   ASSERT_EQ(a.offset.size(), b.offset.size());
   ASSERT_EQ(a.entries(), b.entries());
   for (std::size_t i = 0; i + 1 < a.offset.size(); ++i) {
@@ -102,8 +105,8 @@ void check_all_pairs_definition() {
   auto ap = search<Dim>("all_pairs");
   for (unsigned seed : {1u, 2u, 3u}) {
     const auto l = random_layout<Dim>(400, seed, 3);
-    Neighbours<Dim> nb;
-    ap->build(l.x, l.h, kSupport, l.x.cols(), nb);
+    NeighbourStore<Dim> nb;
+    build_rows(*ap, l.x, l.h, kSupport, l.x.cols(), nb);
     std::vector<Index> offset;
     std::vector<NeighbourIndex> j;
     definition_rows(l, offset, j);
@@ -145,17 +148,17 @@ void check_cell_list(Index n) {
       SCOPED_TRACE(std::to_string(Dim) + "D, n = " + std::to_string(n) + ", seed " +
                    std::to_string(seed) + ", outliers " + std::to_string(outliers));
       const auto l = random_layout<Dim>(n, seed, outliers);
-      Neighbours<Dim> ref, got;
-      ap->build(l.x, l.h, kSupport, l.x.cols(), ref);
-      cl->build(l.x, l.h, kSupport, l.x.cols(), got);
+      NeighbourStore<Dim> ref, got;
+      build_rows(*ap, l.x, l.h, kSupport, l.x.cols(), ref);
+      build_rows(*cl, l.x, l.h, kSupport, l.x.cols(), got);
       expect_same_rows(ref, got);
       // A second call with the same search object and output gives the very same rows.
-      Neighbours<Dim> again = got;
-      cl->build(l.x, l.h, kSupport, l.x.cols(), again);
+      NeighbourStore<Dim> again = got;
+      build_rows(*cl, l.x, l.h, kSupport, l.x.cols(), again);
       expect_same_rows(got, again, true);
       // Rows of the first particles only, their neighbours among all.
       const Index rows = n / 3;
-      cl->build(l.x, l.h, kSupport, rows, again);
+      build_rows(*cl, l.x, l.h, kSupport, rows, again);
       ASSERT_EQ(again.rows(), rows);
       ASSERT_EQ(again.entries(), ref.offset[std::size_t(rows)]);
       for (Index e = 0; e < again.entries(); ++e)
@@ -183,9 +186,9 @@ void check_edge_cases() {
   auto ap = search<Dim>("all_pairs");
   auto cl = search<Dim>("cell_list");
   auto same = [&](const Layout<Dim>& l, double support) {
-    Neighbours<Dim> ref, got;
-    ap->build(l.x, l.h, support, l.x.cols(), ref);
-    cl->build(l.x, l.h, support, l.x.cols(), got);
+    NeighbourStore<Dim> ref, got;
+    build_rows(*ap, l.x, l.h, support, l.x.cols(), ref);
+    build_rows(*cl, l.x, l.h, support, l.x.cols(), got);
     expect_same_rows(ref, got);
     return got;
   };
@@ -244,9 +247,9 @@ TEST(NeighbourCellList, FollowsMovingParticles1D) {
   std::uniform_real_distribution<double> kick(-0.003, 0.003);
   for (int call = 0; call < 6; ++call) {
     SCOPED_TRACE("call " + std::to_string(call));
-    Neighbours<1> ref, got;
-    ap->build(l.x, l.h, kSupport, n, ref);
-    cl->build(l.x, l.h, kSupport, n, got);
+    NeighbourStore<1> ref, got;
+    build_rows(*ap, l.x, l.h, kSupport, n, ref);
+    build_rows(*cl, l.x, l.h, kSupport, n, got);
     expect_same_rows(ref, got);
     for (Index i = 0; i < n; ++i) l.x(0, i) += kick(rng);  // a few spacings: many swaps
   }
@@ -255,22 +258,22 @@ TEST(NeighbourCellList, FollowsMovingParticles1D) {
 TEST(NeighbourCellList, ReusedAcrossSizesAndThreads) {
   auto ap = search<2>("all_pairs");
   auto cl = search<2>("cell_list");
-  Neighbours<2> got;
+  NeighbourStore<2> got;
   for (Index n : {2000, 500, 2000, 10}) {  // shrinking and growing with the same buffers
     const auto l = random_layout<2>(n, unsigned(n), 2);
-    Neighbours<2> ref;
-    ap->build(l.x, l.h, kSupport, l.x.cols(), ref);
-    cl->build(l.x, l.h, kSupport, l.x.cols(), got);
+    NeighbourStore<2> ref;
+    build_rows(*ap, l.x, l.h, kSupport, l.x.cols(), ref);
+    build_rows(*cl, l.x, l.h, kSupport, l.x.cols(), got);
     expect_same_rows(ref, got);
   }
   // Results do not depend on the number of threads.
   const auto l = random_layout<2>(5000, 7, 3);
   const int threads = omp_get_max_threads();
-  Neighbours<2> one, many;
+  NeighbourStore<2> one, many;
   omp_set_num_threads(1);
-  cl->build(l.x, l.h, kSupport, l.x.cols(), one);
+  build_rows(*cl, l.x, l.h, kSupport, l.x.cols(), one);
   omp_set_num_threads(std::max(threads, 3));
-  cl->build(l.x, l.h, kSupport, l.x.cols(), many);
+  build_rows(*cl, l.x, l.h, kSupport, l.x.cols(), many);
   omp_set_num_threads(threads);
   expect_same_rows(one, many, true);
 }
@@ -279,9 +282,9 @@ TEST(NeighbourCellList, RejectsNonFinitePositions) {
   auto cl = search<2>("cell_list");
   auto l = random_layout<2>(100, 5, 0);
   l.x(1, 42) = std::numeric_limits<double>::quiet_NaN();
-  Neighbours<2> nb;
+  NeighbourStore<2> nb;
   try {
-    cl->build(l.x, l.h, kSupport, l.x.cols(), nb);
+    build_rows(*cl, l.x, l.h, kSupport, l.x.cols(), nb);
     FAIL() << "expected an exception";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("particle 42"), std::string::npos) << e.what();
@@ -290,7 +293,7 @@ TEST(NeighbourCellList, RejectsNonFinitePositions) {
 
 /// Row i's pair data by neighbour index: the same pair must get bit-identical data whichever
 /// list it comes from (the rows' order differs).
-std::map<std::pair<Index, NeighbourIndex>, double> pair_map(const Neighbours<2>& nb,
+std::map<std::pair<Index, NeighbourIndex>, double> pair_map(const NeighbourStore<2>& nb,
                                                             const cspm::BigVector<double>& d) {
   std::map<std::pair<Index, NeighbourIndex>, double> m;
   for (Index i = 0; i < nb.rows(); ++i)
@@ -326,10 +329,10 @@ TEST(VerletList, SameRowsAndPairDataAsAFreshSearch) {
   const int threads = omp_get_max_threads();
   for (int call = 0; call < 8; ++call) {
     SCOPED_TRACE("call " + std::to_string(call));
-    Neighbours<2> ref;
-    cl->build(l.x, l.h, kSupport, rows, ref);
+    NeighbourStore<2> ref;
+    build_rows(*cl, l.x, l.h, kSupport, rows, ref);
     // The filter, applied to the reference rows by hand.
-    Neighbours<2> kept;
+    NeighbourStore<2> kept;
     kept.offset.assign(1, 0);
     for (Index i = 0; i < rows; ++i) {
       for (Index e = ref.offset[std::size_t(i)]; e < ref.offset[std::size_t(i) + 1]; ++e)
@@ -340,7 +343,7 @@ TEST(VerletList, SameRowsAndPairDataAsAFreshSearch) {
     kept.compute_pairs(l.x, l.h, *kernel, cspm::PairData::gradients);
     for (const int nt : {1, 2, 3, 2}) {
       omp_set_num_threads(nt);
-      Neighbours<2> got;
+      NeighbourStore<2> got;
       verlet.update(*cl, l.x, l.h, kSupport, skin, rows, 0, got, &drop, kernel.get(),
                     cspm::PairData::gradients);
       expect_same_rows(kept, got);
@@ -348,7 +351,7 @@ TEST(VerletList, SameRowsAndPairDataAsAFreshSearch) {
       EXPECT_EQ(got.x, &l.x);
     }
     omp_set_num_threads(threads);
-    Neighbours<2> values;
+    NeighbourStore<2> values;
     verlet.update(*cl, l.x, l.h, kSupport, skin, rows, 0, values, nullptr, kernel.get(),
                   cspm::PairData::values);
     ref.compute_pairs(l.x, l.h, *kernel, cspm::PairData::values);
@@ -373,7 +376,7 @@ TEST(VerletList, RowsHaveRoomForSomeMoreCandidates) {
   const auto kernel = cspm::test::make<cspm::Kernel, 2>("cubic_spline");
   auto l = random_layout<2>(3000, 11, 0);
   cspm::VerletList<2> verlet;
-  Neighbours<2> got;
+  NeighbourStore<2> got;
   verlet.update(*cl, l.x, l.h, kSupport, 0.2, 3000, 0, got, nullptr, kernel.get(),
                 cspm::PairData::gradients);
   const Index before = got.entries();
@@ -385,8 +388,8 @@ TEST(VerletList, RowsHaveRoomForSomeMoreCandidates) {
   EXPECT_GT(got.entries(), before);
   EXPECT_EQ(got.j.data(), rows_at);
   EXPECT_EQ(got.dwdr_r.data(), data_at);
-  Neighbours<2> ref;
-  cl->build(l.x, l.h, kSupport, 3000, ref);
+  NeighbourStore<2> ref;
+  build_rows(*cl, l.x, l.h, kSupport, 3000, ref);
   expect_same_rows(ref, got);
 }
 

@@ -9,6 +9,7 @@
 #include <cspm/kernel.hpp>
 #include <cspm/neighbours.hpp>
 #include <cspm/stabilizer.hpp>
+#include <cspm_internal/neighbour_store.hpp>
 #include <numeric>
 #include <random>
 #include <sstream>
@@ -33,12 +34,8 @@ template <int Dim>
 struct Tools {
   std::unique_ptr<Kernel<Dim>> kernel = test::make<Kernel, Dim>("cubic_spline");
   std::unique_ptr<NeighbourSearch<Dim>> search = test::make<NeighbourSearch, Dim>("cell_list");
-  test::PlainNeighbourSet<Dim> set{*search, *kernel};
   StepContext<Dim> ctx;
-  Tools() {
-    ctx.kernel = kernel.get();
-    ctx.wall_search = &set;
-  }
+  Tools() { ctx.kernel = kernel.get(); }
 };
 
 /// Applies velocity_smoothing with h_factor `calls` times (same plugin object).
@@ -46,7 +43,7 @@ template <int Dim>
 void smooth(Particles<Dim>& ps, double h_factor, int calls = 1) {
   Tools<Dim> t;
   auto st = test::make<Stabilizer, Dim>("velocity_smoothing", param("h_factor", h_factor));
-  for (int k = 0; k < calls; ++k) st->after_step(ps, t.ctx);
+  for (int k = 0; k < calls; ++k) test::after_step(*st, ps, *t.search, t.ctx);
 }
 
 /// Whether every lattice coordinate of particle i is at least `reach` from the lattice's edges:
@@ -153,8 +150,8 @@ TEST(StabilizerVelocitySmoothing, ReusedBuffersRepeatTheDamping) {
   for (Index i = 0; i < ps.size(); ++i) ps.v(0, i) = (i % 2 ? -1.0 : 1.0);
   Tools<1> t;
   auto st = test::make<Stabilizer, 1>("velocity_smoothing", "h_factor = 1");
-  st->after_step(ps, t.ctx);
-  st->after_step(ps, t.ctx);
+  test::after_step(*st, ps, *t.search, t.ctx);
+  test::after_step(*st, ps, *t.search, t.ctx);
   for (Index i = 4; i < ps.size() - 4; ++i)
     EXPECT_NEAR(ps.v(0, i), (i % 2 ? -1.0 : 1.0) / 9.0, 1e-14) << i;
   // Rows: 2 neighbours (r < 2h' = 2) inside, 1 at either end, 2 calls.
@@ -435,14 +432,14 @@ TEST(StabilizerInitialSmoothing, ErrorWithoutDiscontinuity) {
 
 struct ViscosityCase {
   Particles<2> ps;
-  Neighbours<2> nb;
+  NeighbourStore<2> nb;
   Rates<2> out;
 
   explicit ViscosityCase(Particles<2> p) : ps(std::move(p)) {}
 
   void evaluate(const std::string& params = "") {
     Tools<2> t;
-    t.search->build(ps.x, ps.h, t.kernel->support(), ps.size(), nb);
+    build_rows(*t.search, ps.x, ps.h, t.kernel->support(), ps.size(), nb);
     nb.compute_pairs(ps.x, ps.h, *t.kernel, PairData::gradients);
     out.resize(ps.size());
     test::make<Stabilizer, 2>("artificial_viscosity", params)->add_rates(ps, nb, out, t.ctx);

@@ -1,36 +1,47 @@
-// Integrator interface: advances the particle state by one step dt (METHOD.md section 6).
-// The integrator calls back into the System for rates and for the equation-of-state closure.
+// Integrator interface: advances the particle state by one step dt in stages (METHOD.md
+// section 6); the run computes the rates before each stage and closes the state after it.
 #pragma once
 
+#include <cspm/execution.hpp>
 #include <cspm/particles.hpp>
 #include <cspm/rates.hpp>
 
 namespace cspm {
 
-/// What an integrator may ask of the simulation.
-template <int Dim>
-class System {
- public:
-  virtual ~System() = default;
-  /// Rates of all owned particles at the state `ps` (neighbours, approximation, boundaries,
-  /// stabilizers). May update flags, never the state. It appends the mirror ghosts to ps (rows
-  /// beyond n_owned, so the arrays may move), and the run removes them when the step ends.
-  virtual void rates(Particles<Dim>& ps, Rates<Dim>& out) = 0;
-  /// Closes the state after rho and u changed: p and c from the EOS, h from the density.
-  virtual void close(Particles<Dim>& ps) = 0;
-  /// The same for the owned particles [begin, end) only, for an integrator that updates its
-  /// state in for_each_range (execution.hpp) and closes each range as it goes: one pass and one
-  /// region per stage. Threads call it at once for disjoint ranges (plugin ABI 7).
-  virtual void close(Particles<Dim>& ps, Index begin, Index end) = 0;
-};
-
+/// A step of an integrator is stages() stages. The run calls begin_step once, then for each
+/// stage k: the rates at the current state, then stage(k, ...) for ranges of the owned particles
+/// (in parallel), each range closed (p and c from the EOS, h from the density) as soon as it is
+/// updated. An integrator keeps what it needs between stages in buffers of its own.
 template <int Dim>
 class Integrator {
  public:
   virtual ~Integrator() = default;
-  virtual void step(Particles<Dim>& ps, double dt, System<Dim>& system) = 0;
   /// Rate evaluations per step (for the CFL bound and cost reporting).
   virtual int stages() const = 0;
+  /// Before the first stage of a step of size dt, with the state at its start (owned particles
+  /// [0, ps.n_owned)): keep what the later stages need (y0 of a Runge-Kutta scheme).
+  virtual void begin_step(const Particles<Dim>& /*ps*/, double /*dt*/) {}
+  /// Stage k (0 <= k < stages()) for the owned particles [b, e): the new x, v, rho and u from
+  /// the state and `rates` at it. Called at once from several threads for disjoint ranges: write
+  /// only particles [b, e) and entries [b, e) of your own buffers.
+  virtual void stage(int k, double dt, const Rates<Dim>& rates, Particles<Dim>& ps, Index b,
+                     Index e) = 0;
 };
+
+/// One step of `integrator` from the state ps, as the run takes it: for each stage, rates(ps,
+/// out) (the rates of every owned particle), then the stage's update and close(ps, b, e) range
+/// by range. For tests and tools that drive an integrator without a run.
+template <int Dim, class RatesOf, class Close>
+void take_step(Integrator<Dim>& integrator, Particles<Dim>& ps, double dt, Rates<Dim>& out,
+               RatesOf&& rates, Close&& close) {
+  integrator.begin_step(ps, dt);
+  for (int k = 0; k < integrator.stages(); ++k) {
+    rates(ps, out);
+    for_each_range(ps.n_owned, [&](Index b, Index e) {
+      integrator.stage(k, dt, out, ps, b, e);
+      close(ps, b, e);
+    });
+  }
+}
 
 }  // namespace cspm

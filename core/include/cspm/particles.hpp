@@ -1,9 +1,8 @@
 // Particle store: structure of arrays, one column/entry per particle (METHOD.md section 1).
-// Owned particles are [0, n_owned); ghost/halo particles follow in [n_owned, size()).
+// Owned particles are [0, n_owned); ghost/halo particles follow in [n_owned, size()), made by
+// the core before a plugin is called (a plugin never resizes the store it is given).
 #pragma once
 
-#include <cspm/big_vector.hpp>
-#include <cspm/execution.hpp>
 #include <cspm/types.hpp>
 #include <cstdint>
 #include <map>
@@ -35,76 +34,25 @@ struct Particles {
 
   Index size() const { return m.size(); }
 
+  /// n owned particles, every value 0, no ghosts (for a scene that builds its particles).
   void resize(Index n) {
-    size_for_overwrite(n);
-    x.setZero();
-    v.setZero();
-    for (Scalars* s : {&m, &rho, &u, &p, &c, &h}) s->setZero();
-    flags.setZero();
-    for (auto& f : fields) f.second.setZero();
-  }
-
-  /// resize without zeroing, for a caller that writes every entry next.
-  void size_for_overwrite(Index n) {
-    resize_big(x, Dim, n);
-    resize_big(v, Dim, n);
-    for (Scalars* s : {&m, &rho, &u, &p, &c, &h}) resize_big(*s, n, 1);
-    resize_big(flags, n, 1);
-    for (auto& f : fields) resize_big(f.second, n, 1);
+    x.setZero(Dim, n);
+    v.setZero(Dim, n);
+    for (Scalars* s : {&m, &rho, &u, &p, &c, &h}) s->setZero(n);
+    flags.setZero(n);
+    for (auto& f : fields) f.second.setZero(n);
     n_owned = n;
-  }
-
-  /// n_owned + g entries in every array, the owned ones kept: room for g ghosts (values
-  /// undefined), or none (g = 0). Through realloc: in place when the block can grow.
-  void resize_ghosts(Index g) {
-    const Index n = n_owned + g;
-    conservative_resize_big(x, Dim, n);
-    conservative_resize_big(v, Dim, n);
-    for (Scalars* s : {&m, &rho, &u, &p, &c, &h}) conservative_resize_big(*s, n, 1);
-    conservative_resize_big(flags, n, 1);
-    for (auto& f : fields) conservative_resize_big(f.second, n, 1);
   }
 
   /// Returns the named extra field, creating it (zero) if absent.
   Scalars& require_field(const std::string& name) {
     auto [it, inserted] = fields.try_emplace(name);
-    if (inserted) zero_big(it->second, size(), 1);
+    if (inserted) it->second.setZero(size());
     return it->second;
   }
 
   /// Volume V_i = m_i / rho_i.
   double volume(Index i) const { return m[i] / rho[i]; }
-
-  /// Whether this store has n entries and the fields of `o`, so copy_from(o, ...) needs no
-  /// allocation.
-  bool shaped_like(const Particles& o, Index n) const {
-    if (size() != n || fields.size() != o.fields.size()) return false;
-    for (const auto& [name, f] : o.fields)
-      if (auto it = fields.find(name); it == fields.end() || it->second.size() != n) return false;
-    return true;
-  }
-
-  /// Copies every array entry [0, n) of `from` into this store (at least n long, with the
-  /// fields of `from`), in parallel ranges; n_owned is left alone.
-  void copy_from(const Particles& from, Index n) {
-    for_each_range(n, [&](Index b, Index e) { copy_range(from, b, e); });
-  }
-
-  /// Entries [b, e) of every array from `from` (shaped like this), on the calling thread.
-  void copy_range(const Particles& from, Index b, Index e) {
-    const Index len = e - b;
-    x.middleCols(b, len) = from.x.middleCols(b, len);
-    v.middleCols(b, len) = from.v.middleCols(b, len);
-    for (auto [to, src] : {std::pair{&m, &from.m},
-                           {&rho, &from.rho},
-                           {&u, &from.u},
-                           {&p, &from.p},
-                           {&c, &from.c},
-                           {&h, &from.h}})
-      to->segment(b, len) = src->segment(b, len);
-    flags.segment(b, len) = from.flags.segment(b, len);
-    for (auto& [name, f] : fields) f.segment(b, len) = from.fields.at(name).segment(b, len);
-  }
 };
 
 }  // namespace cspm

@@ -2,36 +2,24 @@
 // they are assembled from: Drho/Dt = -rho div v, Dv/Dt = -grad p / rho, Du/Dt = -(p/rho) div v.
 #pragma once
 
-#include <algorithm>
-#include <cspm/big_vector.hpp>
 #include <cspm/types.hpp>
+#include <vector>
 
 namespace cspm {
 
 template <int Dim>
 struct Rates {
-  BigVector<Mat<Dim>> grad_v;  // grad_v[i](l, k) = d v_k / d x_l at particle i
-  Points<Dim> grad_p;          // grad p at particle i
-  Scalars div_v;               // trace of grad_v (boundary treatments may replace parts)
-  Scalars drho, du;            // Drho/Dt, Du/Dt
-  Points<Dim> dv;              // Dv/Dt
+  std::vector<Mat<Dim>> grad_v;  // grad_v[i](l, k) = d v_k / d x_l at particle i
+  Points<Dim> grad_p;            // grad p at particle i
+  Scalars div_v;                 // trace of grad_v (boundary treatments may replace parts)
+  Scalars drho, du;              // Drho/Dt, Du/Dt
+  Points<Dim> dv;                // Dv/Dt
 
+  /// n particles, every value 0 (the run sizes its rates itself, without zeroing).
   void resize(Index n) {
-    size_for_overwrite(n);
-    std::fill(grad_v.begin(), grad_v.end(), Mat<Dim>::Zero());
-    for (auto* a : {&grad_p, &dv}) a->setZero();
-    for (auto* a : {&div_v, &drho, &du}) a->setZero();
-  }
-
-  /// Sizes every array to n without zeroing, for a caller that writes every value before reading
-  /// it (the time loop: the approximation fills grad_v and grad_p, the rates loop the rest).
-  void size_for_overwrite(Index n) {
-    grad_v.resize(std::size_t(n));
-    resize_big(grad_p, Dim, n);
-    resize_big(div_v, n, 1);
-    resize_big(drho, n, 1);
-    resize_big(du, n, 1);
-    resize_big(dv, Dim, n);
+    grad_v.assign(std::size_t(n), Mat<Dim>::Zero());
+    for (auto* a : {&grad_p, &dv}) a->setZero(Dim, n);
+    for (auto* a : {&div_v, &drho, &du}) a->setZero(n);
   }
 };
 

@@ -7,9 +7,17 @@
 #include <cspm/rates.hpp>
 #include <cspm/step_context.hpp>
 #include <map>
+#include <optional>
 #include <string>
 
 namespace cspm {
+
+/// A neighbour set of a stabilizer's own for after_step: smoothing lengths scale x h, and the
+/// pair data it carries.
+struct NeighbourRequest {
+  double scale = 1;
+  PairData what = PairData::values;
+};
 
 template <int Dim>
 class Stabilizer {
@@ -18,8 +26,14 @@ class Stabilizer {
   /// Adds terms to out.dv and out.du of owned particles.
   virtual void add_rates(const Particles<Dim>& /*ps*/, const Neighbours<Dim>& /*nb*/,
                          Rates<Dim>& /*out*/, const StepContext<Dim>& /*ctx*/) {}
-  /// Corrects the state after a completed step.
-  virtual void after_step(Particles<Dim>& /*ps*/, const StepContext<Dim>& /*ctx*/) {}
+  /// The neighbour set after_step needs, if any. The run builds it at the end of the step with
+  /// the walls applied as in the rates: mirror ghosts in ps behind n_owned, no pair through a
+  /// plate.
+  virtual std::optional<NeighbourRequest> step_neighbours() const { return std::nullopt; }
+  /// Corrects the state of the owned particles after a completed step; nb is the set
+  /// step_neighbours asked for (else empty).
+  virtual void after_step(Particles<Dim>& /*ps*/, const Neighbours<Dim>& /*nb*/,
+                          const StepContext<Dim>& /*ctx*/) {}
   /// Corrects the initial state (before the first step).
   virtual void initialize(Particles<Dim>& /*ps*/, const StepContext<Dim>& /*ctx*/) {}
   virtual std::map<std::string, double> statistics() const { return {}; }

@@ -2,7 +2,7 @@
 // reused while no point has moved (or h grown) enough to bring a new pair within support * h_ij.
 #pragma once
 
-#include <cspm/neighbours.hpp>
+#include <cspm_internal/neighbour_store.hpp>
 #include <memory>
 #include <vector>
 
@@ -29,7 +29,7 @@ class VerletList {
  public:
   /// prepare, then filter.
   void update(NeighbourSearch<Dim>& search, const Points<Dim>& x, const Scalars& h, double support,
-              double skin, Index rows, long layout, Neighbours<Dim>& out,
+              double skin, Index rows, long layout, NeighbourStore<Dim>& out,
               const PairFilter* filter = nullptr, const Kernel<Dim>* kernel = nullptr,
               PairData what = PairData::gradients) {
     prepare(search, x, h, support, skin, rows, layout);
@@ -47,7 +47,7 @@ class VerletList {
   void reuse() { ++updates_; }
   /// Rows (offset, j) of the candidates within support x h_ij into out, without the pairs
   /// `filter` (if any) drops; with a kernel also their pair data `what` (out.x = &x).
-  void filter(const Points<Dim>& x, const Scalars& h, double support, Neighbours<Dim>& out,
+  void filter(const Points<Dim>& x, const Scalars& h, double support, NeighbourStore<Dim>& out,
               const PairFilter* filter = nullptr, const Kernel<Dim>* kernel = nullptr,
               PairData what = PairData::gradients);
 
@@ -55,8 +55,8 @@ class VerletList {
   long updates() const { return updates_; }
 
  private:
-  Neighbours<Dim> candidates_;  // rows within support (1 + skin) h_ij at the last build
-  Points<Dim> x0_;              // positions and smoothing lengths at the last build
+  NeighbourStore<Dim> candidates_;  // rows within support (1 + skin) h_ij at the last build
+  Points<Dim> x0_;                  // positions and smoothing lengths at the last build
   Scalars h0_;
   long layout_ = -1;
   /// Flags (bool, not char: a char store could alias anything), grown as needed.

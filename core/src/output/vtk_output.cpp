@@ -19,7 +19,7 @@
 #include <array>
 #include <cmath>
 #include <cspm/atomic_file.hpp>
-#include <cspm/vtk_output.hpp>
+#include <cspm_internal/vtk_output.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
