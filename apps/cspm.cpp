@@ -7,7 +7,6 @@
 #include <sys/resource.h>
 
 #include <algorithm>
-#include <boost/program_options.hpp>
 #include <cspm/deck.hpp>
 #include <cspm/errors.hpp>
 #include <cspm/loader.hpp>
@@ -19,38 +18,10 @@
 #include <filesystem>
 #include <iostream>
 
+#include "command_line.hpp"
 #include "study_runner.hpp"
 
-namespace po = boost::program_options;
-
 namespace {
-
-const char* kUsage =
-    R"(cspm )" CSPM_VERSION R"( - stabilized Corrective Smoothed Particle Method for shock waves
-and their reflection from fixed and moving walls.
-
-Usage:
-  cspm run DECK [--set section.key=value ...] [-o DIR] [--threads N]
-  cspm check DECK [--set ...]        validate a deck (plugins, keys, values, scene) without running
-  cspm bench DECK [--repeat K] [--set ...]
-                                     run a deck K times without output; print the median wall
-                                     time, particle-steps/s, pair interactions/s, the time share
-                                     of each phase and the peak memory
-  cspm study STUDY.ini [--jobs N] [-o DIR] [--dry-run] [--force] [--no-charts]
-                                     run a matrix of cases (docs/user/studies.md) in parallel,
-                                     skipping cached ones; write DIR/study.csv and its charts
-  cspm plugins [NAME...] [--format F] list the plugins by family, or describe some (parameters);
-                                     --format markdown writes the plugin reference
-                                     (docs/reference/plugins.md)
-  cspm --help | --version
-
-A deck is an INI (.ini) or XML (.xml) file: share/decks/ has examples, docs/user/decks.md
-the keys.
-Exit codes: 0 completed, 1 internal error, 2 bad input, 3 run stopped as unstable.
-Plugins are loaded from <libdir>/cspm/plugins, then CSPM_PLUGIN_PATH (':'-separated folders),
-then the deck's [plugins] paths and libraries.
-
-Options)";
 
 void describe(const cspm::PluginEntry& e) {
   std::cout << e.family << " " << e.name << ": " << e.description << "\n"
@@ -167,10 +138,97 @@ void reference_markdown(const cspm::Registry& reg) {
   }
 }
 
-int list_plugins(const std::vector<std::string>& names, const std::string& format = "text") {
+/// What an operand of `cspm plugins` is, by its extension: plugin names have no dots.
+enum class Operand { Name, Deck, Library };
+
+Operand operand_kind(const std::string& a) {
+  const std::string ext = std::filesystem::path(a).extension().string();
+  if (ext == ".ini" || ext == ".xml") return Operand::Deck;
+  if (ext == ".so") return Operand::Library;
+  return Operand::Name;
+}
+
+/// Loads a deck's [plugins] libraries and paths, or one library file; returns the libraries it
+/// added beyond those loaded before it. A library named on the command line is its own answer,
+/// even when a default folder had loaded it already (its key as the loader records it).
+std::vector<std::string> load_operand(const std::string& a, Operand kind) {
+  auto& loader = cspm::PluginLoader::instance();
+  if (kind == Operand::Library) {
+    loader.load_file(a);
+    std::error_code ec;
+    const std::filesystem::path key = std::filesystem::weakly_canonical(a, ec);
+    return {ec ? a : key.string()};
+  }
+  std::vector<std::string> before;
+  for (const auto& l : loader.libraries()) before.push_back(l.path);
+  cspm::load_plugins(cspm::Deck::load(a));
+  std::vector<std::string> added;
+  for (const auto& l : loader.libraries())
+    if (std::find(before.begin(), before.end(), l.path) == before.end()) added.push_back(l.path);
+  return added;
+}
+
+/// `cspm plugins DECK|FILE.so`: the plugins of the libraries it loaded, by family; false when
+/// there are none.
+bool list_added(const std::string& operand, Operand kind, const std::vector<std::string>& libraries,
+                bool markdown) {
+  const auto& reg = cspm::Registry::instance();
+  std::vector<const cspm::PluginEntry*> added;
+  for (const auto& f : cspm::families())
+    for (const auto& name : reg.names(f))
+      if (const auto* e = reg.find(f, name);
+          std::find(libraries.begin(), libraries.end(), e->library) != libraries.end())
+        added.push_back(e);
+  if (markdown) {
+    for (const auto* e : added) describe_markdown(*e);
+    return !added.empty();
+  }
+  if (libraries.empty()) {
+    std::cout << operand << ": its [plugins] section loads no library beyond those of the "
+              << "plugin folders (" << cspm::join(cspm::PluginLoader::instance().default_dirs())
+              << ")\n";
+    return false;
+  }
+  if (kind == Operand::Library)
+    std::cout << libraries.front() << " registers:\n";
+  else
+    std::cout << operand << " loads " << cspm::join(libraries) << ", adding:\n";
+  std::string family;
+  for (const auto* e : added) {
+    if (e->family != family) std::cout << "  " << (family = e->family) << ":\n";
+    std::cout << "    " << e->name << " - " << e->description << "\n";
+  }
+  if (added.empty()) std::cout << "  no plugin\n";
+  return !added.empty();
+}
+
+/// `cspm plugins [NAME | DECK | FILE.so ...]`: DECK and FILE.so operands are loaded first, so
+/// that a NAME may be one of their plugins; without a NAME, what each of them adds is listed.
+int list_plugins(const std::vector<std::string>& operands, const std::string& format) {
   cspm::PluginLoader::instance().load_all();
   const auto& reg = cspm::Registry::instance();
   const bool markdown = format == "markdown";
+  std::vector<std::string> names;
+  struct Loaded {
+    std::string operand;
+    Operand kind;
+    std::vector<std::string> libraries;
+  };
+  std::vector<Loaded> loaded;
+  for (const auto& a : operands) {
+    const Operand kind = operand_kind(a);
+    if (kind == Operand::Name)
+      names.push_back(a);
+    else
+      loaded.push_back({a, kind, load_operand(a, kind)});
+  }
+  if (names.empty() && !loaded.empty()) {
+    bool any = false;
+    for (const auto& l : loaded) any = list_added(l.operand, l.kind, l.libraries, markdown) || any;
+    if (any && !markdown)
+      std::cout << "\n`cspm plugins " << loaded.front().operand << " NAME` describes one.\n";
+    return cspm::kExitCompleted;
+  }
   if (names.empty() && markdown) {
     reference_markdown(reg);
     return cspm::kExitCompleted;
@@ -203,6 +261,7 @@ int list_plugins(const std::vector<std::string>& names, const std::string& forma
       std::string msg = "unknown plugin '" + name + "'. Valid names are: (" + cspm::join(all) + ")";
       const auto near = cspm::closest_match(name, all);
       if (!near.empty()) msg += ". Did you mean '" + near + "'?";
+      if (loaded.empty()) msg += ". A deck's own plugins are seen with `cspm plugins DECK NAME`";
       throw cspm::InputError(msg);
     }
   }
@@ -267,126 +326,48 @@ int main(int argc, char** argv) {
   auto logger = spdlog::stderr_color_mt("cspm");
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
-  po::options_description opts(kUsage);
-  std::vector<std::string> sets;
-  std::string outdir, log_level = "info";
-  int threads = 0, repeat = 3, jobs = 1, threads_per_job = 0;
-  opts.add_options()("help,h", "show this help")("version", "show the version")(
-      "set", po::value(&sets)->composing(),
-      "override a deck value: --set section.key=value (repeatable)")(
-      "output,o", po::value(&outdir), "output folder (overrides [output] dir)")(
-      "threads", po::value(&threads),
-      "OpenMP threads (default: OMP_NUM_THREADS, else one per 5000 particles up to the number "
-      "of cores; on a shared machine also set OMP_WAIT_POLICY=passive, see "
-      "docs/performance.md); results do not depend on it")(
-      "log-level", po::value(&log_level), "trace, debug, info (default), warn, error, off")(
-      "quiet,q", "only warnings and errors")("verbose,v", "debug output")(
-      "no-progress", "no progress lines")("repeat", po::value(&repeat),
-                                          "bench: number of runs (default 3)")(
-      "jobs,j", po::value(&jobs), "study: cases run at once (default 1)")(
-      "threads-per-job", po::value(&threads_per_job),
-      "study: threads of each case (default: the study's threads_per_job, else 1)")(
-      "dry-run", "study: list the cases (cached or to run), run nothing")(
-      "force", "study: rerun cached cases")("no-charts", "study: do not call plot_study.py");
-  std::string format = "text";
-  opts.add_options()("format", po::value(&format),
-                     "plugins: text (default) or markdown (the plugin reference of "
-                     "docs/reference/plugins.md)");
-  po::options_description hidden;
-  std::vector<std::string> positional;
-  hidden.add_options()("args", po::value(&positional));
-  po::positional_options_description pos;
-  pos.add("args", -1);
-  po::options_description all;
-  all.add(opts).add(hidden);
-  po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(all).positional(pos).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::fprintf(stderr, "cspm: %s (see cspm --help)\n", e.what());
-    return cspm::kExitBadInput;
-  }
-  if (vm.count("help") || (positional.empty() && !vm.count("version"))) {
-    std::cout << opts << "\n";
-    return positional.empty() && !vm.count("help") ? cspm::kExitBadInput : cspm::kExitCompleted;
-  }
-  if (vm.count("version")) {
+  cspm::cli::Values v;
+  if (const auto done = cspm::cli::parse(argc, argv, v)) return *done;
+  if (v.version) {
     std::cout << "cspm " << CSPM_VERSION << " (plugin ABI " << CSPM_PLUGIN_ABI_VERSION << ", "
               << CSPM_BUILD_FLAVOUR << ")\n";
     return cspm::kExitCompleted;
   }
-  if (vm.count("quiet")) log_level = "warn";
-  if (vm.count("verbose")) log_level = "debug";
-  const auto level = spdlog::level::from_str(log_level);
-  if (level == spdlog::level::off && log_level != "off") {
-    std::fprintf(stderr, "cspm: --log-level %s: expected trace, debug, info, warn, error or off\n",
-                 log_level.c_str());
-    return cspm::kExitBadInput;
-  }
-  spdlog::set_level(level);
-  if (format != "text" && format != "markdown") {
-    std::string msg =
-        "cspm: --format " + format + ": unknown format. Valid formats are: (text, markdown)";
-    const auto near = cspm::closest_match(format, {"text", "markdown"});
-    if (!near.empty()) msg += ". Did you mean '" + near + "'?";
-    std::fprintf(stderr, "%s\n", msg.c_str());
-    return cspm::kExitBadInput;
-  }
-  if (vm.count("threads")) {
-    if (threads < 1) {
-      std::fprintf(stderr, "cspm: --threads %d: expected a positive number\n", threads);
-      return cspm::kExitBadInput;
-    }
-  }
+  spdlog::set_level(spdlog::level::from_str(v.log_level));  // parse() checked the name
 
-  const std::string& cmd = positional[0];
+  const std::string& cmd = v.command;
   try {
-    if (cmd == "plugins") return list_plugins({positional.begin() + 1, positional.end()}, format);
-    if (cmd != "run" && cmd != "check" && cmd != "bench" && cmd != "study") {
-      std::string msg = "cspm: unknown command '" + cmd +
-                        "'. Valid commands are: (run, check, bench, study, plugins)";
-      const auto near = cspm::closest_match(cmd, {"run", "check", "bench", "study", "plugins"});
-      if (!near.empty()) msg += ". Did you mean '" + near + "'?";
-      std::fprintf(stderr, "%s\n", msg.c_str());
-      return cspm::kExitBadInput;
-    }
-    if (positional.size() != 2) {
-      std::fprintf(stderr, "cspm %s: expected exactly one %s file (see cspm --help)\n", cmd.c_str(),
-                   cmd == "study" ? "STUDY" : "DECK");
-      return cspm::kExitBadInput;
-    }
+    if (cmd == "plugins") return list_plugins(v.operands, v.format);
+    const std::string& file = v.operands.at(0);
     if (cmd == "study") {
-      const auto spec = cspm::study::load_spec(positional[1]);
-      if (jobs < 1 || (vm.count("threads-per-job") && threads_per_job < 1))
-        throw cspm::InputError("--jobs and --threads-per-job: expected positive numbers");
-      cspm::study::Options so{outdir.empty() ? spec.name + "_output" : outdir,
+      const auto spec = cspm::study::load_spec(file);
+      cspm::study::Options so{v.output_dir.empty() ? spec.name + "_output" : v.output_dir,
                               std::filesystem::read_symlink("/proc/self/exe").string(),
-                              jobs,
-                              threads_per_job,
-                              vm.count("force") > 0,
-                              vm.count("dry-run") > 0,
-                              !vm.count("no-charts")};
+                              v.jobs,
+                              v.threads_per_job,
+                              v.force,
+                              v.dry_run,
+                              !v.no_charts};
       return cspm::study::run_study(spec, so);
     }
-    const cspm::Deck deck = cspm::Deck::load(positional[1], sets);
+    const cspm::Deck deck = cspm::Deck::load(file, v.sets);
     if (cmd == "check") {
       const std::string what = cspm::check_deck(deck);
-      std::cout << positional[1] << ": OK (" << what << ")\n";
+      std::cout << file << ": OK (" << what << ")\n";
       return cspm::kExitCompleted;
     }
-    if (cmd == "bench") return bench(deck, repeat, threads);
+    if (cmd == "bench") return bench(deck, v.repeat, v.threads);
     cspm::RunOptions ro;
-    ro.output_dir = outdir;
-    ro.progress = !vm.count("no-progress");
-    ro.threads = threads;
+    ro.output_dir = v.output_dir;
+    ro.progress = !v.no_progress;
+    ro.threads = v.threads;
     const cspm::RunResult r = cspm::run_deck(deck, ro);
     std::cout << "status: " << r.status << (r.message.empty() ? "" : " (" + r.message + ")")
               << "\nsteps: " << r.steps << ", t = " << r.t_final << ", wall time " << r.wall_seconds
               << " s\noutput: " << r.output_dir << "\n";
     if (!r.errors.empty()) {
       std::cout << "mean |error| against the exact solution:";
-      for (const auto& [k, v] : r.errors) std::cout << " " << k << " " << v;
+      for (const auto& [name, value] : r.errors) std::cout << " " << name << " " << value;
       std::cout << "\n";
     }
     return r.exit_code;

@@ -1,8 +1,10 @@
-// The command line: help, version, plugins listing, check, and the distinct exit codes
-// (0 completed, 1 internal, 2 bad input, 3 unstable) of docs/user/command-line.md.
+// The command line: help, version, each subcommand's own options, plugins listing (built in, a
+// deck's, a library's), check, and the distinct exit codes (0, 1, 2, 3) of command-line.md.
 #include <gtest/gtest.h>
 
 #include <cspm/registry.hpp>
+#include <filesystem>
+#include <fstream>
 
 #include "support.hpp"
 
@@ -14,6 +16,11 @@ int cspm(const std::string& args, std::string* out) {
 }
 
 const std::string kDeck = std::string(CSPM_SOURCE_DIR) + "/share/decks/shock_tube_1d.ini";
+const std::string kStudy = std::string(CSPM_SOURCE_DIR) + "/share/studies/shock_tube_1d.ini";
+
+bool has(const std::string& out, const std::string& what) {
+  return out.find(what) != std::string::npos;
+}
 
 TEST(Cli, HelpAndVersion) {
   std::string out;
@@ -152,6 +159,167 @@ TEST(Cli, RunPrintsWhereTheOutputWentAndTheError) {
   EXPECT_NE(out.find("output: " + dir), std::string::npos) << out;
   EXPECT_NE(out.find("mean |error| against the exact solution"), std::string::npos) << out;
   EXPECT_NE(out.find("step 400"), std::string::npos) << out;  // plain progress lines
+}
+
+// Each subcommand has its own options: another subcommand's option (or a typo) is bad input
+// (2) naming the subcommand, the option and the options it takes, and nothing runs. The old
+// single option list accepted all of these, and `run --jobs 2` ran the whole deck.
+TEST(Cli, EachSubcommandRejectsTheOptionsItDoesNotTake) {
+  std::string out;
+  const std::string dir = test::scratch_dir("cli_wrong_option");
+  EXPECT_EQ(cspm("run " + kDeck + " --jobs 2 -o " + dir + "/run", &out), 2) << out;
+  EXPECT_TRUE(has(out,
+                  "cspm run: unknown option '--jobs'. The options of cspm run are: (--set, "
+                  "-o/--output, --threads, --no-progress, -h/--help, --log-level, "
+                  "-q/--quiet, -v/--verbose). --jobs is an option of study"))
+      << out;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/run")) << "the run ran";
+  struct Wrong {
+    std::string command, option;
+  };
+  // Each with a valid output folder and --dry-run where they are the subcommand's own, so that
+  // a program that took the wrong option would not write elsewhere or run a whole study.
+  const std::string run = "run " + kDeck + " -o " + dir + "/run";
+  const std::string study = "study " + kStudy + " -o " + dir + "/study --dry-run";
+  const std::vector<Wrong> wrong = {{run, "--repeat 2"},
+                                    {run, "-j 2"},
+                                    {run, "--format text"},
+                                    {"check " + kDeck, "--threads 2"},
+                                    {"check " + kDeck, "-o " + dir},
+                                    {"check " + kDeck, "--no-progress"},
+                                    {"bench " + kDeck, "--jobs 2"},
+                                    {"bench " + kDeck, "--no-progress"},
+                                    {"bench " + kDeck, "-o " + dir},
+                                    {study, "--set simulation.t_end=0.01"},
+                                    {study, "--threads 2"},
+                                    {study, "--repeat 2"},
+                                    {"plugins", "--threads 2"},
+                                    {"plugins", "--set kernel.type=wendland_c2"},
+                                    {"plugins", "--dry-run"}};
+  for (const auto& [command, option] : wrong) {
+    const std::string name = command.substr(0, command.find(' '));
+    const std::string flag = option.substr(0, option.find(' '));
+    EXPECT_EQ(cspm(command + " " + option, &out), 2) << command << " " << option;
+    EXPECT_TRUE(has(out, "cspm " + name + ": unknown option '")) << command << " " << option << "\n"
+                                                                 << out;
+    EXPECT_TRUE(has(out, "The options of cspm " + name + " are: (")) << out;
+    EXPECT_FALSE(has(out, "status:")) << out;
+  }
+  // An option of other subcommands: the message names them.
+  EXPECT_EQ(cspm("check " + kDeck + " --threads 2", &out), 2);
+  EXPECT_TRUE(has(out, "--threads is an option of run and bench")) << out;
+  EXPECT_EQ(cspm(study + " --set a.b=c", &out), 2);
+  EXPECT_TRUE(has(out, "--set is an option of run, check and bench")) << out;
+  // `run --dry-run` is no dry run: it points to `cspm check`.
+  EXPECT_EQ(cspm("run " + kDeck + " --dry-run -o " + dir + "/dry", &out), 2) << out;
+  EXPECT_TRUE(has(out, "use `cspm check DECK`")) << out;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/dry"));
+  // No abbreviations (with guessing, --thread was --threads, and on study --threads was
+  // --threads-per-job): a typo is an error with the closest option.
+  EXPECT_EQ(cspm("run " + kDeck + " --thread 2 -o " + dir + "/typo", &out), 2) << out;
+  EXPECT_TRUE(has(out, "Did you mean '--threads'?")) << out;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/typo"));
+  // The subcommand's options come after its name; operands are counted.
+  EXPECT_EQ(cspm("-q run " + kDeck, &out), 2);
+  EXPECT_TRUE(has(out, "come after its name (cspm run --help")) << out;
+  EXPECT_EQ(cspm("check " + kDeck + " " + kDeck, &out), 2);
+  EXPECT_TRUE(has(out, "cspm check: expected exactly one DECK, got 2")) << out;
+  EXPECT_EQ(cspm("run " + kDeck + " --operand " + kDeck, &out), 2) << out;
+  EXPECT_EQ(cspm("run " + kDeck + " --threads x", &out), 2);
+  EXPECT_TRUE(has(out, "cspm run: the argument ('x') for option '--threads' is invalid")) << out;
+  EXPECT_EQ(cspm(study + " --jobs 0", &out), 2);
+  EXPECT_TRUE(has(out, "--jobs 0: expected a positive number")) << out;
+  EXPECT_EQ(cspm("run " + kDeck + " --log-level loud", &out), 2);
+}
+
+// `cspm SUBCOMMAND --help` shows that subcommand's options and the general ones only.
+TEST(Cli, SubcommandHelpShowsItsOwnOptions) {
+  std::string out;
+  EXPECT_EQ(cspm("run --help", &out), 0) << out;
+  EXPECT_EQ(out.rfind("Usage: cspm run DECK", 0), 0u) << out;
+  for (const char* own : {"--set", "--output", "--threads", "--no-progress", "--log-level"})
+    EXPECT_TRUE(has(out, own)) << own << "\n" << out;
+  for (const char* other : {"--jobs", "--repeat", "--format", "--dry-run", "--force"})
+    EXPECT_FALSE(has(out, other)) << other << "\n" << out;
+  EXPECT_EQ(cspm("study " + kStudy + " -h", &out), 0) << out;  // it runs nothing
+  EXPECT_TRUE(has(out, "--threads-per-job N") && has(out, "--dry-run")) << out;
+  EXPECT_FALSE(has(out, "--set") || has(out, "--repeat")) << out;
+  EXPECT_EQ(cspm("plugins --help", &out), 0) << out;
+  EXPECT_TRUE(has(out, "--format F") && has(out, "FILE.so")) << out;
+  EXPECT_FALSE(has(out, "--threads")) << out;
+  EXPECT_EQ(cspm("--help", &out), 0) << out;
+  for (const char* command : {"cspm run DECK", "cspm check DECK", "cspm bench DECK",
+                              "cspm study STUDY.ini", "cspm plugins [NAME | DECK | FILE.so"})
+    EXPECT_TRUE(has(out, command)) << command << "\n" << out;
+}
+
+// Every documented option of every subcommand is still taken (docs/user/command-line.md).
+TEST(Cli, EveryDocumentedOptionIsTaken) {
+  std::string out;
+  const std::string dir = test::scratch_dir("cli_options");
+  const std::string sets = " --set simulation.t_end=0.002 --set output.times=";
+  EXPECT_EQ(cspm("run " + kDeck + sets + " -o " + dir + "/a --threads 1 --no-progress -q", &out), 0)
+      << out;
+  EXPECT_EQ(cspm("run " + kDeck + sets + " --output " + dir + "/b --log-level warn -v", &out), 0)
+      << out;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/b/final.csv"));
+  EXPECT_EQ(cspm("check " + kDeck + sets + " --quiet --verbose", &out), 0) << out;
+  EXPECT_EQ(cspm("bench " + kDeck + sets + " --repeat 1 --threads 1 --log-level error", &out), 0)
+      << out;
+  EXPECT_EQ(cspm("study " + kStudy + " -o " + dir + "/s -j 2 --threads-per-job 1 --dry-run " +
+                     "--force --no-charts -q",
+                 &out),
+            0)
+      << out;
+  EXPECT_EQ(cspm("study " + kStudy + " --output " + dir + "/s --jobs 1 --dry-run", &out), 0) << out;
+  EXPECT_EQ(cspm("plugins cubic_spline --format text -q", &out), 0) << out;
+}
+
+// `cspm plugins DECK` loads the deck's [plugins] libraries and lists what they add (not the
+// built-in plugins); `cspm plugins FILE.so` lists that library's plugins; a NAME after either is
+// described. Before, both were taken for plugin names (unknown: exit 2).
+TEST(Cli, PluginsListsWhatADeckOrALibraryAdds) {
+  std::string out;
+  const std::string dir = test::scratch_dir("cli_plugins_deck");
+  const std::string deck = dir + "/with_plugin.ini";
+  std::ofstream(deck) << test::read_text(kDeck)
+                      << "\n[plugins]\nlibraries = " CSPM_FIXTURE_DIR
+                         "/cspm_fixture_extra_kernel.so\n";
+  EXPECT_EQ(cspm("plugins " + deck, &out), 0) << out;
+  EXPECT_TRUE(has(out, deck + " loads " CSPM_FIXTURE_DIR "/cspm_fixture_extra_kernel.so")) << out;
+  EXPECT_TRUE(has(out, "  kernel:\n    fixture_top_hat - Top hat (test fixture)\n")) << out;
+  EXPECT_FALSE(has(out, "cubic_spline")) << "built-in plugins listed\n" << out;
+  // A NAME the deck's library adds is described; without the deck it is unknown, with a hint.
+  EXPECT_EQ(cspm("plugins " + deck + " fixture_top_hat", &out), 0) << out;
+  EXPECT_TRUE(has(out, "kernel fixture_top_hat: Top hat (test fixture)")) << out;
+  EXPECT_TRUE(has(out, "library: " CSPM_FIXTURE_DIR "/cspm_fixture_extra_kernel.so")) << out;
+  EXPECT_EQ(cspm("plugins fixture_top_hat", &out), 2) << out;
+  EXPECT_TRUE(has(out, "`cspm plugins DECK NAME`")) << out;
+  EXPECT_EQ(cspm("plugins " + deck + " --format markdown", &out), 0) << out;
+  EXPECT_EQ(out.rfind("<a id=\"kernel-fixture_top_hat\"></a>\n\n### fixture_top_hat\n", 0), 0u)
+      << out;
+  // A library file: its own plugins, even one the default folders have loaded.
+  EXPECT_EQ(cspm("plugins " CSPM_FIXTURE_DIR "/cspm_fixture_thread_check.so", &out), 0) << out;
+  EXPECT_TRUE(has(out,
+                  "cspm_fixture_thread_check.so registers:\n  stabilizer:\n"
+                  "    fixture_thread_check - "))
+      << out;
+  EXPECT_FALSE(has(out, "fixture_top_hat") || has(out, "artificial_viscosity")) << out;
+  EXPECT_EQ(cspm("plugins " CSPM_BINARY_DIR "/lib/cspm/plugins/cspm_kernels.so", &out), 0) << out;
+  EXPECT_TRUE(has(out, "    cubic_spline - ") && has(out, "    wendland_c2 - ")) << out;
+  EXPECT_FALSE(has(out, "cell_list")) << out;
+  // A deck without [plugins] adds nothing; the XML form is read too.
+  EXPECT_EQ(
+      cspm("plugins " + std::string(CSPM_SOURCE_DIR) + "/share/decks/shock_tube_1d.xml", &out), 0)
+      << out;
+  EXPECT_TRUE(has(out, "shock_tube_1d.xml: its [plugins] section loads no library")) << out;
+  // Bad input: a missing deck or library, a library with the wrong ABI.
+  EXPECT_EQ(cspm("plugins " + dir + "/missing.ini", &out), 2) << out;
+  EXPECT_TRUE(has(out, "cannot open the deck")) << out;
+  EXPECT_EQ(cspm("plugins " + dir + "/cspm_missing.so", &out), 2) << out;
+  EXPECT_TRUE(has(out, "not found")) << out;
+  EXPECT_EQ(cspm("plugins " CSPM_FIXTURE_DIR "/cspm_fixture_bad_abi.so", &out), 2) << out;
+  EXPECT_TRUE(has(out, "plugin ABI version")) << out;
 }
 
 }  // namespace
