@@ -23,6 +23,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <map>
 
 #include "study_table.hpp"
@@ -132,6 +133,11 @@ int draw_charts(const Spec& spec, const Options& o, const std::string& csv) {
     return kExitCompleted;
   }
   if (rc != 0) {
+    // Its error lines (a chart with no data, a bad reference file) say what to change.
+    std::ifstream in(log);
+    for (std::string line; std::getline(in, line);)
+      if (line.find(": error: ") != std::string::npos)
+        std::fprintf(stderr, "cspm study: %s\n", line.c_str());
     std::fprintf(stderr, "cspm study: charts failed (exit %d), see %s\n", rc, log.c_str());
     return kExitInternal;
   }

@@ -125,7 +125,8 @@ Charts read_charts(const Deck& f, const std::vector<Axis>& axes) {
   Charts c;
   if (!f.has_section("charts")) return c;
   const std::vector<std::string> kinds = {"pareto", "convergence", "reflection", "stability"};
-  const std::vector<std::string> keys = {"kinds", "resolution", "multiplier", "scene", "error"};
+  const std::vector<std::string> keys = {"kinds", "resolution", "multiplier",
+                                         "scene", "error",      "reference"};
   const std::vector<std::string> errors = {"l1_rho", "l1_v",           "l1_p",
                                            "l1_u",   "radial_p_error", "shock_radius_error"};
   std::vector<std::string> names;
@@ -141,11 +142,26 @@ Charts read_charts(const Deck& f, const std::vector<Axis>& axes) {
       c.kinds = split_list(v);
     } else if (k == "error" && std::find(errors.begin(), errors.end(), v) == errors.end()) {
       throw InputError(f.where("charts", k) + ": " + fail_choice("error column", v, errors));
+    } else if (k == "reference") {
+      // Other codes' points for the Pareto chart (plot_study.py --reference), relative to the
+      // study file; checked here, before any case runs.
+      const fs::path p = fs::path(f.path()).parent_path() / v;
+      if (!fs::is_regular_file(p))
+        throw InputError(f.where("charts", k) + ": reference file '" + p.string() +
+                         "' does not exist (a CSV with the columns name, particles, seconds, "
+                         "error)");
+      c.options[k] = p.lexically_normal().string();
+      continue;
     } else if (k != "error" && std::find(names.begin(), names.end(), v) == names.end()) {
       throw InputError(f.where("charts", k) + ": " + fail_choice("axis", v, names));
     }
     if (k != "kinds") c.options[k] = v;
   }
+  if (c.options.count("reference") &&
+      std::find(c.kinds.begin(), c.kinds.end(), "pareto") == c.kinds.end())
+    throw InputError(f.where("charts", "reference") +
+                     ": the reference points are drawn on the Pareto chart, but kinds has no "
+                     "pareto");
   return c;
 }
 

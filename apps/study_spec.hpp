@@ -21,7 +21,7 @@ struct Case {
 /// What plot_study.py is asked to draw (the [charts] section).
 struct Charts {
   std::vector<std::string> kinds;              // pareto, convergence, reflection, stability
-  std::map<std::string, std::string> options;  // resolution, multiplier, scene, error
+  std::map<std::string, std::string> options;  // resolution, multiplier, scene, error, reference
 };
 
 struct Spec {

@@ -1,11 +1,15 @@
 // Comparison with the scene's exact Riemann solution at t_final (METHOD.md section 7): mean
-// absolute errors of rho, v, p, u over the particles inside a window (summary.json exact_riemann).
+// absolute errors of rho, v, p, u over the particles inside a window (summary.json exact_riemann),
+// and the exact solution itself on a fine grid of the tube (exact.csv, for plots).
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <cspm/atomic_file.hpp>
 #include <cspm/exact/riemann.hpp>
 #include <cspm/plugin.hpp>
 #include <cspm/postprocessor.hpp>
+#include <cspm_internal/number_text.hpp>
+#include <filesystem>
 
 namespace cspm {
 namespace {
@@ -50,8 +54,13 @@ class ExactRiemann : public Postprocessor<Dim> {
     if (active_ && gamma_) compare(ps, t);
   }
 
-  void write(Json& summary, const std::string&) const override {
+  void write(Json& summary, const std::string& output_dir) const override {
     if (!active_) return;
+    // Only with a valid comparison: then summary.json vouches for the file, and a plot script
+    // can tell it from an exact.csv that an earlier run left in the same folder.
+    if (valid_)
+      write_text_atomically((std::filesystem::path(output_dir) / "exact.csv").string(),
+                            exact_csv());
     Json ex = Json::object();
     ex.set("valid", valid_);
     ex.set("note", note_);
@@ -108,6 +117,27 @@ class ExactRiemann : public Postprocessor<Dim> {
     const double n = double(particles_);
     errors_ = {{"rho", e_rho / n}, {"v", e_v / n}, {"p", e_p / n}, {"u", e_u / n}};
     valid_ = true;
+    t_ = t;
+  }
+
+  /// exact.csv: x,rho,v,p,u of the exact solution at t_final on kExactPoints evenly spaced
+  /// points from the tube's left end to its right end (the window is in summary.json). Fine
+  /// enough that a discontinuity is a vertical step at plot scale.
+  std::string exact_csv() const {
+    constexpr int kExactPoints = 2001;
+    const RiemannSetup& rs = setup_;
+    const exact::RiemannSolver solver(rs.left, rs.right, *gamma_);
+    std::string out = "x,rho,v,p,u\n";
+    for (int k = 0; k < kExactPoints; ++k) {
+      const double x = rs.x_min + (rs.x_max - rs.x_min) * k / (kExactPoints - 1);
+      const exact::GasState s = solver.sample((x - rs.x0) / t_);
+      for (const double value : {x, s.rho, s.v, s.p, solver.internal_energy(s)}) {
+        append_number(out, value);
+        out += ',';
+      }
+      out.back() = '\n';
+    }
+    return out;
   }
 
   bool active_ = false;  // the scene is a Riemann problem: summary.json has exact_riemann
@@ -117,6 +147,7 @@ class ExactRiemann : public Postprocessor<Dim> {
   bool valid_ = false;
   std::string note_;  // why not valid, or how the window was chosen
   double x_min_ = 0, x_max_ = 0;
+  double t_ = 0;  // of the comparison, when valid
   long particles_ = 0;
   std::map<std::string, double> errors_;  // rho, v, p, u
 };

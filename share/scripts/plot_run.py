@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 # Plots a cspm run folder: per time and field a PNG (2D: particles coloured by the field, walls
-# as black lines; 1D: the profile vs x), or with --grid one PNG of fields x times too.
+# as black lines; 1D: the profile vs x, with the exact solution of exact.csv at t_final), or with
+# --grid one PNG of fields x times too.
 """Plot the particles of a cspm run (the folder given to `cspm run -o`).
 
 Usage:
@@ -9,8 +10,11 @@ Usage:
 
 Without --times the particles of RUN_DIR/final.csv (t_final of summary.json) are plotted;
 with --times, for each time the frame of RUN_DIR/particles.pvd closest to it (read with the
-vtk module). Writes OUT/<field>_t<time>.png (time = that of the plotted frame, %g) and, with
---grid, OUT/grid.png (rows = fields, columns = times, one colour scale per row).
+vtk module; a warning names the frame when a time is not a frame's). Writes
+OUT/<field>_t<time>.png (time = that of the plotted frame, %g) and, with --grid, OUT/grid.png
+(rows = fields, columns = times, one colour scale per row). A 1D plot at t_final also draws the
+exact solution of RUN_DIR/exact.csv (written by the exact_riemann postprocessor when its
+comparison is valid) and the comparison window of summary.json.
 Exit codes: 0 done, 2 bad arguments or input (missing folder/file, time outside the run).
 """
 
@@ -166,6 +170,42 @@ def frame_from_csv(run_dir, dim_hint):
     for name in ("rho", "p", "u", "h", "m"):
         data[name] = table[:, col[name]]
     return data, dim
+
+
+def read_exact(run_dir, summary):
+    """The exact solution of RUN_DIR/exact.csv (x, rho, v, p, u at t_final, from the
+    exact_riemann postprocessor) with its time and the comparison window, or None. Only when
+    summary.json vouches for it: an exact.csv without a valid exact_riemann comparison is an
+    earlier run's (frames are removed at a run's start; exact.csv is only ever overwritten)."""
+    path = os.path.join(run_dir, "exact.csv")
+    if not os.path.isfile(path):
+        return None
+    comparison = (summary or {}).get("exact_riemann") or {}
+    t_final = (summary or {}).get("t_final")
+    if not comparison.get("valid") or t_final is None:
+        warn(f"{path} not drawn: summary.json has no valid exact_riemann comparison "
+             "(the file of an earlier run in this folder?)")
+        return None
+    with open(path, encoding="utf-8") as f:
+        header = f.readline().strip().split(",")
+    if header != ["x", "rho", "v", "p", "u"]:
+        raise InputError(f"{path}: unexpected header {','.join(header)} (expected x,rho,v,p,u)")
+    try:
+        table = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    except ValueError as e:
+        raise InputError(f"cannot read {path}: {e}") from e
+    if table.shape[0] < 2 or table.shape[1] != 5:
+        raise InputError(f"{path}: expected rows of 5 values (x,rho,v,p,u)")
+    exact = {name: table[:, k] for k, name in enumerate(header)}
+    exact["v"] = exact["v"].reshape(-1, 1)  # as a frame's velocities (N x dim)
+    exact["t"] = float(t_final)
+    exact["window"] = comparison.get("window")
+    exact["source"] = path
+    return exact
+
+
+def same_time(a, b):
+    return math.isfinite(a) and math.isfinite(b) and abs(a - b) <= 1e-9 + 1e-6 * abs(b)
 
 
 def field_values(frame, field):
@@ -365,12 +405,22 @@ def colour_bar(fig, axes, field, values, shrink):
     return norm
 
 
-def plot_1d(ax, frame, field, walls):
+def plot_1d(ax, frame, field, walls, exact):
+    """The particles' profile; with `exact` at the frame's time, the exact solution (red) and
+    the comparison window (dotted) too."""
     x = frame["x"][:, 0]
     values = field_values(frame, field)
     order = np.argsort(x)
     ax.plot(x[order], values[order], "-", color="tab:blue", linewidth=1.2, marker=".",
             markersize=2.5, label="particles")
+    if exact is not None and same_time(frame["t"], exact["t"]):
+        ax.plot(exact["x"], field_values(exact, field), "-", color="tab:red", linewidth=1.0,
+                label="exact", zorder=3)
+        window = exact.get("window") or []
+        for k, xw in enumerate(window[:2]):
+            ax.axvline(float(xw), color="grey", linewidth=0.8, linestyle=":",
+                       label="comparison window" if k == 0 else None)
+        ax.legend(fontsize=8, loc="best")
     for p in walls.outlines(frame["t"]):
         for xw in p[:, 0]:
             ax.axvline(xw, color="black", linewidth=2.0)
@@ -384,7 +434,7 @@ def title_of(field, t, run_name):
     return f"{FIELDS[field][0]} at t = {t:.4g} s \u2014 {run_name}"
 
 
-def save_single(plt, frame, field, dim, walls, run_name, out_dir):
+def save_single(plt, frame, field, dim, walls, exact, run_name, out_dir):
     if dim == 2:
         fig, ax = plt.subplots(figsize=(8.0, 7.0), dpi=120)
         setup_2d(ax, frame, walls)
@@ -394,7 +444,7 @@ def save_single(plt, frame, field, dim, walls, run_name, out_dir):
         draw_particles(ax, frame, field, norm)
     else:
         fig, ax = plt.subplots(figsize=(9.0, 5.0), dpi=120)
-        plot_1d(ax, frame, field, walls)
+        plot_1d(ax, frame, field, walls, exact)
         ax.set_title(title_of(field, frame["t"], run_name))
     path = os.path.join(out_dir, f"{field}_t{time_tag(frame['t'])}.png")
     fig.savefig(path, bbox_inches="tight")
@@ -402,7 +452,7 @@ def save_single(plt, frame, field, dim, walls, run_name, out_dir):
     return path
 
 
-def save_grid(plt, frames, fields, dim, walls, run_name, out_dir):
+def save_grid(plt, frames, fields, dim, walls, exact, run_name, out_dir):
     rows, cols = len(fields), len(frames)
     size = (4.6, 4.0) if dim == 2 else (5.0, 3.2)
     fig, axes = plt.subplots(rows, cols, figsize=(size[0] * cols + 1.0, size[1] * rows), dpi=110,
@@ -413,7 +463,7 @@ def save_grid(plt, frames, fields, dim, walls, run_name, out_dir):
             if dim == 2:
                 setup_2d(axes[r, c], frame, walls)
             else:
-                plot_1d(axes[r, c], frame, field, walls)
+                plot_1d(axes[r, c], frame, field, walls, exact)
             axes[r, c].set_title(f"{FIELDS[field][0]}, t = {frame['t']:.4g} s", fontsize=10)
         if dim == 2:  # one colour scale per row
             values = np.concatenate([field_values(f, field) for f in frames])
@@ -444,7 +494,8 @@ def select_frames(frames, times):
                              f"[{t_first:g}, {t_last:g}] (particles.pvd)")
         best = min(frames, key=lambda f: abs(f[0] - t))
         if abs(best[0] - t) > tol:
-            print(f"{PROG}: t = {t:g}: closest frame is t = {best[0]:g} ({os.path.basename(best[1])})")
+            warn(f"t = {t:g} is not a frame's time: plotted the closest frame, t = {best[0]:g} "
+                 f"({os.path.basename(best[1])})")
         if any(best[1] == c[1] for c in chosen):
             warn(f"t = {t:g} gives the same frame as an earlier time: plotted once")
             continue
@@ -501,6 +552,11 @@ def main(argv=None):
         if dim not in (1, 2):
             raise InputError(f"the run is {dim}D: only 1D and 2D runs are plotted")
         walls = Walls(run_dir, summary, need_vtk=bool(args.times))
+        exact = read_exact(run_dir, summary) if dim == 1 else None
+        if exact is not None:
+            drawn = sum(same_time(f["t"], exact["t"]) for f in frames)
+            print(f"{PROG}: exact solution from {exact['source']} (t = {exact['t']:g}): "
+                  + ("drawn" if drawn else "no plotted time is t_final, not drawn"))
 
         out_dir = args.out or run_dir
         try:
@@ -516,9 +572,9 @@ def main(argv=None):
         import matplotlib.pyplot as plt
         for frame in frames:
             for field in fields:
-                print(save_single(plt, frame, field, dim, walls, run_name, out_dir))
+                print(save_single(plt, frame, field, dim, walls, exact, run_name, out_dir))
         if args.grid:
-            print(save_grid(plt, frames, fields, dim, walls, run_name, out_dir))
+            print(save_grid(plt, frames, fields, dim, walls, exact, run_name, out_dir))
     except InputError as e:
         fail(str(e))
     return 0

@@ -1,15 +1,18 @@
 // The postprocessor family in decks: an unknown name in [postprocessors] list is an error naming
-// the file, the key, the valid names and the closest one; an explicit list gets only its outputs.
+// the file, the key, the valid names and the closest one; an explicit list gets only its outputs;
+// exact_riemann's exact.csv is the exact solution, written only with a valid comparison.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <boost/property_tree/json_parser.hpp>
 #include <cspm/deck.hpp>
 #include <cspm/errors.hpp>
+#include <cspm/exact/riemann.hpp>
 #include <cspm/registry.hpp>
 #include <cspm/simulation.hpp>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "support.hpp"
 
@@ -139,6 +142,61 @@ TEST(Postprocessors, WallWorkExtendsTheEnergyBalance) {
       run(deck_with(deck, "[postprocessors]\nlist = wall_pressure\n", dir), dir);
   EXPECT_FALSE(without.get_child_optional("conservation.energy.wall_work"));
   EXPECT_TRUE(without.get_child_optional("conservation.energy.relative_drift"));
+}
+
+// exact.csv (for share/scripts/plot_run.py): x,rho,v,p,u of the exact Riemann solution at t_final
+// on 2001 points across the tube, written when the comparison in summary.json is valid and not
+// otherwise (so that a plot can trust summary.json about it).
+TEST(Postprocessors, ExactRiemannWritesTheExactSolution) {
+  const std::string dir = test::scratch_dir("exact_csv");
+  const pt::ptree s = run(kDecks + "shock_tube_1d.ini", dir);  // rho 1 | 0.25, p 1 | 0.1795
+  ASSERT_TRUE(s.get<bool>("exact_riemann.valid"));
+  const double t = s.get<double>("t_final");
+  const exact::RiemannSolver solver({1, 0, 1}, {0.25, 0, 0.1795}, 1.4);
+  std::istringstream in(test::read_text(dir + "/out/exact.csv"));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "x,rho,v,p,u");
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::stod(cell));
+    ASSERT_EQ(row.size(), 5u) << line;
+    rows.push_back(row);
+  }
+  ASSERT_EQ(rows.size(), 2001u);
+  EXPECT_LT(rows.front()[0], -0.59);  // the tube's ends, beyond the window -0.35 0.35
+  EXPECT_GT(rows.back()[0], 0.59);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const auto& r = rows[k];
+    if (k) {
+      EXPECT_GT(r[0], rows[k - 1][0]);
+    }
+    const exact::GasState e = solver.sample(r[0] / t);  // the diaphragm at x = 0
+    EXPECT_DOUBLE_EQ(r[1], e.rho) << r[0];
+    EXPECT_DOUBLE_EQ(r[2], e.v) << r[0];
+    EXPECT_DOUBLE_EQ(r[3], e.p) << r[0];
+    EXPECT_DOUBLE_EQ(r[4], solver.internal_energy(e)) << r[0];
+  }
+  EXPECT_EQ(rows.front()[1], 1.0);  // undisturbed left and right states
+  EXPECT_EQ(rows.back()[1], 0.25);
+
+  // By t = 0.5 the waves have reached the ends: with the automatic window, no comparison and
+  // no exact.csv.
+  const std::string late = test::scratch_dir("exact_csv_invalid");
+  std::string out;
+  ASSERT_EQ(test::run_command(std::string(CSPM_PROGRAM) + " run " + kDecks +
+                                  "shock_tube_1d.ini -o " + late +
+                                  " -q --no-progress --set output.frames=false --set "
+                                  "simulation.t_end=0.5 --set verify.window=",
+                              &out),
+            0)
+      << out;
+  pt::ptree u;
+  pt::read_json(late + "/summary.json", u);
+  EXPECT_FALSE(u.get<bool>("exact_riemann.valid"));
+  EXPECT_FALSE(fs::exists(late + "/exact.csv"));
 }
 
 }  // namespace
