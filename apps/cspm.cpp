@@ -352,8 +352,10 @@ int main(int argc, char** argv) {
     }
     const cspm::Deck deck = cspm::Deck::load(file, v.sets);
     if (cmd == "check") {
-      const std::string what = cspm::check_deck(deck);
-      std::cout << file << ": OK (" << what << ")\n";
+      const std::string what = cspm::check_deck(deck);  // a summary line, then the walls
+      const std::size_t eol = what.find('\n');
+      std::cout << file << ": OK (" << what.substr(0, eol) << ")\n"
+                << (eol == std::string::npos ? "" : what.substr(eol + 1));
       return cspm::kExitCompleted;
     }
     if (cmd == "bench") return bench(deck, v.repeat, v.threads);

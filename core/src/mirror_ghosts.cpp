@@ -152,7 +152,10 @@ void MirrorGhosts<Dim>::scan(const Particles<Dim>& ps, const std::vector<Wall<Di
     const Index len = std::min(e - i0, kBlock);
     std::fill(any, any + (len + 7) / 8 * 8, false);
     for (std::size_t w = 0; w < nw; ++w) {
-      if (std::isinf(walls[w].half_extent))
+      if (!walls[w].mirror_ghosts) {  // [wall.NAME] mirror_ghosts = false: no ghost through it
+        std::fill(mine.need[w].begin(), mine.need[w].begin() + len, false);
+        std::fill(mine.near[w].begin(), mine.near[w].begin() + len, false);
+      } else if (std::isinf(walls[w].half_extent))
         test(w, i0, len, std::false_type{});
       else
         test(w, i0, len, std::true_type{});

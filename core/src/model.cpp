@@ -184,6 +184,10 @@ Model<Dim> Model<Dim>::build(const Deck& deck) {
   }
   const Params boundaries = deck.params("boundaries", list_params("boundary treatments"));
   for (const auto& name : boundaries.strings("list")) {
+    if (std::count(m.boundary_names.begin(), m.boundary_names.end(), name))
+      throw InputError(deck.where("boundaries", "list") + ": boundary treatment '" + name +
+                       "' is listed twice");
+    m.boundary_names.push_back(name);
     known.insert("boundary." + name);
     m.boundaries.push_back(make<BoundaryTreatment, Dim>(deck, "boundary." + name, name,
                                                         deck.where("boundaries", "list"), m.used));
@@ -197,6 +201,10 @@ Model<Dim> Model<Dim>::build(const Deck& deck) {
   // Sections of stabilizers/boundaries/postprocessors not in the list are allowed (a --set of
   // the list switches them on; a scene's default postprocessors read theirs) but still checked,
   // so a typo there is caught too.
+  // [wall.NAME] sections are checked against the scene's walls once the scene is built
+  // (apply_wall_sections).
+  for (const auto& section : deck.sections())
+    if (section.rfind("wall.", 0) == 0) known.insert(section);
   for (const auto& section : deck.sections())
     for (const char* family : {"stabilizer", "boundary", "postprocessor"}) {
       const std::string prefix = std::string(family) + ".";

@@ -59,6 +59,7 @@ struct Model {
   std::unique_ptr<Integrator<Dim>> integrator;
   std::vector<std::unique_ptr<Stabilizer<Dim>>> stabilizers;
   std::vector<std::unique_ptr<BoundaryTreatment<Dim>>> boundaries;
+  std::vector<std::string> boundary_names;  // of `boundaries`, in the list's order
   /// The deck's [postprocessors] list, built; with no list, the scene's default list is built
   /// by make_postprocessors once the scene is (postprocessors_listed false).
   std::vector<std::unique_ptr<Postprocessor<Dim>>> postprocessors;

@@ -21,6 +21,7 @@
 #include "monitor.hpp"
 #include "progress.hpp"
 #include "run_summary.hpp"
+#include "wall_sections.hpp"
 
 namespace cspm {
 
@@ -50,6 +51,9 @@ class Simulation {
       : deck_(deck), opts_(opts), model_(Model<Dim>::build(deck)), s_(model_.settings) {
     SceneContext<Dim> ctx{model_.eos.get(), s_.h_factor};
     setup_ = model_.scene->build(ctx);
+    wall_treatments_ = apply_wall_sections(deck_, setup_.walls, model_.boundary_names);
+    treatment_walls_.resize(model_.boundaries.size());
+    refresh_treatment_walls();
     ps_ = std::move(setup_.particles);
     h0_ = ps_.h;
     rho0_ = ps_.rho;
@@ -71,6 +75,10 @@ class Simulation {
   }
 
   Index particles() const { return ps_.n_owned; }
+  /// Every wall with its geometry, motion and treatments (for cspm check).
+  std::string walls_text() const {
+    return describe_walls(setup_.walls, wall_treatments_, s_.mirror_ghosts);
+  }
 
   /// The rates of every owned particle at the state ps (neighbours, approximation, boundaries,
   /// stabilizers). The ghosts go into ps itself, until the step ends: no copy of the owned
@@ -88,7 +96,8 @@ class Simulation {
     model_.approximation->gradients(ps, nb, out);
     timer_.add("approximation", t0);
     t0 = Clock::now();
-    for (auto& b : model_.boundaries) b->modify_gradients(ps, nb, out, ctx_);
+    for (std::size_t k = 0; k < model_.boundaries.size(); ++k)
+      model_.boundaries[k]->modify_gradients(ps, nb, out, treatment_ctx(k));
     // Eq. 1-3 from the gradients. Through restrict pointers: the arrays cannot alias, and
     // the compiler may then vectorise the divisions (else they stay scalar).
     for_each_range(ps.n_owned, [&](Index b, Index e) {
@@ -230,7 +239,8 @@ class Simulation {
         for (auto& st : model_.stabilizers) after_step(*st);
         timer_.add("smoothing", t0);
         t0 = Clock::now();
-        for (auto& b : model_.boundaries) b->after_step(ps_, ctx_);
+        for (std::size_t k = 0; k < model_.boundaries.size(); ++k)
+          model_.boundaries[k]->after_step(ps_, treatment_ctx(k));
         timer_.add("boundaries", t0);
         t = hits ? target : t + dt;
         ++step;
@@ -287,9 +297,29 @@ class Simulation {
             ps_.p[i] > w.trigger_ratio * p_initial[i]) {
           w.start_time = t;
           spdlog::info("wall '{}' starts moving at t = {:.6g} (shock arrived)", w.name, t);
+          refresh_treatment_walls();
           break;
         }
     }
+  }
+
+  /// Each treatment's walls (the ones that name it), copied from the run's: a treatment's
+  /// ctx.walls and the wall indices of its contacts refer to its own list.
+  void refresh_treatment_walls() {
+    for (std::size_t k = 0; k < model_.boundaries.size(); ++k) {
+      treatment_walls_[k].clear();
+      for (std::size_t w = 0; w < setup_.walls.size(); ++w) {
+        const auto& names = wall_treatments_[w];
+        if (std::find(names.begin(), names.end(), model_.boundary_names[k]) != names.end())
+          treatment_walls_[k].push_back(setup_.walls[w]);
+      }
+    }
+  }
+  /// The step context of treatment k: the run's, with its own walls.
+  StepContext<Dim> treatment_ctx(std::size_t k) const {
+    StepContext<Dim> c = ctx_;
+    c.walls = &treatment_walls_[k];
+    return c;
   }
 
   /// A stabilizer's after_step, with the neighbour set it asks for (its ghosts in ps_ for the
@@ -413,6 +443,8 @@ class Simulation {
   std::vector<OwnSet> own_sets_;
   NeighbourStore<Dim> own_nb_;
   StepContext<Dim> ctx_;
+  std::vector<std::vector<std::string>> wall_treatments_;  // per wall of setup_.walls
+  std::vector<std::vector<Wall<Dim>>> treatment_walls_;    // per treatment
   PhaseTimer timer_;
   long rate_evaluations_ = 0;
   double pair_entries_ = 0;
@@ -460,7 +492,7 @@ std::string check_deck(const Deck& deck) {
   return dispatch(s.dimension, [&](auto dim) {
     Simulation<decltype(dim)::value> sim(deck, RunOptions{});
     return std::to_string(sim.particles()) + " particles in " + std::to_string(dim()) +
-           "D, t_end = " + std::to_string(s.t_end);
+           "D, t_end = " + std::to_string(s.t_end) + "\n" + sim.walls_text();
   });
 }
 

@@ -100,14 +100,14 @@ class Explosion : public Scene<Dim> {
       for (int side = 0; side < 2; ++side) {
         if (d == 0 && side == 1 && wall_ == "infinite") continue;
         Wall<Dim> w;
-        w.name = std::string(side ? "+" : "-") + "xyz"[d];
+        w.name = std::string(1, "xyz"[d]) + (side ? "hi" : "lo");
         w.point[d] = side ? half_width_ : -half_width_;
         w.normal[d] = side ? -1.0 : 1.0;
         s.walls.push_back(w);
       }
     if (wall_ != "none") {
       Wall<Dim> w;
-      w.name = wall_ + " wall";
+      w.name = wall_ == "finite" ? "plate" : "wall";
       w.point[0] = wall_x_;
       w.normal[0] = -1.0;  // gas on its left (and, when finite, on both sides)
       w.probe = true;

@@ -120,7 +120,7 @@ void expect_frame(vtkUnstructuredGrid* g, const Particles<Dim>& ps, double t) {
     bad += ids->GetNumberOfIds() != 1 || ids->GetId(0) != i;
   }
   EXPECT_EQ(bad, 0);
-  vtkDataArray* time = g->GetFieldData()->GetArray("TIME");
+  vtkDataArray* time = g->GetFieldData()->GetArray("TimeValue");
   ASSERT_NE(time, nullptr);
   EXPECT_EQ(time->GetNumberOfTuples(), 1);
   EXPECT_EQ(time->GetComponent(0, 0), t);

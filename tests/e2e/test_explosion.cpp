@@ -64,7 +64,7 @@ TEST(Explosion, FreeExplosionMatchesRadialReference) {
   reader->SetFileName((dir + "/particles_00003.vtu").c_str());
   reader->Update();
   EXPECT_EQ(reader->GetOutput()->GetNumberOfPoints(), 9216);
-  EXPECT_NEAR(reader->GetOutput()->GetFieldData()->GetArray("TIME")->GetTuple1(0), 0.3, 1e-12);
+  EXPECT_NEAR(reader->GetOutput()->GetFieldData()->GetArray("TimeValue")->GetTuple1(0), 0.3, 1e-12);
   EXPECT_NE(reader->GetOutput()->GetPointData()->GetArray("p"), nullptr);
 }
 

@@ -115,7 +115,7 @@ TEST(ShockTube, FramesReadBackWithVtkReader) {
     for (const char* a : {"velocity", "rho", "p", "u", "h", "m", "flags"})
       EXPECT_NE(g->GetPointData()->GetArray(a), nullptr) << a;
     EXPECT_EQ(g->GetPointData()->GetArray("velocity")->GetNumberOfComponents(), 3);
-    EXPECT_DOUBLE_EQ(g->GetFieldData()->GetArray("TIME")->GetTuple1(0), times.back());
+    EXPECT_DOUBLE_EQ(g->GetFieldData()->GetArray("TimeValue")->GetTuple1(0), times.back());
     EXPECT_DOUBLE_EQ(g->GetPointData()->GetArray("m")->GetTuple1(0), 0.001875);
   }
   const std::vector<double> expected{0, 0.05, 0.1, 0.15, 0.2};
@@ -144,18 +144,17 @@ TEST(ShockTube, NoStabilizerIsDetectedUnstable) {
 
 TEST(ShockTube, KilledRunLeavesOnlyCompleteFrames) {
   const std::string dir = test::scratch_dir("tube_killed");
-  // A long run with a frame every step-ish, killed hard while writing (later under a sanitizer:
-  // its start-up alone can take 1.5 s).
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-  const std::string after = "6";
-#else
-  const std::string after = "1.5";
-#endif
-  test::run_command("timeout -s KILL " + after + " " + std::string(CSPM_PROGRAM) + " run " +
-                    kDecks + "shock_tube_1d.ini -o " + dir +
+  // A long run with a frame every step-ish, killed hard while writing: once its third frame is
+  // listed (however slow the machine is to start it), then 0.3 s on, at most after 60 s.
+  test::run_command("(" + std::string(CSPM_PROGRAM) + " run " + kDecks + "shock_tube_1d.ini -o " +
+                    dir +
                     " --no-progress -q --threads 1 --set simulation.t_end=1000"
                     " --set output.interval=0.0005 --set scene.particles=3200,800"
-                    " --set simulation.dt=0.00004");
+                    " --set simulation.dt=0.00004 & pid=$!; for i in $(seq 1200); do"
+                    " [ -f " +
+                    dir +
+                    "/particles_00002.vtu ] && break; sleep 0.05; done;"
+                    " sleep 0.3; kill -KILL $pid; wait $pid) 2>/dev/null");
   EXPECT_FALSE(std::filesystem::exists(dir + "/summary.json"));  // it was killed, not finished
   pt::ptree pvd;
   pt::read_xml(dir + "/particles.pvd", pvd);  // the .pvd itself is complete

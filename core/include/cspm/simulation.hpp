@@ -35,8 +35,8 @@ struct RunResult {
 
 /// Loads the plugin libraries of the default folders and of the deck's [plugins] section.
 void load_plugins(const Deck& deck);
-/// Validates the whole deck (plugins, parameters, scene) without running; returns a summary
-/// line. Throws InputError.
+/// Validates the whole deck (plugins, parameters, scene, walls) without running; returns a
+/// summary line, then one line per wall (geometry, motion, treatments). Throws InputError.
 std::string check_deck(const Deck& deck);
 /// Runs the deck. Throws InputError for bad input; an unstable run returns status "unstable".
 RunResult run_deck(const Deck& deck, const RunOptions& options);

@@ -12,7 +12,7 @@ namespace cspm {
 
 template <int Dim>
 struct Wall {
-  std::string name;
+  std::string name;  // unique in a run, a deck's [wall.NAME] (letters, digits, '_', '-')
   Vec<Dim> point = Vec<Dim>::Zero();   // a point on the wall (its centre when finite) at t = 0
   Vec<Dim> normal = Vec<Dim>::Zero();  // unit normal, pointing into the gas
   double half_extent = std::numeric_limits<double>::infinity();  // along the wall (Dim >= 2)
@@ -26,6 +26,8 @@ struct Wall {
   double trigger_ratio = 1.5;
   /// Record the peak pressure next to this wall over time (summary.json, wall_pressure.csv).
   bool probe = false;
+  /// Mirror ghost particles behind it (when the run uses them: [simulation] mirror_ghosts).
+  bool mirror_ghosts = true;
 
   /// Displacement of the wall at time t.
   Vec<Dim> shift(double t) const {

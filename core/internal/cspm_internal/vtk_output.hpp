@@ -37,7 +37,7 @@ class VtkOutput {
   /// Writes DIR/particles_NNNNN.vtu (NNNNN = frame number from 00000) for the owned particles
   /// [0, ps.n_owned): points padded to 3D, one VTK_VERTEX per particle, point data velocity
   /// (3 components), rho, p, u, h, m, c (Float64), flags (Int32) and every entry of ps.fields;
-  /// field data TIME. Then rewrites DIR/particles.pvd listing every frame so far with its time.
+  /// field data TimeValue. Then rewrites DIR/particles.pvd listing every frame so far with its time.
   /// Throws std::runtime_error naming the file on failure.
   void write_frame(const Particles<Dim>& ps, double t);
 

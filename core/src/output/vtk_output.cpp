@@ -198,7 +198,7 @@ vtkSmartPointer<vtkUnstructuredGrid> particle_grid(const Particles<Dim>& ps, dou
     pd->AddArray(wrap<vtkDoubleArray>(name.c_str(), f.data(), n));
 
   vtkNew<vtkDoubleArray> time;
-  time->SetName("TIME");
+  time->SetName("TimeValue");  // the name ParaView reads a lone .vtu's time from
   time->SetNumberOfTuples(1);
   time->SetValue(0, t);
   grid->GetFieldData()->AddArray(time);
