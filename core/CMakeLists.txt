@@ -13,11 +13,12 @@ target_include_directories(cspm_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # The core's own helpers (internal/cspm_internal), shared with the built-in plugins, not installed.
 target_include_directories(cspm_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/internal)
+# Boost.DLL on std::filesystem: no Boost.Filesystem library to link (or to install).
 target_compile_definitions(cspm_core PUBLIC BOOST_DLL_USE_STD_FS
   PRIVATE CSPM_PLUGIN_SUBDIR="${CSPM_PLUGIN_SUBDIR}")
 target_link_libraries(cspm_core
   PUBLIC Eigen3::Eigen Boost::headers spdlog::spdlog OpenMP::OpenMP_CXX
-  PRIVATE cspm_warnings Boost::filesystem ${CMAKE_DL_LIBS}
+  PRIVATE cspm_warnings ${CMAKE_DL_LIBS}
           VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_link_options(cspm_core PRIVATE -Wl,--no-undefined)
 # PUBLIC: plugins (in-tree and built against an installed cspm) get the same instruction set,
