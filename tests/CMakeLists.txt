@@ -60,11 +60,19 @@ set_tests_properties(Scripts.PlotRun PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 add_test(NAME Scripts.BenchScripts
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_bench_scripts.sh $<TARGET_FILE:cspm>)
 set_tests_properties(Scripts.BenchScripts PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
-# The ParaView script needs pvpython (python3-paraview conflicts with libvtk9-dev, so it is not
-# installed here): at least it must compile.
+# The ParaView script must at least compile where ParaView cannot be had (Scripts.ParaView skips).
 add_test(NAME Scripts.ParaViewStateCompiles
   COMMAND /usr/bin/python3 -c "import ast, sys; ast.parse(open(sys.argv[1]).read(), sys.argv[1])"
           ${PROJECT_SOURCE_DIR}/share/scripts/paraview_state.py)
+# The shipped decks' outputs in Debian's ParaView 5.11 (pvpython under xvfb-run), unpacked into
+# build/paraview by tests/scripts/get_paraview.sh (python3-paraview conflicts with libvtk9-dev):
+# time steps, arrays, walls, share/scripts/paraview_state.py's screenshots and state file.
+# Skipped (77) where ParaView, Xvfb or matplotlib cannot be had, except under CI=true.
+add_test(NAME Scripts.ParaView
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_paraview.sh $<TARGET_FILE:cspm>
+          ${CMAKE_CURRENT_BINARY_DIR}/scratch/paraview)
+set_tests_properties(Scripts.ParaView PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77
+  ENVIRONMENT CSPM_PARAVIEW_DIR=${PROJECT_BINARY_DIR}/paraview)
 
 # Study charts test: a tiny `cspm study` charted by share/scripts/plot_study.py (numpy, matplotlib);
 # skipped (77) when those are missing.

@@ -12,10 +12,12 @@ In the ParaView GUI: View > Python Shell > Run Script (the run folder is then $C
 the current folder), or paste `exec(open('.../paraview_state.py').read())` after setting
 sys.argv = ['paraview_state.py', 'RUN_DIR'].
 
-The walls: walls.vtu holds every wall at every frame time (cell data `time`); a Threshold on
-`time` keeps the current one, moved on by a Python animation cue when the time changes. Walls of
-summary.json that walls.vtu has no cell of (infinite walls outside its clipping box, such as the
-box's own walls) are drawn as static lines across the particles' bounds.
+The particles: discs of radius 0.55 h (h as is: no scale function), at least 3 pixels across in
+a picture of --size. The walls: walls.vtu holds every wall at every frame time (cell data
+`time`); a Threshold on `time` keeps the current one, moved on by a Python animation cue when
+the time changes. Walls of summary.json that walls.vtu has no cell of (infinite walls outside
+its clipping box) are drawn as static lines across the particles' bounds. Every wall is a black
+line (a dot in 1D) on a white halo, in front of the particles.
 """
 
 import argparse
@@ -27,7 +29,7 @@ import sys
 from paraview import servermanager
 from paraview.simple import (
     AnnotateTimeFilter, ColorBy, GetActiveViewOrCreate, GetAnimationScene, GetColorTransferFunction,
-    GetScalarBar, Line, OpenDataFile, PythonAnimationCue, Render, RenameSource,
+    GetScalarBar, Line, OpenDataFile, PassArrays, PythonAnimationCue, Render, RenameSource,
     ResetCamera, SaveScreenshot, SaveState, SetActiveSource, SetActiveView, Show, Threshold,
     XMLUnstructuredGridReader)
 
@@ -42,6 +44,7 @@ FIELDS = {  # name -> (association, array, component or None, colour bar title)
     "vy": ("POINTS", "velocity", "Y", "vy [m/s]"),
 }
 WALLS_SOURCE = "walls at frame time"  # registration name the animation cue looks for
+MIN_DISC_PIXELS = 3.0  # the smallest particle disc's diameter in a screenshot [pixels]
 
 
 def fail(message):
@@ -113,6 +116,66 @@ def clip_line(q, tangent, lo, hi):
         return None
     return ([q[0] + s0 * tangent[0], q[1] + s0 * tangent[1], 0.0],
             [q[0] + s1 * tangent[0], q[1] + s1 * tangent[1], 0.0])
+
+
+def solid_colour(display, rgb):
+    """One colour for a display, no colour map. Not ColorBy(display, None): in ParaView 5.11 that
+    raises "invalid association string 'NONE'" on a display that is not coloured by an array."""
+    display.ColorArrayName = ["POINTS", ""]
+    display.AmbientColor = list(rgb)
+    display.DiffuseColor = list(rgb)
+
+
+def show_wall(source, name, view, dim, lift):
+    """Shows a wall (a source of lines; of points in 1D) as a black line over a wider white one,
+    unshaded and lifted towards the camera: it stands out on any colour of the discs (black on
+    the low end of Inferno too) and is never hidden by the discs, which lie at z = 0. The lift
+    exceeds the depth of the 1D dots (drawn as spheres), or the halo's would cover the core."""
+    halo = PassArrays(Input=source)
+    RenameSource(f"{name} (halo)", halo)
+    for src, colour, width, lift_by in ((halo, [1.0, 1.0, 1.0], 7.0, lift),
+                                        (source, [0.0, 0.0, 0.0], 3.0, 2.0 * lift)):
+        display = Show(src, view)
+        display.SetRepresentationType("Points" if dim == 1 else "Wireframe")
+        solid_colour(display, colour)
+        display.LineWidth = width
+        display.PointSize = 4.0 * width
+        set_property(display, "RenderPointsAsSpheres", 1)
+        display.Ambient, display.Diffuse = 1.0, 0.0  # flat: AmbientColor as is
+        display.Position = [0.0, 0.0, lift_by]
+
+
+def array_range(source, name, times):
+    """(min, max) of point array `name` over the given frame times, or None without it."""
+    lo, hi = math.inf, -math.inf
+    for t in times:
+        source.UpdatePipeline(t)
+        array = source.PointData.GetArray(name)
+        if array is None:
+            return None
+        a, b = array.GetRange()
+        lo, hi = min(lo, a), max(hi, b)
+    return lo, hi
+
+
+def disc_factor(particles, times, pixels):
+    """GaussianRadius for Point Gaussian discs of radius factor x h, or None when h is missing
+    or not positive.
+
+    0.55 h: neighbours touch (h ~ 1.3 spacings in the 2D decks), as in plot_run.py; more where
+    the smallest disc would be under MIN_DISC_PIXELS across at `pixels` (the picture's shorter
+    side), or a fine tube's discs would be sub-pixel. The radius is taken as is (no scale
+    function): through ParaView's default scale function, which maps h's range onto [0, 1], a
+    constant h (the 2D wall decks) gives radius 0 and nothing is drawn."""
+    b = particles.GetDataInformation().GetBounds()
+    diag = math.sqrt(sum((b[2 * d + 1] - b[2 * d]) ** 2 for d in range(3))) or 1.0
+    # ResetCamera fits the bounding sphere: the shorter side spans about its diameter
+    min_radius = 0.5 * MIN_DISC_PIXELS * diag / max(pixels, 1)
+    h = array_range(particles, "h", [times[0], times[-1]])
+    particles.UpdatePipeline(times[0])
+    if h is None or not (h[0] > 0.0 and math.isfinite(h[1])):
+        return None
+    return max(0.55, min_radius / h[0])
 
 
 def set_threshold_range(threshold, lo, hi):
@@ -209,13 +272,13 @@ def main():
 
     pdisp = Show(particles, view)
     pdisp.SetRepresentationType("Point Gaussian")
-    if set_property(pdisp, "ShaderPreset", "Plain circle"):
-        # discs of radius 0.55 h (h ~ 1.3 spacings in the 2D decks): they touch, as in plot_run.py
+    factor = disc_factor(particles, times, min(args.size))
+    if factor is not None and set_property(pdisp, "ShaderPreset", "Plain circle"):
+        set_property(pdisp, "UseScaleFunction", 0)
         set_property(pdisp, "ScaleByArray", 1)
         set_property(pdisp, "SetScaleArray", ["POINTS", "h"])
-        set_property(pdisp, "UseScaleFunction", 0)
-        set_property(pdisp, "GaussianRadius", 0.55)
-    else:  # no Point Gaussian: plain points
+        set_property(pdisp, "GaussianRadius", factor)
+    else:  # no Point Gaussian, or no usable h: plain points
         pdisp.SetRepresentationType("Points")
         set_property(pdisp, "PointSize", 3.0)
     if component is None:
@@ -242,6 +305,8 @@ def main():
 
     # --- walls at the frame time
     tol = half_gap(times)
+    bounds = particles.GetDataInformation().GetBounds()
+    lift = 0.05 * max(bounds[1] - bounds[0], bounds[3] - bounds[2], 1e-12)
     if os.path.isfile(walls_vtu):
         walls_reader = XMLUnstructuredGridReader(FileName=[walls_vtu])
         RenameSource("walls.vtu", walls_reader)
@@ -249,14 +314,7 @@ def main():
         RenameSource(WALLS_SOURCE, walls)
         walls.Scalars = ["CELLS", "time"]
         set_threshold_range(walls, times[0] - tol, times[0] + tol)
-        wdisp = Show(walls, view)
-        wdisp.SetRepresentationType("Points" if dim == 1 else "Wireframe")
-        ColorBy(wdisp, None)
-        wdisp.AmbientColor = [0.0, 0.0, 0.0]
-        wdisp.DiffuseColor = [0.0, 0.0, 0.0]
-        wdisp.LineWidth = 3.0
-        wdisp.PointSize = 12.0
-        set_property(wdisp, "RenderPointsAsSpheres", 1)
+        show_wall(walls, WALLS_SOURCE, view, dim, lift)
         cue = PythonAnimationCue()
         cue.Script = CUE_SCRIPT.format(times=times, tol=tol, name=WALLS_SOURCE)
         scene.Cues.append(cue)
@@ -285,12 +343,9 @@ def main():
             if seg is None:
                 continue
             line = Line(Point1=seg[0], Point2=seg[1])
-            RenameSource(f"wall {w.get('name', i)}", line)
-            ldisp = Show(line, view)
-            ColorBy(ldisp, None)
-            ldisp.AmbientColor = [0.0, 0.0, 0.0]
-            ldisp.DiffuseColor = [0.0, 0.0, 0.0]
-            ldisp.LineWidth = 3.0
+            name = f"wall {w.get('name', i)}"
+            RenameSource(name, line)
+            show_wall(line, name, view, dim, lift)
 
     # --- time and run name
     annotation = AnnotateTimeFilter(Input=particles)
