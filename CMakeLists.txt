@@ -30,6 +30,9 @@ set(CSPM_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/${CSPM_
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED COMPONENTS filesystem program_options)
 find_package(spdlog REQUIRED)
+# JSON (summary.json written and read with its types); the core's and the program's own, not
+# the installed headers': a plugin needs no nlohmann-json.
+find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 

@@ -1,7 +1,8 @@
 # The cspm command line program.
 file(GLOB CSPM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(cspm ${CSPM_APP_SOURCES})
-target_link_libraries(cspm PRIVATE cspm_core cspm_warnings Boost::program_options)
+target_link_libraries(cspm PRIVATE cspm_core cspm_warnings Boost::program_options
+  nlohmann_json::nlohmann_json)
 # The core's internal headers (core/internal): the program is part of the engine.
 target_include_directories(cspm PRIVATE ${PROJECT_SOURCE_DIR}/core/internal)
 set_target_properties(cspm PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

@@ -361,6 +361,7 @@ int main(int argc, char** argv) {
     ro.output_dir = v.output_dir;
     ro.progress = !v.no_progress;
     ro.threads = v.threads;
+    ro.command.assign(argv, argv + argc);
     const cspm::RunResult r = cspm::run_deck(deck, ro);
     std::cout << "status: " << r.status << (r.message.empty() ? "" : " (" + r.message + ")")
               << "\nsteps: " << r.steps << ", t = " << r.t_final << ", wall time " << r.wall_seconds

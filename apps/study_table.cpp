@@ -1,34 +1,33 @@
-// study.csv from the cases' summary.json files (Boost.PropertyTree JSON reader): status,
-// instability, plugins, time steps, and the columns the postprocessors declare (StudyColumn).
+// study.csv from the cases' summary.json files (read by nlohmann-json, numbers as numbers):
+// status, instability, plugins, time steps, and the columns the postprocessors declare.
 #include "study_table.hpp"
 
-#include <boost/property_tree/json_parser.hpp>
-#include <boost/property_tree/ptree.hpp>
 #include <cmath>
 #include <cspm/atomic_file.hpp>
 #include <cspm/json.hpp>
 #include <cspm/registry.hpp>
+#include <cspm_internal/json_text.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 
-namespace pt = boost::property_tree;
+using cspm::internal::OrderedJson;
 
 namespace cspm::study {
 
 namespace {
 
-const pt::ptree* child(const pt::ptree& t, const std::string& key) {
+const OrderedJson* child(const OrderedJson& t, const std::string& key) {
+  if (!t.is_object()) return nullptr;
   const auto it = t.find(key);
-  return it == t.not_found() ? nullptr : &it->second;
+  return it == t.end() ? nullptr : &*it;
 }
 
-/// The number in `text`; NaN when there is none (empty, or null: a probe that found nothing).
-double real(const std::string& text) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  return text.empty() || *end != '\0' ? std::nan("") : v;
+/// The number at `key`; NaN when there is none (absent, or null: a probe that found nothing).
+double real(const OrderedJson& t, const std::string& key) {
+  const auto* c = child(t, key);
+  return c && c->is_number() ? c->get<double>() : std::nan("");
 }
 
 /// A number re-printed with 6 significant digits ("" when there is none).
@@ -38,13 +37,14 @@ std::string num(double v, const char* format = "%.6g") {
   std::snprintf(buf, sizeof buf, format, v);
   return buf;
 }
-std::string num(const std::string& text, const char* format = "%.6g") {
-  return num(real(text), format);
-}
 
-std::string value(const pt::ptree& t, const std::string& key) {
+/// The string at `key`, or an integer's digits; "" for anything else.
+std::string text(const OrderedJson& t, const std::string& key) {
   const auto* c = child(t, key);
-  return c ? c->data() : "";
+  if (!c) return "";
+  if (c->is_string()) return c->get<std::string>();
+  if (c->is_number_integer()) return std::to_string(c->get<long>());
+  return "";
 }
 
 std::string csv_cell(const std::string& s) {
@@ -55,11 +55,8 @@ std::string csv_cell(const std::string& s) {
 }
 
 /// The postprocessors' columns, from the case's whole summary.json.
-void read_postprocessor_columns(const std::string& summary_path, Row& r) {
-  std::ifstream in(summary_path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  const Json summary = Json::parse(text.str());
+void read_postprocessor_columns(const OrderedJson& s, Row& r) {
+  const Json summary = internal::from_ordered_json(s);
   for (const StudyColumn& c : postprocessor_columns()) r[c.name] = num(c.value(summary));
 }
 
@@ -97,24 +94,23 @@ std::string check_of(const std::string& reason) {
 }
 
 Row read_summary(const std::string& summary_path) {
-  pt::ptree s;
-  pt::read_json(summary_path, s);
+  const OrderedJson s = internal::read_json_file(summary_path);
   Row r;
-  r["status"] = value(s, "status");
+  r["status"] = text(s, "status");
   r["exit_code"] = r["status"] == "completed" ? "0" : r["status"] == "unstable" ? "3" : "1";
   if (const auto* bad = child(s, "instability")) {
-    r["unstable_time"] = num(value(*bad, "time"));
-    r["unstable_check"] = check_of(value(*bad, "reason"));
-  } else if (value(s, "message").rfind("max_steps", 0) == 0) {  // the step collapsed
-    r["unstable_time"] = num(value(s, "t_final"));
+    r["unstable_time"] = num(real(*bad, "time"));
+    r["unstable_check"] = check_of(text(*bad, "reason"));
+  } else if (text(s, "message").rfind("max_steps", 0) == 0) {  // the step collapsed
+    r["unstable_time"] = num(real(s, "t_final"));
     r["unstable_check"] = "max_steps";
   }
-  for (const char* k : {"t_final", "dt_min", "dt_max"}) r[k] = num(value(s, k));
-  for (const char* k : {"steps", "particles", "dimension"}) r[k] = value(s, k);
-  r["wall_seconds"] = num(value(s, "wall_seconds"), "%.3f");
-  if (const auto* plugins = child(s, "plugins"))
-    for (const auto& [section, p] : *plugins) {
-      const std::string family = value(p, "family"), name = value(p, "name");
+  for (const char* k : {"t_final", "dt_min", "dt_max"}) r[k] = num(real(s, k));
+  for (const char* k : {"steps", "particles", "dimension"}) r[k] = text(s, k);
+  r["wall_seconds"] = num(real(s, "wall_seconds"), "%.3f");
+  if (const auto* plugins = child(s, "plugins"); plugins && plugins->is_object())
+    for (const auto& [section, p] : plugins->items()) {
+      const std::string family = text(p, "family"), name = text(p, "name");
       const std::string col = family == "stabilizer" ? "stabilizers"
                               : family == "boundary" ? "boundaries"
                                                      : family;
@@ -123,17 +119,15 @@ Row read_summary(const std::string& summary_path) {
       else if (col == "approximation" || col == "kernel" || col == "integrator")
         r[col] = name;
     }
+  // The deck's text as written (deck_values), not a re-printed number.
   if (const auto* dv = child(s, "deck_values")) {
-    // Deck keys contain '.', so they are looked up among the children, not by path.
-    for (const auto& [k, v] : *dv) {
-      if (k == "simulation.h_factor") r["h_factor"] = v.data();
-      if (k == "simulation.dt") r["dt"] = v.data();
-      if (k == "simulation.cfl") r["cfl"] = v.data();
-    }
+    r["h_factor"] = text(*dv, "simulation.h_factor");
+    r["dt"] = text(*dv, "simulation.dt");
+    r["cfl"] = text(*dv, "simulation.cfl");
   }
   if (const auto* c = child(s, "conservation"))
-    if (const auto* e = child(*c, "energy")) r["energy_drift"] = num(value(*e, "relative_drift"));
-  read_postprocessor_columns(summary_path, r);
+    if (const auto* e = child(*c, "energy")) r["energy_drift"] = num(real(*e, "relative_drift"));
+  read_postprocessor_columns(s, r);
   return r;
 }
 

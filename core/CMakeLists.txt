@@ -17,7 +17,7 @@ target_compile_definitions(cspm_core PUBLIC BOOST_DLL_USE_STD_FS
   PRIVATE CSPM_PLUGIN_SUBDIR="${CSPM_PLUGIN_SUBDIR}")
 target_link_libraries(cspm_core
   PUBLIC Eigen3::Eigen Boost::headers spdlog::spdlog OpenMP::OpenMP_CXX
-  PRIVATE cspm_warnings Boost::filesystem ${CMAKE_DL_LIBS}
+  PRIVATE cspm_warnings Boost::filesystem nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS}
           VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_link_options(cspm_core PRIVATE -Wl,--no-undefined)
 # PUBLIC: plugins (in-tree and built against an installed cspm) get the same instruction set,

@@ -11,7 +11,7 @@ add_executable(cspm_tests ${CSPM_TEST_SOURCES} support.cpp)
 target_include_directories(cspm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/core/internal)
 target_link_libraries(cspm_tests PRIVATE cspm_core cspm_warnings GTest::gtest_main
-  VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+  VTK::CommonCore VTK::CommonDataModel VTK::IOXML nlohmann_json::nlohmann_json)
 target_compile_definitions(cspm_tests PRIVATE
   CSPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CSPM_BINARY_DIR="${PROJECT_BINARY_DIR}"
   CSPM_PROGRAM="$<TARGET_FILE:cspm>" CSPM_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures"

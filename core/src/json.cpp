@@ -1,212 +1,153 @@
-// The JSON value (cspm/json.hpp): summary.json's layout when written, and a strict recursive
-// descent reader for a study reading the cases' summary.json back.
+// The JSON value (cspm/json.hpp) over nlohmann-json: its reader and writer, summary.json's layout
+// (cspm_internal/json_text.hpp), and the conversions between cspm::Json and nlohmann's value.
+#include <climits>
 #include <cmath>
 #include <cspm/json.hpp>
-#include <cspm_internal/number_text.hpp>
-#include <cstdio>
-#include <cstdlib>
+#include <cspm_internal/json_text.hpp>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace cspm {
 
+namespace internal {
+
+OrderedJson to_ordered_json(const Json& v) {
+  switch (v.kind()) {
+    case Json::Kind::null:
+      return nullptr;
+    case Json::Kind::boolean:
+      return v.boolean();
+    case Json::Kind::integer:
+      return v.integer();
+    case Json::Kind::number:
+      return v.number();
+    case Json::Kind::string:
+      return v.string();
+    case Json::Kind::array: {
+      OrderedJson a = OrderedJson::array();
+      for (const auto& [k, e] : v.items()) a.push_back(to_ordered_json(e));
+      return a;
+    }
+    case Json::Kind::object: {
+      OrderedJson o = OrderedJson::object();
+      for (const auto& [k, e] : v.items()) o[k] = to_ordered_json(e);
+      return o;
+    }
+  }
+  return nullptr;
+}
+
+Json from_ordered_json(const OrderedJson& v) {
+  using T = OrderedJson::value_t;
+  switch (v.type()) {
+    case T::null:
+    case T::discarded:
+      return Json();
+    case T::boolean:
+      return Json(v.get<bool>());
+    case T::number_integer:
+      return Json(v.get<long>());
+    case T::number_unsigned: {
+      const auto u = v.get<std::uint64_t>();
+      return u <= std::uint64_t(LONG_MAX) ? Json(long(u)) : Json(double(u));
+    }
+    case T::number_float:
+      return Json(v.get<double>());
+    case T::string:
+      return Json(v.get<std::string>());
+    case T::binary:
+      throw std::runtime_error("JSON: binary values have no cspm::Json form");
+    case T::array: {
+      Json a = Json::array();
+      for (const auto& e : v) a.push(from_ordered_json(e));
+      return a;
+    }
+    case T::object: {
+      Json o = Json::object();
+      for (const auto& [k, e] : v.items()) o.set(k, from_ordered_json(e));
+      return o;
+    }
+  }
+  return Json();
+}
+
 namespace {
 
-void put_number(std::string& out, double v) {
-  if (!std::isfinite(v))
-    out += "null";
-  else
-    append_number(out, v);
+/// A scalar (or a key) as nlohmann-json writes it; text that is not UTF-8 gets U+FFFD instead of
+/// an exception (a deck path may hold any bytes).
+std::string scalar(const OrderedJson& v) {
+  return v.dump(-1, ' ', false, OrderedJson::error_handler_t::replace);
 }
 
-void put_string(std::string& out, const std::string& s) {
-  out += '"';
-  for (char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
+void put(std::string& out, const OrderedJson& v, int depth) {
+  if (!v.is_structured()) {
+    out += scalar(v);
+    return;
   }
-  out += '"';
+  const bool is_obj = v.is_object();
+  bool flat = !is_obj;  // an array of numbers goes on one line
+  for (const auto& e : v)
+    if (!e.is_number() && !e.is_null()) flat = false;
+  if (flat) {
+    out += '[';
+    bool first = true;
+    for (const auto& e : v) {
+      if (!first) out += ", ";
+      first = false;
+      out += scalar(e);
+    }
+    out += ']';
+    return;
+  }
+  out += is_obj ? '{' : '[';
+  const std::string indent(std::size_t(2 * (depth + 1)), ' ');
+  bool first = true;
+  for (auto it = v.begin(); it != v.end(); ++it) {
+    out += first ? "\n" : ",\n";
+    first = false;
+    out += indent;
+    if (is_obj) {
+      out += scalar(OrderedJson(it.key()));
+      out += ": ";
+    }
+    put(out, it.value(), depth + 1);
+  }
+  if (!v.empty()) out += "\n" + std::string(std::size_t(2 * depth), ' ');
+  out += is_obj ? '}' : ']';
 }
-
-class Reader {
- public:
-  explicit Reader(const std::string& text) : s_(text) {}
-
-  Json document() {
-    Json v = value();
-    space();
-    if (i_ != s_.size()) fail("text after the value");
-    return v;
-  }
-
- private:
-  [[noreturn]] void fail(const std::string& what) const {
-    throw std::runtime_error("invalid JSON at offset " + std::to_string(i_) + ": " + what);
-  }
-  void space() {
-    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\n' || s_[i_] == '\t' || s_[i_] == '\r'))
-      ++i_;
-  }
-  bool take(char c) {
-    space();
-    if (i_ < s_.size() && s_[i_] == c) {
-      ++i_;
-      return true;
-    }
-    return false;
-  }
-  void expect(char c) {
-    if (!take(c)) fail(std::string("expected '") + c + "'");
-  }
-  bool word(const char* w) {
-    const std::string t(w);
-    if (s_.compare(i_, t.size(), t) != 0) return false;
-    i_ += t.size();
-    return true;
-  }
-
-  Json value() {
-    space();
-    if (i_ >= s_.size()) fail("unexpected end");
-    const char c = s_[i_];
-    if (c == '{') return object();
-    if (c == '[') return array();
-    if (c == '"') return Json(string());
-    if (word("null")) return Json();
-    if (word("true")) return Json(true);
-    if (word("false")) return Json(false);
-    return number();
-  }
-
-  Json object() {
-    expect('{');
-    Json o = Json::object();
-    if (take('}')) return o;
-    do {
-      space();
-      const std::string key = string();
-      expect(':');
-      o.set(key, value());
-    } while (take(','));
-    expect('}');
-    return o;
-  }
-
-  Json array() {
-    expect('[');
-    Json a = Json::array();
-    if (take(']')) return a;
-    do a.push(value());
-    while (take(','));
-    expect(']');
-    return a;
-  }
-
-  std::string string() {
-    if (i_ >= s_.size() || s_[i_] != '"') fail("expected a string");
-    ++i_;
-    std::string out;
-    while (i_ < s_.size() && s_[i_] != '"') {
-      char c = s_[i_++];
-      if (c != '\\') {
-        out += c;
-        continue;
-      }
-      if (i_ >= s_.size()) break;
-      c = s_[i_++];
-      switch (c) {
-        case 'n':
-          out += '\n';
-          break;
-        case 't':
-          out += '\t';
-          break;
-        case 'r':
-          out += '\r';
-          break;
-        case 'b':
-          out += '\b';
-          break;
-        case 'f':
-          out += '\f';
-          break;
-        case 'u': {
-          if (i_ + 4 > s_.size()) fail("short \\u escape");
-          const unsigned long code = std::strtoul(s_.substr(i_, 4).c_str(), nullptr, 16);
-          i_ += 4;
-          if (code < 0x80) {  // summary.json escapes control characters only
-            out += char(code);
-          } else if (code < 0x800) {
-            out += char(0xc0 | (code >> 6));
-            out += char(0x80 | (code & 0x3f));
-          } else {
-            out += char(0xe0 | (code >> 12));
-            out += char(0x80 | ((code >> 6) & 0x3f));
-            out += char(0x80 | (code & 0x3f));
-          }
-          break;
-        }
-        default:
-          out += c;  // \" \\ \/
-      }
-    }
-    if (i_ >= s_.size()) fail("unterminated string");
-    ++i_;
-    return out;
-  }
-
-  Json number() {
-    const char* begin = s_.c_str() + i_;
-    char* end = nullptr;
-    const std::size_t start = i_;
-    bool integral = true;
-    for (std::size_t k = i_; k < s_.size(); ++k) {
-      const char c = s_[k];
-      if (c == '.' || c == 'e' || c == 'E') integral = false;
-      if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '-' || c == '+' || c == '.' ||
-            c == 'e' || c == 'E'))
-        break;
-    }
-    if (integral) {
-      const long v = std::strtol(begin, &end, 10);
-      if (end != begin) {
-        i_ = start + std::size_t(end - begin);
-        return Json(v);
-      }
-    }
-    const double v = std::strtod(begin, &end);
-    if (end == begin) fail("expected a value");
-    i_ = start + std::size_t(end - begin);
-    return Json(v);
-  }
-
-  const std::string& s_;
-  std::size_t i_ = 0;
-};
 
 }  // namespace
+
+std::string json_text(const OrderedJson& v) {
+  std::string out;
+  put(out, v, 0);
+  if (v.is_object()) out += '\n';
+  return out;
+}
+
+OrderedJson parse_json(const std::string& text) {
+  try {
+    return OrderedJson::parse(text);
+  } catch (const OrderedJson::parse_error& e) {
+    throw std::runtime_error("invalid JSON at offset " + std::to_string(e.byte) + ": " + e.what());
+  }
+}
+
+OrderedJson read_json_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return parse_json(text.str());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+}
+
+}  // namespace internal
 
 Json::Json(const std::vector<double>& v) : kind_(Kind::array) {
   for (double x : v) items_.emplace_back(std::string(), Json(x));
@@ -258,64 +199,12 @@ double Json::number() const {
   return NAN;
 }
 
-void Json::dump(std::string& out, int depth) const {
-  switch (kind_) {
-    case Kind::null:
-      out += "null";
-      return;
-    case Kind::boolean:
-      out += bool_ ? "true" : "false";
-      return;
-    case Kind::integer:
-      out += std::to_string(int_);
-      return;
-    case Kind::number:
-      put_number(out, number_);
-      return;
-    case Kind::string:
-      put_string(out, string_);
-      return;
-    case Kind::array:
-    case Kind::object:
-      break;
-  }
-  const bool is_obj = kind_ == Kind::object;
-  bool flat = !is_obj;  // an array of numbers goes on one line
-  for (const auto& [k, v] : items_)
-    if (v.kind_ != Kind::number && v.kind_ != Kind::integer && v.kind_ != Kind::null) flat = false;
-  if (flat) {
-    out += '[';
-    for (std::size_t i = 0; i < items_.size(); ++i) {
-      if (i) out += ", ";
-      items_[i].second.dump(out, depth + 1);
-    }
-    out += ']';
-    return;
-  }
-  out += is_obj ? '{' : '[';
-  const std::string indent(std::size_t(2 * (depth + 1)), ' ');
-  for (std::size_t i = 0; i < items_.size(); ++i) {
-    out += i ? ",\n" : "\n";
-    out += indent;
-    if (is_obj) {
-      put_string(out, items_[i].first);
-      out += ": ";
-    }
-    items_[i].second.dump(out, depth + 1);
-  }
-  if (!items_.empty()) out += "\n" + std::string(std::size_t(2 * depth), ' ');
-  out += is_obj ? '}' : ']';
-}
-
 std::string Json::dump() const {
-  std::string out;
-  dump(out, 0);
-  if (kind_ == Kind::object) out += '\n';
-  return out;
+  return internal::json_text(internal::to_ordered_json(*this));
 }
 
 Json Json::parse(const std::string& text) {
-  return Reader(text).document();
+  return internal::from_ordered_json(internal::parse_json(text));
 }
 
 }  // namespace cspm

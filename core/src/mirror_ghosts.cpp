@@ -81,6 +81,7 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
       ps.v.col(gi) = ps.v.col(i) - 2 * (ps.v.col(i) - vb).dot(nrm) * nrm;
       for (Scalars* f : {&ps.m, &ps.rho, &ps.u, &ps.p, &ps.c, &ps.h}) (*f)[gi] = (*f)[i];
       ps.flags[gi] = kFlagGhost;
+      ps.id[gi] = ps.id[i];  // a ghost stands for its source particle
       for (auto& [name, f] : ps.fields) f[gi] = f[i];
       if (scaled) (*scaled)[gi] = scale * ps.h[i];
     }

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cspm/errors.hpp>
 #include <cspm/registry.hpp>
+#include <cspm_internal/vtk_output.hpp>
 #include <filesystem>
 
 namespace cspm {
@@ -48,6 +49,12 @@ ParamList output_params() {
   p.boolean("frames", true, "Write particles.pvd and .vtu frames");
   p.string("encoding", "appended", "VTK encoding: appended (raw binary), binary (base64), ascii")
       .choices({"appended", "binary", "ascii"});
+  std::vector<std::string> fields = frame_field_names();
+  fields.push_back("all");
+  p.strings("fields", "all",
+            "The point data of the frames: velocity rho p u h m c flags id, extra (the fields "
+            "plugins declared), or all; the positions are always written")
+      .choices(fields);
   return p;
 }
 
@@ -87,12 +94,19 @@ constexpr Family kFamilies[] = {{"scene", "scene", nullptr},
 template <template <int> class Iface, int Dim>
 std::unique_ptr<Iface<Dim>> make(const Deck& deck, const std::string& section,
                                  const std::string& name, const std::string& where,
-                                 std::vector<UsedPlugin>& used,
+                                 std::vector<UsedPlugin>& used, internal::OrderedJson* resolved,
                                  const std::set<std::string>& extra = {}) {
   const auto& reg = Registry::instance();
   const auto& entry = reg.lookup(FamilyOf<Iface>::name, name, Dim, where);
   const Params params = deck.params(section, entry.params, extra);
   used.push_back({entry.family, entry.name, section, params.as_text()});
+  if (resolved) {
+    internal::OrderedJson values = internal::OrderedJson::object();
+    if (extra.count("type")) values["type"] = entry.name;
+    const internal::OrderedJson typed = typed_values(entry.params, params);  // outlives the loop
+    for (const auto& [k, v] : typed.items()) values[k] = v;
+    (*resolved)[section] = std::move(values);
+  }
   try {
     return reg.create<Iface, Dim>(entry, params);
   } catch (const InputError& e) {
@@ -110,9 +124,54 @@ std::string type_of(const Deck& deck, const Family& f) {
 
 }  // namespace
 
-Settings read_settings(const Deck& deck) {
+ParamList plugins_params() {
+  ParamList p;
+  p.strings("paths", "", "Extra folders to load plugin libraries (cspm_*.so) from");
+  p.strings("libraries", "", "Extra plugin library files to load");
+  return p;
+}
+
+internal::OrderedJson typed_values(const ParamList& specs, const Params& values) {
+  internal::OrderedJson out = internal::OrderedJson::object();
+  for (const auto& spec : specs.specs()) {
+    const std::string& k = spec.name;
+    if (spec.optional() && !values.given(k)) {
+      out[k] = nullptr;
+      continue;
+    }
+    switch (spec.type) {
+      case ParamType::Real:
+        out[k] = values.real(k);
+        break;
+      case ParamType::Integer:
+        out[k] = values.integer(k);
+        break;
+      case ParamType::Boolean:
+        out[k] = values.boolean(k);
+        break;
+      case ParamType::String:
+        out[k] = values.string(k);
+        break;
+      case ParamType::RealList:
+        out[k] = values.reals(k);
+        break;
+      case ParamType::StringList:
+        out[k] = values.strings(k);
+        break;
+    }
+  }
+  return out;
+}
+
+Settings read_settings(const Deck& deck, internal::OrderedJson* resolved) {
   Settings s;
-  const Params sim = deck.params("simulation", simulation_params());
+  // Each core section read, and recorded as the run will use it.
+  const auto read = [&](const std::string& section, const ParamList& specs) {
+    Params p = deck.params(section, specs);
+    if (resolved) (*resolved)[section] = typed_values(specs, p);
+    return p;
+  };
+  const Params sim = read("simulation", simulation_params());
   s.dimension = int(sim.integer("dimension"));
   s.t_end = sim.real("t_end");
   if (sim.given("dt") == sim.given("cfl"))
@@ -128,7 +187,7 @@ Settings read_settings(const Deck& deck) {
   s.mirror_ghosts = ghosts == "on" || (ghosts == "auto" && s.dimension > 1);
   s.neighbour_skin = sim.real("neighbour_skin");
 
-  const Params out = deck.params("output", output_params());
+  const Params out = read("output", output_params());
   s.output_dir = out.string("dir");
   if (s.output_dir.empty())
     s.output_dir = std::filesystem::path(deck.path()).stem().string() + "_output";
@@ -149,25 +208,29 @@ Settings read_settings(const Deck& deck) {
                        s.output_times.end());
   s.frames = out.boolean("frames");
   s.encoding = out.string("encoding");
+  s.fields = out.strings("fields");
+  if (std::find(s.fields.begin(), s.fields.end(), "all") != s.fields.end()) s.fields.clear();
 
-  s.window = deck.params("verify", verify_params()).reals("window");
+  s.window = read("verify", verify_params()).reals("window");
   if (!s.window.empty() && (s.window.size() != 2 || !(s.window[0] < s.window[1])))
     throw InputError(deck.where("verify", "window") + ": expected two numbers x_min < x_max");
-  s.max_speed_factor = deck.params("monitor", monitor_params()).real("max_speed_factor");
+  s.max_speed_factor = read("monitor", monitor_params()).real("max_speed_factor");
+  if (resolved) (void)read("plugins", plugins_params());
   return s;
 }
 
 template <int Dim>
 Model<Dim> Model<Dim>::build(const Deck& deck) {
   Model m;
-  m.settings = read_settings(deck);
+  m.settings = read_settings(deck, &m.resolved);
   std::set<std::string> known{"simulation", "output",      "verify",     "monitor",
                               "plugins",    "stabilizers", "boundaries", "postprocessors"};
   for (const auto& f : kFamilies) known.insert(f.section);
   auto build = [&]<template <int> class Iface>(const Family& f) {
     const std::string where =
         deck.has(f.section, "type") ? deck.where(f.section, "type") : deck.where(f.section);
-    return make<Iface, Dim>(deck, f.section, type_of(deck, f), where, m.used, {"type"});
+    return make<Iface, Dim>(deck, f.section, type_of(deck, f), where, m.used, &m.resolved,
+                            {"type"});
   };
   m.scene = build.template operator()<Scene>(kFamilies[0]);
   m.kernel = build.template operator()<Kernel>(kFamilies[1]);
@@ -176,23 +239,25 @@ Model<Dim> Model<Dim>::build(const Deck& deck) {
   m.eos = build.template operator()<EquationOfState>(kFamilies[4]);
   m.integrator = build.template operator()<Integrator>(kFamilies[5]);
   const Params stabilizers = deck.params("stabilizers", list_params("stabilizers"));
+  m.resolved["stabilizers"] = typed_values(list_params("stabilizers"), stabilizers);
   for (const auto& name : stabilizers.strings("list")) {
     if (name == "none") continue;
     known.insert("stabilizer." + name);
-    m.stabilizers.push_back(make<Stabilizer, Dim>(deck, "stabilizer." + name, name,
-                                                  deck.where("stabilizers", "list"), m.used));
+    m.stabilizers.push_back(make<Stabilizer, Dim>(
+        deck, "stabilizer." + name, name, deck.where("stabilizers", "list"), m.used, &m.resolved));
   }
   const Params boundaries = deck.params("boundaries", list_params("boundary treatments"));
+  m.resolved["boundaries"] = typed_values(list_params("boundary treatments"), boundaries);
   for (const auto& name : boundaries.strings("list")) {
     known.insert("boundary." + name);
-    m.boundaries.push_back(make<BoundaryTreatment, Dim>(deck, "boundary." + name, name,
-                                                        deck.where("boundaries", "list"), m.used));
+    m.boundaries.push_back(make<BoundaryTreatment, Dim>(
+        deck, "boundary." + name, name, deck.where("boundaries", "list"), m.used, &m.resolved));
   }
   const Params postprocessors = deck.params("postprocessors", list_params("postprocessors"));
   if (deck.has("postprocessors", "list")) {
     m.postprocessors_listed = true;
     m.postprocessors = make_postprocessors(deck, postprocessors.strings("list"),
-                                           deck.where("postprocessors", "list"));
+                                           deck.where("postprocessors", "list"), &m.resolved);
   }
   // Sections of stabilizers/boundaries/postprocessors not in the list are allowed (a --set of
   // the list switches them on; a scene's default postprocessors read theirs) but still checked,
@@ -212,15 +277,18 @@ Model<Dim> Model<Dim>::build(const Deck& deck) {
 
 template <int Dim>
 std::vector<std::unique_ptr<Postprocessor<Dim>>> Model<Dim>::make_postprocessors(
-    const Deck& deck, const std::vector<std::string>& names, const std::string& where) {
+    const Deck& deck, const std::vector<std::string>& names, const std::string& where,
+    internal::OrderedJson* resolved) {
   std::vector<std::unique_ptr<Postprocessor<Dim>>> out;
+  if (resolved) (*resolved)["postprocessors"] = {{"list", names}};
   // Not in summary.json's "plugins": each one's own part of summary.json says what it measured.
   std::vector<UsedPlugin> unlisted;
   for (const auto& name : names) {
     if (name == "none") continue;
     if (std::count(names.begin(), names.end(), name) > 1)
       throw InputError(where + ": postprocessor '" + name + "' is listed twice");
-    out.push_back(make<Postprocessor, Dim>(deck, "postprocessor." + name, name, where, unlisted));
+    out.push_back(
+        make<Postprocessor, Dim>(deck, "postprocessor." + name, name, where, unlisted, resolved));
   }
   return out;
 }

@@ -12,6 +12,7 @@
 #include <cspm/postprocessor.hpp>
 #include <cspm/scene.hpp>
 #include <cspm/stabilizer.hpp>
+#include <cspm_internal/json_text.hpp>
 #include <memory>
 #include <optional>
 #include <string>
@@ -39,14 +40,23 @@ struct Settings {
   std::vector<double> output_times;  // sorted, in (0, t_end]; t_end always included
   bool frames = true;
   std::string encoding;
+  std::vector<std::string> fields;  // the frames' point data (frame_field_names())
   // [verify]
   std::vector<double> window;  // empty: automatic
   // [monitor]
   double max_speed_factor = 20;
 };
 
-/// Reads the core sections; the dimension is needed before the plugins can be built.
-Settings read_settings(const Deck& deck);
+/// Reads the core sections; the dimension is needed before the plugins can be built. With
+/// `resolved`, adds each core section to it as an object of its keys after defaults, typed.
+Settings read_settings(const Deck& deck, internal::OrderedJson* resolved = nullptr);
+
+/// The parameters of [plugins] (load_plugins).
+ParamList plugins_params();
+
+/// A section's values after defaults as JSON of their types: reals, integers, booleans,
+/// strings, lists as arrays; an optional value not given is null.
+internal::OrderedJson typed_values(const ParamList& specs, const Params& values);
 
 template <int Dim>
 struct Model {
@@ -64,13 +74,18 @@ struct Model {
   std::vector<std::unique_ptr<Postprocessor<Dim>>> postprocessors;
   bool postprocessors_listed = false;
   std::vector<UsedPlugin> used;
+  /// Every section the model read, in that order: its keys after defaults, typed (a plugin's
+  /// section also has its "type"; summary.json's run.deck).
+  internal::OrderedJson resolved = internal::OrderedJson::object();
 
   /// Builds every object the deck names; checks every section and key. Throws InputError.
   static Model build(const Deck& deck);
   /// The postprocessors `names`, with their [postprocessor.NAME] parameters; `where` is what an
   /// unknown name's error names (the list's file:line).
+  /// With `resolved`, their list and sections are added to it.
   static std::vector<std::unique_ptr<Postprocessor<Dim>>> make_postprocessors(
-      const Deck& deck, const std::vector<std::string>& names, const std::string& where);
+      const Deck& deck, const std::vector<std::string>& names, const std::string& where,
+      internal::OrderedJson* resolved = nullptr);
 };
 
 extern template struct Model<1>;

@@ -2,12 +2,15 @@
 // and the JSON assembly.
 #include "run_summary.hpp"
 
+#include <unistd.h>
+
 #include <cspm/version.hpp>
 #include <cspm_internal/number_text.hpp>
-
-#include "json_writer.hpp"
+#include <ctime>
 
 namespace cspm {
+
+using internal::OrderedJson;
 
 template <int Dim>
 Totals<Dim> totals(const Particles<Dim>& ps) {
@@ -26,11 +29,11 @@ std::string csv_text(const Particles<Dim>& ps) {
   std::string out;
   for (int d = 0; d < Dim; ++d) out += std::string(d ? "," : "") + axes[d];
   for (int d = 0; d < Dim; ++d) out += std::string(",v") + axes[d];
-  out += ",rho,p,u,h,m\n";
-  out.reserve(out.size() + std::size_t(ps.n_owned) * (2 * Dim + 5) * 20);
-  auto put = [&](double v, bool last = false) {
+  out += ",rho,p,u,h,m,id\n";
+  out.reserve(out.size() + std::size_t(ps.n_owned) * (2 * Dim + 6) * 20);
+  auto put = [&](double v) {
     append_number(out, v);
-    out += last ? '\n' : ',';
+    out += ',';
   };
   for (Index i = 0; i < ps.n_owned; ++i) {
     for (int d = 0; d < Dim; ++d) put(ps.x(d, i));
@@ -39,9 +42,48 @@ std::string csv_text(const Particles<Dim>& ps) {
     put(ps.p[i]);
     put(ps.u[i]);
     put(ps.h[i]);
-    put(ps.m[i], true);
+    put(ps.m[i]);
+    out += std::to_string(ps.id[i]);
+    out += '\n';
   }
   return out;
+}
+
+namespace {
+
+template <int Dim>
+OrderedJson vec(const Vec<Dim>& v) {
+  return std::vector<double>(v.data(), v.data() + Dim);
+}
+
+}  // namespace
+
+std::string iso8601_utc(std::chrono::system_clock::time_point t) {
+  const std::time_t s = std::chrono::system_clock::to_time_t(t);
+  std::tm tm{};
+  gmtime_r(&s, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string host_name() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "";
+  return buf;
+}
+
+OrderedJson run_json(const RunInfo& run) {
+  OrderedJson j = OrderedJson::object();
+  j["command"] = run.command;
+  j["version"] = CSPM_VERSION;
+  j["plugin_abi"] = CSPM_PLUGIN_ABI_VERSION;
+  j["build"] = CSPM_BUILD_FLAVOUR;
+  j["date"] = run.date;
+  j["host"] = run.host;
+  j["threads"] = run.threads;
+  j["deck"] = run.deck;
+  return j;
 }
 
 template <int Dim>
@@ -49,74 +91,59 @@ std::string summary_json(const SummaryInput<Dim>& in) {
   const RunResult& res = in.result;
   const Totals<Dim>& initial = in.initial;
   const Totals<Dim>& final_t = in.final_totals;
-  JsonWriter j;
-  j.begin_object();
-  j.value("status", res.status);
-  if (!res.message.empty()) j.value("message", res.message);
-  j.value("cspm_version", CSPM_VERSION);
-  j.value("deck", in.deck.path());
-  j.value("dimension", Dim);
-  j.value("particles", res.particles);
-  j.value("t_end", in.settings.t_end);
-  j.value("t_final", res.t_final);
-  j.value("steps", res.steps);
-  j.value("rate_evaluations", in.rate_evaluations);
-  j.value("dt_min", in.dt_min);
-  j.value("dt_max", in.dt_max);
-  j.value("wall_seconds", res.wall_seconds);
-  j.value("threads", in.threads);
-  j.value("frames", in.frames);
-  j.begin_object("plugins");
-  for (const auto& u : in.plugins) {
-    j.begin_object(u.section);
-    j.value("family", u.family);
-    j.value("name", u.name);
-    j.object("params", u.params);
-    j.end_object();
-  }
-  j.end_object();
-  j.begin_object("conservation");
-  j.begin_object("mass");
-  j.value("initial", initial.mass).value("final", final_t.mass);
-  j.value("relative_drift", (final_t.mass - initial.mass) / initial.mass);
-  j.end_object();
-  j.begin_object("momentum");
-  j.value("initial", std::vector<double>(initial.momentum.data(), initial.momentum.data() + Dim));
-  j.value("final", std::vector<double>(final_t.momentum.data(), final_t.momentum.data() + Dim));
-  j.end_object();
-  j.begin_object("energy");
-  j.value("initial", initial.energy).value("final", final_t.energy);
-  j.value("relative_drift", (final_t.energy - initial.energy) / initial.energy);
-  j.end_object();
-  j.end_object();
-  if (const Instability<Dim>* bad = in.instability) {
-    j.begin_object("instability");
-    j.value("time", res.t_final);
-    j.value("step", res.steps + 1);
-    j.value("reason", bad->reason);
-    j.value("particle", long(bad->particle));
-    j.value("position", std::vector<double>(bad->position.data(), bad->position.data() + Dim));
-    j.end_object();
-  }
+  OrderedJson j = OrderedJson::object();
+  j["status"] = res.status;
+  if (!res.message.empty()) j["message"] = res.message;
+  j["cspm_version"] = CSPM_VERSION;
+  j["deck"] = in.deck.path();
+  j["dimension"] = Dim;
+  j["particles"] = res.particles;
+  j["t_end"] = in.settings.t_end;
+  j["t_final"] = res.t_final;
+  j["steps"] = res.steps;
+  j["rate_evaluations"] = in.rate_evaluations;
+  j["dt_min"] = in.dt_min;
+  j["dt_max"] = in.dt_max;
+  j["wall_seconds"] = res.wall_seconds;
+  j["threads"] = in.run.threads;
+  j["frames"] = in.frames;
+  OrderedJson& plugins = j["plugins"] = OrderedJson::object();
+  for (const auto& u : in.plugins)
+    plugins[u.section] = {{"family", u.family}, {"name", u.name}, {"params", u.params}};
+  OrderedJson& c = j["conservation"] = OrderedJson::object();
+  c["mass"] = {{"initial", initial.mass},
+               {"final", final_t.mass},
+               {"relative_drift", (final_t.mass - initial.mass) / initial.mass}};
+  c["momentum"] = {{"initial", vec<Dim>(initial.momentum)}, {"final", vec<Dim>(final_t.momentum)}};
+  c["energy"] = {{"initial", initial.energy},
+                 {"final", final_t.energy},
+                 {"relative_drift", (final_t.energy - initial.energy) / initial.energy}};
+  if (const Instability<Dim>* bad = in.instability)
+    j["instability"] = {{"time", res.t_final},
+                        {"step", res.steps + 1},
+                        {"reason", bad->reason},
+                        {"particle", long(bad->particle)},
+                        {"position", vec<Dim>(bad->position)}};
   if (!in.walls.empty()) {
-    j.begin_array("walls");
-    for (const auto& w : in.walls) {
-      j.begin_object();
-      j.value("name", w.name);
-      j.value("point", std::vector<double>(w.point.data(), w.point.data() + Dim));
-      j.value("normal", std::vector<double>(w.normal.data(), w.normal.data() + Dim));
-      j.value("velocity", std::vector<double>(w.velocity.data(), w.velocity.data() + Dim));
-      j.value("start_time", w.start_time);
-      j.end_object();
-    }
-    j.end_array();
+    OrderedJson& walls = j["walls"] = OrderedJson::array();
+    for (const auto& w : in.walls)
+      walls.push_back({{"name", w.name},
+                       {"point", vec<Dim>(w.point)},
+                       {"normal", vec<Dim>(w.normal)},
+                       {"velocity", vec<Dim>(w.velocity)},
+                       {"start_time", w.start_time}});
   }
-  if (in.add_parts) in.add_parts(j.open());
-  j.object("statistics", in.statistics);
-  j.object("phase_seconds", in.phase_seconds);
-  j.object("deck_values", in.deck.flat());
-  j.end_object();
-  return j.str();
+  if (in.add_parts) {
+    // The postprocessors add to the whole summary through cspm::Json, their public type.
+    Json whole = internal::from_ordered_json(j);
+    in.add_parts(whole);
+    j = internal::to_ordered_json(whole);
+  }
+  j["statistics"] = in.statistics;
+  j["phase_seconds"] = in.phase_seconds;
+  j["deck_values"] = in.deck.flat();
+  j["run"] = run_json(in.run);
+  return internal::json_text(j);
 }
 
 template Totals<1> totals<1>(const Particles<1>&);

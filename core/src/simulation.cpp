@@ -10,16 +10,19 @@
 #include <cspm/errors.hpp>
 #include <cspm/execution.hpp>
 #include <cspm/simulation.hpp>
+#include <cspm/version.hpp>
 #include <cspm_internal/loader.hpp>
 #include <cspm_internal/particle_arrays.hpp>
 #include <cspm_internal/vtk_output.hpp>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 
 #include "mirror_ghosts.hpp"
 #include "model.hpp"
 #include "monitor.hpp"
 #include "progress.hpp"
+#include "run_log.hpp"
 #include "run_summary.hpp"
 
 namespace cspm {
@@ -51,6 +54,8 @@ class Simulation {
     SceneContext<Dim> ctx{model_.eos.get(), s_.h_factor};
     setup_ = model_.scene->build(ctx);
     ps_ = std::move(setup_.particles);
+    // The particles' identities: their order in the scene, kept by every copy and output.
+    ps_.id = Ids::LinSpaced(ps_.size(), 0, std::int64_t(ps_.size()) - 1);
     h0_ = ps_.h;
     rho0_ = ps_.rho;
     ctx_.walls = &setup_.walls;
@@ -67,8 +72,11 @@ class Simulation {
     if (!model_.postprocessors_listed)
       model_.postprocessors = Model<Dim>::make_postprocessors(
           deck_, setup_.postprocessors,
-          deck_.where("scene", "type") + " (its default [postprocessors] list)");
+          deck_.where("scene", "type") + " (its default [postprocessors] list)", &model_.resolved);
   }
+
+  /// Who asked for the run and when (summary.json's run); run() adds the threads and the deck.
+  RunInfo info;
 
   Index particles() const { return ps_.n_owned; }
 
@@ -156,19 +164,23 @@ class Simulation {
     std::unique_ptr<VtkOutput<Dim>> vtk;
     if (opts_.write_output) prepare_output_dir(res.output_dir);
     if (opts_.write_output && s_.frames)
-      vtk = std::make_unique<VtkOutput<Dim>>(res.output_dir, parse_vtk_encoding(s_.encoding));
+      vtk = std::make_unique<VtkOutput<Dim>>(res.output_dir, parse_vtk_encoding(s_.encoding),
+                                             s_.fields);
     // The default thread count before anything runs in parallel (the stabilizers' set-up
     // included); run_deck set an explicit one before the scene.
     if (opts_.threads <= 0 && !std::getenv("OMP_NUM_THREADS"))
       omp_set_num_threads(int(std::clamp<Index>(ps_.n_owned / 5000, 1, omp_get_num_procs())));
+    info.threads = omp_get_max_threads();
+    info.deck = model_.resolved;
     for (auto& st : model_.stabilizers) st->initialize(ps_, ctx_);
     rho0_ = ps_.rho;  // h follows the density from the (possibly smoothed) initial state
     close(ps_);
     const Totals<Dim> initial = totals(ps_);
     const StabilityMonitor<Dim> monitor(ps_, s_.max_speed_factor);
     const Scalars p_initial = ps_.p;
-    const PostprocessContext<Dim> pp_ctx{ps_,      setup_.walls,    setup_,    *model_.eos,
-                                         s_.t_end, s_.output_times, s_.window, res.output_dir};
+    const PostprocessContext<Dim> pp_ctx{ps_,         setup_.walls,   setup_,
+                                         *model_.eos, s_.t_end,       s_.output_times,
+                                         s_.window,   res.output_dir, *model_.kernel};
     for (auto& pp : model_.postprocessors) pp->initialize(pp_ctx);
     if (auto bad = monitor.check(ps_, ps_.x, setup_.walls, 0.0, 0.0))
       throw InputError(deck_.path() + ": the initial state is invalid: " + bad->reason +
@@ -385,7 +397,7 @@ class Simulation {
         .rate_evaluations = rate_evaluations_,
         .dt_min = dt_min_,
         .dt_max = dt_max_,
-        .threads = omp_get_max_threads(),
+        .run = info,
         .frames = long(vtk ? vtk->frames() : 0),
         .initial = initial,
         .final_totals = final_t,
@@ -436,10 +448,7 @@ auto dispatch(int dim, F&& f) {
 }  // namespace
 
 void load_plugins(const Deck& deck) {
-  ParamList p;
-  p.strings("paths", "", "Extra folders to load plugin libraries (cspm_*.so) from");
-  p.strings("libraries", "", "Extra plugin library files to load");
-  const Params params = deck.params("plugins", p);
+  const Params params = deck.params("plugins", plugins_params());
   const fs::path base = fs::path(deck.path()).parent_path();
   auto resolve = [&](const std::vector<std::string>& items) {
     std::vector<std::string> out;
@@ -468,10 +477,37 @@ RunResult run_deck(const Deck& deck, const RunOptions& options) {
   load_plugins(deck);
   const Settings s = read_settings(deck);
   if (options.threads > 0) omp_set_num_threads(options.threads);  // the scene's set-up too
-  return dispatch(s.dimension, [&](auto dim) {
-    Simulation<decltype(dim)::value> sim(deck, options);
-    return sim.run();
-  });
+  RunInfo info;
+  info.command = options.command;
+  info.date = iso8601_utc(std::chrono::system_clock::now());
+  info.host = host_name();
+  // The log starts before the model is built, so that its warnings are in it too.
+  std::optional<RunLog> log;
+  if (options.write_output) {
+    const std::string dir = options.output_dir.empty() ? s.output_dir : options.output_dir;
+    fs::create_directories(dir);
+    log.emplace((fs::path(dir) / "run.log").string());
+    log->note("cspm " CSPM_VERSION " (plugin ABI " + std::to_string(CSPM_PLUGIN_ABI_VERSION) +
+              ", " CSPM_BUILD_FLAVOUR ") on " + (info.host.empty() ? "?" : info.host) + ", " +
+              info.date);
+    if (!info.command.empty()) log->note("command: " + command_text(info.command));
+    log->note("deck: " + deck.path());
+  }
+  try {
+    RunResult res = dispatch(s.dimension, [&](auto dim) {
+      Simulation<decltype(dim)::value> sim(deck, options);
+      sim.info = info;
+      return sim.run();
+    });
+    if (log)
+      log->note(fmt::format("status: {}{}, {} steps, t = {}, wall time {:.3f} s", res.status,
+                            res.message.empty() ? "" : " (" + res.message + ")", res.steps,
+                            res.t_final, res.wall_seconds));
+    return res;
+  } catch (const std::exception& e) {
+    if (log) log->note(std::string("error: ") + e.what());
+    throw;
+  }
 }
 
 }  // namespace cspm

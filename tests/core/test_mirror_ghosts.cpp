@@ -36,6 +36,7 @@ Particles<2> line_of(Index n) {
     ps.c[i] = 5 + 1e-3 * i;
     ps.h[i] = 1.5 / double(n);
     ps.flags[i] = int(i % 3);
+    ps.id[i] = 5 * i + 3;  // not the index: a copy that took the index instead would show
     ps.fields["tracer"][i] = -double(i);
   }
   return ps;
@@ -79,8 +80,21 @@ TEST(Particles, ResizeGhostsKeepsTheOwnedParticles) {
                         {&ps.h, &ref.h}})
       EXPECT_EQ(a->head(n), *b);
     EXPECT_EQ(ps.flags.head(n), ref.flags);
+    EXPECT_EQ(ps.id.head(n), ref.id);
     EXPECT_EQ(ps.fields.at("tracer").head(n), ref.fields.at("tracer"));
   }
+}
+
+// The last good state of a step is a copy: every array, the ids among them.
+TEST(Particles, CopyParticlesCopiesEveryArrayAndTheIds) {
+  const Particles<2> from = line_of(1000);
+  Particles<2> to = line_of(10);
+  internal::copy_particles(from, to);
+  EXPECT_EQ(to.n_owned, from.n_owned);
+  EXPECT_EQ(to.x, from.x);
+  EXPECT_EQ(to.flags, from.flags);
+  EXPECT_EQ(to.id, from.id);
+  EXPECT_EQ(to.fields.at("tracer"), from.fields.at("tracer"));
 }
 
 TEST(MirrorGhosts, AppendsTheMirrorImageOfEveryParticleNearAWall) {
@@ -126,6 +140,7 @@ TEST(MirrorGhosts, AppendsTheMirrorImageOfEveryParticleNearAWall) {
         EXPECT_EQ(ps.h[gi], owned.h[i]);
         EXPECT_EQ(ps.fields.at("tracer")[gi], owned.fields.at("tracer")[i]);
         EXPECT_EQ(ps.flags[gi], kFlagGhost);
+        EXPECT_EQ(ps.id[gi], owned.id[i]);  // a ghost has its source's identity
         ++gi;
       }
     EXPECT_GT(gi, n + 3);  // both walls have ghosts

@@ -10,6 +10,7 @@
 #include <vtkPoints.h>
 #include <vtkSmartPointer.h>
 #include <vtkUnstructuredGrid.h>
+#include <vtkVariant.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
 #include <algorithm>
@@ -51,6 +52,7 @@ Particles<Dim> make_particles(Index n, Index ghosts = 0) {
     ps.m[i] = 1e-3 / 3.0 + 1e-9 * double(i);
     ps.c[i] = std::sqrt(1.4 * ps.p[i] / ps.rho[i]);
     ps.flags[i] = int(i % 8);
+    ps.id[i] = (std::int64_t(1) << 40) + 7 * i;  // not the index, and beyond 32 bits
   }
   Scalars& alpha = ps.require_field("alpha");
   Scalars& divv = ps.require_field("divv");
@@ -89,7 +91,8 @@ void expect_frame(vtkUnstructuredGrid* g, const Particles<Dim>& ps, double t) {
   ASSERT_EQ(g->GetNumberOfCells(), n);
   vtkDataArray* vel = point_array(g, "velocity", VTK_DOUBLE, 3);
   vtkDataArray* flags = point_array(g, "flags", VTK_INT, 1);
-  ASSERT_TRUE(vel && flags);
+  vtkDataArray* id = point_array(g, "id", VTK_TYPE_INT64, 1);
+  ASSERT_TRUE(vel && flags && id);
   struct Column {
     const char* name;
     const Scalars* s;
@@ -115,6 +118,7 @@ void expect_frame(vtkUnstructuredGrid* g, const Particles<Dim>& ps, double t) {
       bad += arrays[k]->GetComponent(i, 0) != (*cols[k].s)[i];
     }
     bad += flags->GetComponent(i, 0) != ps.flags[i];
+    bad += vtkTypeInt64(id->GetVariantValue(i).ToTypeInt64()) != ps.id[i];  // exact, not a double
     bad += g->GetCellType(i) != VTK_VERTEX;
     g->GetCellPoints(i, ids);
     bad += ids->GetNumberOfIds() != 1 || ids->GetId(0) != i;
@@ -471,6 +475,39 @@ TEST(VtkOutput, FieldNameClashIsRejected) {
   VtkOutput<1> out(dir);
   EXPECT_THROW(out.write_frame(ps, 0.0), std::runtime_error);
   expect_no_temporaries(dir);
+}
+
+// [output] fields: only the point data named (the points always), in a frame that reads back;
+// a name outside the list is rejected with the valid ones.
+TEST(VtkOutput, FieldsChooseThePointData) {
+  const std::string dir = test::scratch_dir("vtk_output_fields");
+  const auto ps = make_particles<2>(30);
+  VtkOutput<2> out(dir, VtkEncoding::Appended, {"p", "id"});
+  out.write_frame(ps, 0.5);
+  const auto g = read_vtu(dir + "/particles_00000.vtu");
+  ASSERT_EQ(g->GetNumberOfPoints(), 30);
+  std::vector<std::string> names;
+  for (int k = 0; k < g->GetPointData()->GetNumberOfArrays(); ++k)
+    names.push_back(g->GetPointData()->GetArrayName(k));
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"id", "p"}));
+  vtkDataArray* id = point_array(g, "id", VTK_TYPE_INT64, 1);
+  ASSERT_NE(id, nullptr);
+  for (Index i = 0; i < 30; ++i) EXPECT_EQ(id->GetVariantValue(i).ToTypeInt64(), ps.id[i]);
+  // "extra": the fields plugins declared, and no standard array.
+  VtkOutput<2> extra(dir + "/extra", VtkEncoding::Appended, {"extra"});
+  extra.write_frame(ps, 0.5);
+  const auto e = read_vtu(dir + "/extra/particles_00000.vtu");
+  EXPECT_EQ(e->GetPointData()->GetNumberOfArrays(), 2);
+  EXPECT_NE(e->GetPointData()->GetArray("alpha"), nullptr);
+  try {
+    VtkOutput<2> bad(dir, VtkEncoding::Appended, {"p", "pressure"});
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& err) {
+    EXPECT_NE(std::string(err.what()).find("unknown frame field 'pressure' (valid: velocity, rho"),
+              std::string::npos)
+        << err.what();
+  }
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cspm/eos.hpp>
+#include <cspm/kernel.hpp>
 #include <cspm/postprocessor.hpp>
 #include <cspm/wall_contact.hpp>
 #include <random>
@@ -28,7 +29,8 @@ class WallPressureProbe {
     const cspm::Particles<2> none;
     const cspm::SceneSetup<2> scene;
     const std::vector<double> times{1.0}, window;
-    pp_->initialize({none, walls_, scene, *eos, 1.0, times, window, ""});
+    const auto kernel = cspm::test::make<cspm::Kernel, 2>("cubic_spline");
+    pp_->initialize({none, walls_, scene, *eos, 1.0, times, window, "", *kernel});
   }
   void observe(const cspm::Particles<2>& ps, const std::vector<cspm::Wall<2>>& ws, double t) {
     pp_->observe(ps, ws, t, 0.0, false);

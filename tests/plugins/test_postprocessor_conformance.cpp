@@ -54,7 +54,9 @@ void expect_extends(const Json& core, const Json& with, const std::string& path)
     return;
   }
   for (const auto& [key, value] : core.items()) {
-    if (key == "wall_seconds" || key == "phase_seconds" || key == "deck_values") continue;
+    // Of the run, not its results: times, and the deck (its postprocessors list differs).
+    if (key == "wall_seconds" || key == "phase_seconds" || key == "deck_values" || key == "run")
+      continue;
     const Json* w = with.find(key);
     if (!w) {
       ADD_FAILURE() << path + key << " is gone";

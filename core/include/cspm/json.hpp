@@ -1,5 +1,6 @@
 // A JSON value with ordered object members: what a postprocessor adds to summary.json, and how a
-// study reads a case's summary.json back. Non-finite numbers are written as null.
+// study reads a case's summary.json back. Written and read by nlohmann-json; non-finite numbers
+// are written as null.
 #pragma once
 
 #include <cstddef>
@@ -51,15 +52,19 @@ class Json {
 
   /// A number (integer or not); NaN for anything else, null included.
   double number() const;
+  /// An integer's value (kind integer); 0 for anything else.
+  long integer() const { return kind_ == Kind::integer ? int_ : 0; }
   /// The boolean; false for anything else.
   bool boolean() const { return kind_ == Kind::boolean && bool_; }
   /// The string; empty for anything else.
   const std::string& string() const { return string_; }
 
   /// summary.json's layout: two spaces per level, one member a line, arrays of numbers on one
-  /// line, the shortest decimal text that reads back exactly; a final newline at the top.
+  /// line, numbers as nlohmann-json writes them (a real with a '.' or an exponent, so that it
+  /// reads back as a real); a final newline after an object at the top.
   std::string dump() const;
-  /// Parses JSON text; throws std::runtime_error naming the offset of the first error.
+  /// Parses JSON text, integers as integers; throws std::runtime_error naming the offset of the
+  /// first error.
   static Json parse(const std::string& text);
 
  private:

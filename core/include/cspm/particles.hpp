@@ -10,6 +10,10 @@
 
 namespace cspm {
 
+/// A particle's identity: its index in the scene's order, given once by the core when the scene
+/// is built and carried through every copy, ghost and output (a ghost has its source's id).
+using Ids = Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1>;
+
 /// Per-particle flag bits, written to output ("flags").
 enum ParticleFlag : std::int32_t {
   kFlagNone = 0,
@@ -28,18 +32,21 @@ struct Particles {
   Scalars c;      // sound speed (from the EOS)
   Scalars h;      // smoothing length [m]
   Eigen::VectorXi flags;
+  Ids id;  // identity (see Ids): follows the particle, not its place in the arrays
   /// Extra named per-particle fields a plugin declared it needs (see require_field).
   std::map<std::string, Scalars> fields;
   Index n_owned = 0;
 
   Index size() const { return m.size(); }
 
-  /// n owned particles, every value 0, no ghosts (for a scene that builds its particles).
+  /// n owned particles, every value 0 and ids 0 .. n-1, no ghosts (for a scene that builds its
+  /// particles).
   void resize(Index n) {
     x.setZero(Dim, n);
     v.setZero(Dim, n);
     for (Scalars* s : {&m, &rho, &u, &p, &c, &h}) s->setZero(n);
     flags.setZero(n);
+    id = Ids::LinSpaced(n, 0, std::int64_t(n) - 1);
     for (auto& f : fields) f.second.setZero(n);
     n_owned = n;
   }

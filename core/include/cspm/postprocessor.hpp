@@ -5,6 +5,7 @@
 
 #include <cspm/eos.hpp>
 #include <cspm/json.hpp>
+#include <cspm/kernel.hpp>
 #include <cspm/particles.hpp>
 #include <cspm/scene.hpp>
 #include <cspm/study_column.hpp>
@@ -26,6 +27,7 @@ struct PostprocessContext {
   const std::vector<double>& output_times;  // sorted, t_end last
   const std::vector<double>& window;        // [verify] window: x_min x_max, or empty (automatic)
   std::string output_dir;                   // where the run writes its files
+  const Kernel<Dim>& kernel;                // the run's kernel (to sample fields at points)
 };
 
 /// The calls, in order: initialize once; observe after every completed step; finish once when

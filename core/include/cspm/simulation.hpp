@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace cspm {
 
@@ -16,6 +17,9 @@ struct RunOptions {
   /// OpenMP threads; 0: OMP_NUM_THREADS if set, else one thread per 5000 particles, at most one
   /// per core (small runs lose more to thread synchronisation than they gain).
   int threads = 0;
+  /// The command line that asked for the run, the program first (summary.json's run.command and
+  /// run.log); empty for a run started otherwise.
+  std::vector<std::string> command;
 };
 
 struct RunResult {
@@ -39,6 +43,8 @@ void load_plugins(const Deck& deck);
 /// line. Throws InputError.
 std::string check_deck(const Deck& deck);
 /// Runs the deck. Throws InputError for bad input; an unstable run returns status "unstable".
+/// With write_output, the output folder gets run.log (the log at info level, from the start)
+/// besides the files of docs/user/outputs.md.
 RunResult run_deck(const Deck& deck, const RunOptions& options);
 
 }  // namespace cspm

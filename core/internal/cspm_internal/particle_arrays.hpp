@@ -16,6 +16,7 @@ void size_for_overwrite(Particles<Dim>& ps, Index n) {
   resize_big(ps.v, Dim, n);
   for (Scalars* s : {&ps.m, &ps.rho, &ps.u, &ps.p, &ps.c, &ps.h}) resize_big(*s, n, 1);
   resize_big(ps.flags, n, 1);
+  resize_big(ps.id, n, 1);
   for (auto& f : ps.fields) resize_big(f.second, n, 1);
   ps.n_owned = n;
 }
@@ -30,6 +31,7 @@ void resize_ghosts(Particles<Dim>& ps, Index g) {
   conservative_resize_big(ps.v, Dim, n);
   for (Scalars* s : {&ps.m, &ps.rho, &ps.u, &ps.p, &ps.c, &ps.h}) conservative_resize_big(*s, n, 1);
   conservative_resize_big(ps.flags, n, 1);
+  conservative_resize_big(ps.id, n, 1);
   for (auto& f : ps.fields) conservative_resize_big(f.second, n, 1);
 }
 
@@ -59,6 +61,7 @@ void copy_particles(const Particles<Dim>& from, Particles<Dim>& to) {
                           {&to.h, &from.h}})
       a->segment(b, len) = src->segment(b, len);
     to.flags.segment(b, len) = from.flags.segment(b, len);
+    to.id.segment(b, len) = from.id.segment(b, len);
     for (auto& [name, f] : to.fields) f.segment(b, len) = from.fields.at(name).segment(b, len);
   });
 }

@@ -23,22 +23,35 @@ enum class VtkEncoding { Appended, Binary, Ascii };
 /// "appended" | "binary" | "ascii"; anything else throws std::invalid_argument listing them.
 VtkEncoding parse_vtk_encoding(const std::string& name);
 
+/// The names `[output] fields` chooses a frame's point data from: the standard arrays, and
+/// `extra` for every field a plugin declared (Particles::fields). The points (positions) are
+/// always written: they are the frame's geometry.
+inline const std::vector<std::string>& frame_field_names() {
+  static const std::vector<std::string> names = {"velocity", "rho", "p",     "u",  "h",
+                                                 "m",        "c",   "flags", "id", "extra"};
+  return names;
+}
+
 /// Writes the frames of one run into a folder (created if missing). Not thread-safe. Keeps the
 /// cell arrays and (1D/2D) padded point/velocity arrays of the last frame, 65 bytes per particle
 /// (17 in 3D), so later frames of the same size allocate nothing large.
 template <int Dim>
 class VtkOutput {
  public:
-  explicit VtkOutput(std::string dir, VtkEncoding enc = VtkEncoding::Appended);
+  /// `fields`: the point data to write, from frame_field_names() (empty: all of them); a name
+  /// not in that list throws std::invalid_argument.
+  explicit VtkOutput(std::string dir, VtkEncoding enc = VtkEncoding::Appended,
+                     std::vector<std::string> fields = {});
   ~VtkOutput();
   VtkOutput(VtkOutput&&) noexcept;
   VtkOutput& operator=(VtkOutput&&) noexcept;
 
   /// Writes DIR/particles_NNNNN.vtu (NNNNN = frame number from 00000) for the owned particles
   /// [0, ps.n_owned): points padded to 3D, one VTK_VERTEX per particle, point data velocity
-  /// (3 components), rho, p, u, h, m, c (Float64), flags (Int32) and every entry of ps.fields;
-  /// field data TIME. Then rewrites DIR/particles.pvd listing every frame so far with its time.
-  /// Throws std::runtime_error naming the file on failure.
+  /// (3 components), rho, p, u, h, m, c (Float64), flags (Int32), id (Int64) and every entry of
+  /// ps.fields (those the fields chosen name); field data TIME. Then rewrites DIR/particles.pvd
+  /// listing every frame so far with its time. Throws std::runtime_error naming the file on
+  /// failure.
   void write_frame(const Particles<Dim>& ps, double t);
 
   /// Writes DIR/walls.vtu: every wall at the time of every frame written so far (t = 0 if none).
@@ -60,7 +73,8 @@ class VtkOutput {
 
   std::string dir_;
   VtkEncoding enc_;
-  std::vector<double> times_;  // time of frame k
+  std::vector<std::string> fields_;  // the point data written (every name: all)
+  std::vector<double> times_;        // time of frame k
   std::unique_ptr<detail::VtkFrameBuffers> buffers_;
 };
 

@@ -11,14 +11,15 @@
 #include <vtkPoints.h>
 #include <vtkSmartPointer.h>
 #include <vtkType.h>
+#include <vtkTypeInt64Array.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cspm/atomic_file.hpp>
+#include <cspm/deck.hpp>
 #include <cspm_internal/vtk_output.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -38,6 +39,8 @@ namespace detail {
 struct VtkFrameBuffers {
   vtkSmartPointer<vtkDoubleArray> points = vtkSmartPointer<vtkDoubleArray>::New();
   vtkSmartPointer<vtkDoubleArray> velocity = vtkSmartPointer<vtkDoubleArray>::New();
+  // A copy of the ids: VTK's 64-bit integer is long long, std::int64_t is long (no view).
+  vtkSmartPointer<vtkTypeInt64Array> id = vtkSmartPointer<vtkTypeInt64Array>::New();
   vtkSmartPointer<vtkCellArray> cells;  // n_cells VTK_VERTEX cells
   vtkSmartPointer<vtkUnsignedCharArray> types;
   Index n_cells = -1;
@@ -145,10 +148,10 @@ void check_sizes(const Particles<Dim>& ps) {
   check("h", ps.h.size());
   check("c", ps.c.size());
   check("flags", ps.flags.size());
+  check("id", ps.id.size());
+  const auto& standard = frame_field_names();
   for (const auto& [name, f] : ps.fields) {
-    static constexpr std::array<const char*, 8> kStandard = {"velocity", "rho", "p", "u",
-                                                             "h",        "m",   "c", "flags"};
-    if (std::find(kStandard.begin(), kStandard.end(), name) != kStandard.end()) {
+    if (std::find(standard.begin(), standard.end(), name) != standard.end()) {
       throw std::invalid_argument("extra field '" + name + "' clashes with a standard array");
     }
     check(name, f.size());
@@ -157,6 +160,7 @@ void check_sizes(const Particles<Dim>& ps) {
 
 template <int Dim>
 vtkSmartPointer<vtkUnstructuredGrid> particle_grid(const Particles<Dim>& ps, double t,
+                                                   const std::vector<std::string>& fields,
                                                    detail::VtkFrameBuffers& buf) {
   check_sizes(ps);
   const Index n = ps.n_owned;
@@ -186,16 +190,28 @@ vtkSmartPointer<vtkUnstructuredGrid> particle_grid(const Particles<Dim>& ps, dou
   grid->SetCells(buf.types, buf.cells);
 
   vtkPointData* pd = grid->GetPointData();
-  pd->AddArray(padded<Dim>(buf.velocity, "velocity", ps.v, n));
-  pd->AddArray(wrap<vtkDoubleArray>("rho", ps.rho.data(), n));
-  pd->AddArray(wrap<vtkDoubleArray>("p", ps.p.data(), n));
-  pd->AddArray(wrap<vtkDoubleArray>("u", ps.u.data(), n));
-  pd->AddArray(wrap<vtkDoubleArray>("h", ps.h.data(), n));
-  pd->AddArray(wrap<vtkDoubleArray>("m", ps.m.data(), n));
-  pd->AddArray(wrap<vtkDoubleArray>("c", ps.c.data(), n));
-  pd->AddArray(wrap<vtkIntArray>("flags", ps.flags.data(), n));
-  for (const auto& [name, f] : ps.fields)
-    pd->AddArray(wrap<vtkDoubleArray>(name.c_str(), f.data(), n));
+  const auto wanted = [&](const char* name) {
+    return std::find(fields.begin(), fields.end(), name) != fields.end();
+  };
+  if (wanted("velocity")) pd->AddArray(padded<Dim>(buf.velocity, "velocity", ps.v, n));
+  for (auto [name, a] : {std::pair{"rho", &ps.rho},
+                         {"p", &ps.p},
+                         {"u", &ps.u},
+                         {"h", &ps.h},
+                         {"m", &ps.m},
+                         {"c", &ps.c}})
+    if (wanted(name)) pd->AddArray(wrap<vtkDoubleArray>(name, a->data(), n));
+  if (wanted("flags")) pd->AddArray(wrap<vtkIntArray>("flags", ps.flags.data(), n));
+  if (wanted("id")) {
+    buf.id->SetName("id");
+    buf.id->SetNumberOfTuples(n);  // keeps the allocation when n is unchanged
+    std::copy_n(ps.id.data(), n, buf.id->GetPointer(0));
+    buf.id->Modified();
+    pd->AddArray(buf.id);
+  }
+  if (wanted("extra"))
+    for (const auto& [name, f] : ps.fields)
+      pd->AddArray(wrap<vtkDoubleArray>(name.c_str(), f.data(), n));
 
   vtkNew<vtkDoubleArray> time;
   time->SetName("TIME");
@@ -314,8 +330,16 @@ std::string frame_name(std::size_t k) {
 }  // namespace
 
 template <int Dim>
-VtkOutput<Dim>::VtkOutput(std::string dir, VtkEncoding enc)
-    : dir_(std::move(dir)), enc_(enc), buffers_(std::make_unique<detail::VtkFrameBuffers>()) {
+VtkOutput<Dim>::VtkOutput(std::string dir, VtkEncoding enc, std::vector<std::string> fields)
+    : dir_(std::move(dir)),
+      enc_(enc),
+      fields_(std::move(fields)),
+      buffers_(std::make_unique<detail::VtkFrameBuffers>()) {
+  const auto& names = frame_field_names();
+  for (const auto& f : fields_)
+    if (std::find(names.begin(), names.end(), f) == names.end())
+      throw std::invalid_argument("unknown frame field '" + f + "' (valid: " + join(names) + ")");
+  if (fields_.empty()) fields_ = names;
   ensure_dir();
 }
 
@@ -339,7 +363,7 @@ void VtkOutput<Dim>::write_frame(const Particles<Dim>& ps, double t) {
   const std::string path = (std::filesystem::path(dir_) / frame_name(times_.size())).string();
   write_atomically(path, [&](const std::string& tmp) {
     if (!buffers_) buffers_ = std::make_unique<detail::VtkFrameBuffers>();  // moved from
-    const auto grid = particle_grid(ps, t, *buffers_);
+    const auto grid = particle_grid(ps, t, fields_, *buffers_);
     write_grid(grid, tmp, enc_);
   });
   times_.push_back(t);  // the frame is complete: list it from now on
