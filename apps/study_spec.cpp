@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cspm/deck.hpp>
 #include <cspm/errors.hpp>
+#include <cspm/postprocessor.hpp>
+#include <cspm/registry.hpp>
+#include <cspm/simulation.hpp>
 #include <filesystem>
 #include <set>
 
@@ -121,14 +124,26 @@ std::vector<std::map<std::string, std::string>> read_excludes(const Deck& f,
   return out;
 }
 
-Charts read_charts(const Deck& f, const std::vector<Axis>& axes) {
+/// The columns the postprocessors add to study.csv: the built-in ones and those of the plugin
+/// libraries the study's deck loads ([plugins]).
+std::vector<std::string> study_columns(const std::string& deck) {
+  load_plugins(Deck::load(deck));
+  const Registry& reg = Registry::instance();
+  std::vector<std::string> out;
+  for (const auto& name : reg.names(FamilyOf<Postprocessor>::name))
+    for (const auto& c : reg.find(FamilyOf<Postprocessor>::name, name)->study_columns)
+      if (std::find(out.begin(), out.end(), c.name) == out.end()) out.push_back(c.name);
+  return out;
+}
+
+Charts read_charts(const Deck& f, const std::vector<Axis>& axes, const std::string& deck) {
   Charts c;
   if (!f.has_section("charts")) return c;
   const std::vector<std::string> kinds = {"pareto", "convergence", "reflection", "stability"};
   const std::vector<std::string> keys = {"kinds", "resolution", "multiplier",
                                          "scene", "error",      "reference"};
-  const std::vector<std::string> errors = {"l1_rho", "l1_v",           "l1_p",
-                                           "l1_u",   "radial_p_error", "shock_radius_error"};
+  const std::vector<std::string> errors =
+      f.has("charts", "error") ? study_columns(deck) : std::vector<std::string>{};
   std::vector<std::string> names;
   for (const auto& a : axes) names.push_back(a.name);
   for (const auto& k : f.keys("charts")) {
@@ -224,7 +239,7 @@ Spec load_spec(const std::string& path) {
       throw InputError(f.where(s) + ": axis '" + s.substr(5) + "' is not in [study] axes (" +
                        join(spec.axes) + ")");
   const auto excludes = read_excludes(f, axes);
-  spec.charts = read_charts(f, axes);
+  spec.charts = read_charts(f, axes, base);
 
   // The product of the axes, the first axis outermost; exclusions dropped.
   std::vector<std::size_t> at(axes.size(), 0);

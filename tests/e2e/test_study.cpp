@@ -136,6 +136,9 @@ TEST(Study, BadStudyFilesAreClearErrors) {
   fails(tiny_study("exclude = methd=none"), "Did you mean 'method'?");
   fails(tiny_study("exclude = method=nne"), "Valid value of axis methods are: (cspm-av, none)");
   fails(tiny_study() + "[charts]\nkinds = paretto\n", "Did you mean 'pareto'?");
+  // The error columns are the postprocessors' study columns, from the registry.
+  fails(tiny_study() + "[charts]\nerror = l1_rh\n", "Did you mean 'l1_rho'?");
+  EXPECT_NE(out.find("shock_radius_error"), std::string::npos) << out;
   fails("[study]\ndeck = nowhere.ini\n", "deck 'nowhere.ini' not found");
   fails(tiny_study() + "[axis.extra]\nx = a.b=c\n", "axis 'extra' is not in [study] axes");
   fails(tiny_study() + "[output]\n", "tiny.ini:13: [output]: unknown section [output]");
