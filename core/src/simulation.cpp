@@ -68,10 +68,11 @@ class Simulation {
     rate_search_.emplace(s_.mirror_ghosts, *model_.search, *model_.kernel, s_.neighbour_skin,
                          setup_.walls);
     for (const auto& st : model_.stabilizers)
-      if (st->step_neighbours())
-        own_sets_.push_back({st.get(), std::make_unique<WallNeighbours<Dim>>(
-                                           s_.mirror_ghosts, *model_.search, *model_.kernel,
-                                           s_.neighbour_skin, setup_.walls)});
+      if (const auto req = st->step_neighbours())  // asked once (stabilizer.hpp)
+        own_sets_.push_back(
+            {st.get(), *req,
+             std::make_unique<WallNeighbours<Dim>>(s_.mirror_ghosts, *model_.search, *model_.kernel,
+                                                   s_.neighbour_skin, setup_.walls)});
     close(ps_);
     if (!model_.postprocessors_listed)
       model_.postprocessors = Model<Dim>::make_postprocessors(
@@ -343,8 +344,7 @@ class Simulation {
       st.after_step(ps_, Neighbours<Dim>{}, ctx_);
       return;
     }
-    const NeighbourRequest req = *st.step_neighbours();
-    own->search->build(ps_, ctx_.t + ctx_.dt, req.scale, req.what, own_nb_);
+    own->search->build(ps_, ctx_.t + ctx_.dt, own->request.scale, own->request.what, own_nb_);
     st.after_step(ps_, own_nb_.view(), ctx_);
     internal::resize_ghosts(ps_, 0);
   }
@@ -450,6 +450,7 @@ class Simulation {
   /// one smoothing-length scale).
   struct OwnSet {
     const Stabilizer<Dim>* stabilizer;
+    NeighbourRequest request;
     std::unique_ptr<WallNeighbours<Dim>> search;
   };
   std::vector<OwnSet> own_sets_;

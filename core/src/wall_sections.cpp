@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cspm/errors.hpp>
 #include <sstream>
+#include <stdexcept>
 
 namespace cspm {
 
@@ -68,7 +69,13 @@ template <int Dim>
 std::vector<std::vector<std::string>> apply_wall_sections(
     const Deck& deck, std::vector<Wall<Dim>>& walls, const std::vector<std::string>& treatments) {
   std::vector<std::string> scene_names;
-  for (const auto& w : walls) scene_names.push_back(w.name);
+  for (const auto& w : walls) {
+    // A scene's fault, not the deck's: its walls must be addressable by [wall.NAME].
+    if (!valid_name(w.name) || std::count(scene_names.begin(), scene_names.end(), w.name))
+      throw std::logic_error("the scene's wall name '" + w.name +
+                             "' is empty, repeated or not made of letters, digits, '_', '-'");
+    scene_names.push_back(w.name);
+  }
   std::vector<std::vector<std::string>> of(walls.size(), treatments);
   const ParamList specs = wall_params(Dim);
   for (const auto& section : deck.sections()) {

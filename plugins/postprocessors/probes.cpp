@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cspm/atomic_file.hpp>
 #include <cspm/errors.hpp>
@@ -22,6 +23,9 @@ namespace cspm {
 namespace {
 
 constexpr const char* kFields[] = {"rho", "p", "u", "c", "vx", "vy", "vz"};
+/// The most points a line may have: far more than a CSV column per point is good for, and few
+/// enough that a mistyped count is an error rather than memory exhausted.
+constexpr long kMaxLinePoints = 100000;
 
 /// The words of `text` between white space and ';' (a ';' after a space starts an INI comment,
 /// so the deck may only have one right after a word).
@@ -106,10 +110,12 @@ class Probes : public Postprocessor<Dim> {
     for (std::size_t k = 0; k < l.size(); k += 3) {
       const Vec<Dim> a = point<Dim>(l[k], "lines"), b = point<Dim>(l[k + 1], "lines");
       char* end = nullptr;
+      errno = 0;
       const long n = std::strtol(l[k + 2].c_str(), &end, 10);
-      if (*end != '\0' || n < 2)
+      if (*end != '\0' || errno != 0 || n < 2 || n > kMaxLinePoints)
         throw InputError("[postprocessor.probes] lines: the point count '" + l[k + 2] +
-                         "' of line " + std::to_string(k / 3 + 1) + " is not an integer >= 2");
+                         "' of line " + std::to_string(k / 3 + 1) + " is not an integer in [2, " +
+                         std::to_string(kMaxLinePoints) + "]");
       for (long i = 0; i < n; ++i) points_.push_back(a + (b - a) * (double(i) / double(n - 1)));
     }
     for (const auto& f : fields_) {
@@ -169,8 +175,11 @@ class Probes : public Postprocessor<Dim> {
   using Cell = std::array<long, 3>;
 
   Cell cell_of(const Vec<Dim>& x, double size) const {
+    // Far-away points share the outermost cells: a long cannot hold floor(1e20 / 0.05).
+    constexpr double kMaxCell = 1e15;
     Cell c{0, 0, 0};
-    for (int d = 0; d < Dim; ++d) c[std::size_t(d)] = long(std::floor(x[d] / size));
+    for (int d = 0; d < Dim; ++d)
+      c[std::size_t(d)] = long(std::clamp(std::floor(x[d] / size), -kMaxCell, kMaxCell));
     return c;
   }
 

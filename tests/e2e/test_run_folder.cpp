@@ -190,16 +190,16 @@ TEST(RunFolder, UnknownOutputFieldNamesFileLineValidNamesAndClosest) {
 // A run stopped by a signal keeps what it had logged: each line is flushed when logged.
 TEST(RunFolder, KilledRunKeepsItsLog) {
   const std::string dir = test::scratch_dir("run_killed_log");
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-  const std::string after = "6";
-#else
-  const std::string after = "1.5";
-#endif
-  test::run_command("timeout -s KILL " + after + " " + std::string(CSPM_PROGRAM) + " run " +
-                    kDecks + "shock_tube_1d.ini -o " + dir +
+  // Killed once the log says the run started (however slow the machine), at most after 60 s.
+  test::run_command("(" + std::string(CSPM_PROGRAM) + " run " + kDecks + "shock_tube_1d.ini -o " +
+                    dir +
                     " --no-progress -q --threads 1 --set simulation.t_end=1000"
                     " --set output.frames=false --set scene.particles=3200,800"
-                    " --set simulation.dt=0.00004");
+                    " --set simulation.dt=0.00004 & pid=$!; for i in $(seq 1200); do"
+                    " grep -qs 'running 4000 particles' " +
+                    dir +
+                    "/run.log && break;"
+                    " sleep 0.05; done; sleep 0.2; kill -KILL $pid; wait $pid) 2>/dev/null");
   EXPECT_FALSE(fs::exists(dir + "/summary.json"));  // killed, not finished
   const std::string log = test::read_text(dir + "/run.log");
   EXPECT_TRUE(has(log, "running 4000 particles")) << log;

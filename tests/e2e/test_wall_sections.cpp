@@ -156,10 +156,10 @@ TEST(WallSections, ThePerWallDeckRunsWithItsTreatmentsListed) {
                                          "--set output.times=0.05",
                                      &log);
   ASSERT_EQ(code, 0) << log;
-  const std::string summary = test::read_text(dir + "/summary.json");
-  EXPECT_NE(summary.find("\"zero_normal_velocity_normal_velocity_corrections\""),
-            std::string::npos);
-  EXPECT_NE(summary.find("\"modified_equations_gradients_replaced\""), std::string::npos);
+  pt::ptree t;
+  pt::read_json(dir + "/summary.json", t);
+  EXPECT_GT(t.get<double>("statistics.zero_normal_velocity_normal_velocity_corrections"), 0);
+  EXPECT_GT(t.get<double>("statistics.modified_equations_gradients_replaced"), 0);
 }
 
 }  // namespace

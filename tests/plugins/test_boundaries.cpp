@@ -171,3 +171,37 @@ TEST(BoundaryModifiedEquations, ZeroNormalGuardOnlyStopsParticlesAboutToCross) {
 
 }  // namespace
 }  // namespace cspm
+
+namespace cspm {
+namespace {
+
+TEST(BoundaryImpact, RestitutionAndFrictionActOnTheRelativeVelocity) {
+  // Wall at x = 0.303 after the step, moving at vx = 0.3. Particle 0 approaches at relative
+  // normal speed -1.3 with a tangential velocity 0.5; particle 1 crossed the wall by 0.013.
+  Treated r("impact", "restitution = 0.5\nfriction = 0.1", wall_2d(0.3));
+  auto ps = particles({{0.35, 0}, {0.29, 0}, {0.9, 0}}, {{-1, 0.5}, {-1, 0.05}, {-1, 0}});
+  r.treatment->after_step(ps, r.ctx);
+  // Normal: -e x (-1.3) = 0.65 relative, 0.95 absolute. Tangential: loses mu (1 + e) 1.3 =
+  // 0.195 (particle 0), or all of it when that is more (particle 1: 0.05 < 0.195).
+  EXPECT_NEAR(ps.v(0, 0), 0.3 + 0.65, 1e-14);
+  EXPECT_NEAR(ps.v(1, 0), 0.5 - 0.195, 1e-14);
+  EXPECT_NEAR(ps.v(1, 1), 0.0, 1e-15);
+  EXPECT_NEAR(ps.x(0, 1), 0.303 + 0.5 * 0.013, 1e-14);  // put back at e x its depth
+  EXPECT_EQ(ps.v.col(2), Vec<2>(-1, 0));                // far from the wall: untouched
+  EXPECT_EQ(ps.flags[0] & kFlagBoundary, kFlagBoundary);
+}
+
+TEST(BoundaryImpact, ElasticImpactIsImpactWithEOneMuZeroBitForBit) {
+  Treated a("impact", "", wall_2d(0.3)), b("elastic_impact", "", wall_2d(0.3));
+  auto pa = particles({{0.35, 0.1}, {0.29, 0}, {0.31, 0}}, {{-1, 0.5}, {-0.7, 0.2}, {0.4, 0}});
+  auto pb = pa;
+  a.treatment->after_step(pa, a.ctx);
+  b.treatment->after_step(pb, b.ctx);
+  EXPECT_EQ(pa.v, pb.v);
+  EXPECT_EQ(pa.x, pb.x);
+  EXPECT_EQ(a.treatment->statistics().at("impact_impacts"),
+            b.treatment->statistics().at("elastic_impact_impacts"));
+}
+
+}  // namespace
+}  // namespace cspm

@@ -174,7 +174,9 @@ TEST(Probes, BadPointsLinesAndFieldsAreInputErrors) {
             std::string::npos);
   EXPECT_NE(message("lines = 0,0 1,0").find("is not a list of 'start end N' triples"),
             std::string::npos);
-  EXPECT_NE(message("lines = 0,0 1,0 1").find("'1' of line 1 is not an integer >= 2"),
+  EXPECT_NE(message("lines = 0,0 1,0 1").find("'1' of line 1 is not an integer in [2, 100000]"),
+            std::string::npos);
+  EXPECT_NE(message("lines = 0,0 1,0 100000000000").find("is not an integer in [2, 100000]"),
             std::string::npos);
   EXPECT_NE(message("fields = p vz").find("'vz' needs a dimension above 2"), std::string::npos);
 }

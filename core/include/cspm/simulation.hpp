@@ -43,8 +43,9 @@ void load_plugins(const Deck& deck);
 /// summary line, then one line per wall (geometry, motion, treatments). Throws InputError.
 std::string check_deck(const Deck& deck);
 /// Runs the deck. Throws InputError for bad input; an unstable run returns status "unstable".
-/// With write_output, the output folder gets run.log (the log at info level, from the start)
-/// besides the files of docs/user/outputs.md.
+/// With write_output, the output folder gets run.log (the log at info level, from the moment
+/// the plugins are loaded and the core's settings read) besides the files of
+/// docs/user/outputs.md.
 RunResult run_deck(const Deck& deck, const RunOptions& options);
 
 }  // namespace cspm

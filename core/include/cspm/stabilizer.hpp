@@ -26,9 +26,9 @@ class Stabilizer {
   /// Adds terms to out.dv and out.du of owned particles.
   virtual void add_rates(const Particles<Dim>& /*ps*/, const Neighbours<Dim>& /*nb*/,
                          Rates<Dim>& /*out*/, const StepContext<Dim>& /*ctx*/) {}
-  /// The neighbour set after_step needs, if any. The run builds it at the end of the step with
-  /// the walls applied as in the rates: mirror ghosts in ps behind n_owned, no pair through a
-  /// plate.
+  /// The neighbour set after_step needs, if any: asked once, when the run is set up. The run
+  /// builds it at the end of every step with the walls applied as in the rates: mirror ghosts
+  /// in ps behind n_owned, no pair through a plate.
   virtual std::optional<NeighbourRequest> step_neighbours() const { return std::nullopt; }
   /// Corrects the state of the owned particles after a completed step; nb is the set
   /// step_neighbours asked for (else empty).
