@@ -4,6 +4,8 @@
 #include <cspm/plugin.hpp>
 #include <cspm/stabilizer.hpp>
 
+#include "viscosity_switch.hpp"
+
 namespace cspm {
 namespace {
 
@@ -12,17 +14,50 @@ class ArtificialViscosity : public Stabilizer<Dim> {
  public:
   static ParamList params() {
     ParamList p;
-    p.real("alpha", 1.0, "Linear (bulk) viscosity coefficient alpha of Eq. 28").min(0);
+    p.real("alpha", 1.0,
+           "Linear (bulk) viscosity coefficient alpha of Eq. 28 (with a switch: its maximum)")
+        .min(0);
     p.real("beta", 1.0, "Quadratic (von Neumann-Richtmyer) coefficient beta of Eq. 28").min(0);
     p.real("eta2", 0.01, "eta^2 of Eq. 29, keeps phi finite for close particles").positive();
+    ViscositySwitch::declare(p);
     return p;
   }
   explicit ArtificialViscosity(const Params& p)
-      : alpha_(p.real("alpha")), beta_(p.real("beta")), eta2_(p.real("eta2")) {}
+      : alpha_(p.real("alpha")),
+        beta_(p.real("beta")),
+        eta2_(p.real("eta2")),
+        switch_(p, "artificial_viscosity_alpha") {}
+
+  void initialize(Particles<Dim>& ps, const StepContext<Dim>&) override { switch_.initialize(ps); }
 
   void add_rates(const Particles<Dim>& ps, const Neighbours<Dim>& nb, Rates<Dim>& out,
                  const StepContext<Dim>&) override {
+    if (!switch_.on()) return add<false>(ps, nb, out, nullptr);
+    switch_.record(out, ps.n_owned);
+    add<true>(ps, nb, out, switch_.alpha(ps));
+  }
+
+  void after_step(Particles<Dim>& ps, const Neighbours<Dim>&,
+                  const StepContext<Dim>& ctx) override {
+    if (switch_.on()) switch_.advance(ps, ctx.dt);
+  }
+
+  std::map<std::string, double> statistics() const override {
+    std::map<std::string, double> s;
+    switch_.statistics("artificial_viscosity", s);
+    return s;
+  }
+
+ private:
+  /// The sums; with the switch (METHOD.md section 8.3), alpha_ij = (alpha_i + alpha_j) / 2
+  /// (symmetric: Pi_ij = Pi_ji keeps momentum and energy conserved) and beta scaled with it;
+  /// `alpha` null: alpha_max everywhere (the switch before its field exists). A template: the
+  /// paper's path (no switch) keeps its loop as it was.
+  template <bool Switched>
+  void add(const Particles<Dim>& ps, const Neighbours<Dim>& nb, Rates<Dim>& out,
+           const double* alpha) {
     const Index n = ps.n_owned;
+    const double beta_per_alpha = alpha_ > 0 ? beta_ / alpha_ : 0;
     for_each_particle(n, [&](Index i) {
       Vec<Dim> dv = Vec<Dim>::Zero();
       double du = 0;
@@ -34,10 +69,15 @@ class ArtificialViscosity : public Stabilizer<Dim> {
         if (vx >= 0) continue;
         const double h = 0.5 * (ps.h[i] + ps.h[j]);
         const double cbar = 0.5 * (ps.c[i] + ps.c[j]), rhobar = 0.5 * (ps.rho[i] + ps.rho[j]);
+        double a = alpha_, b = beta_;
+        if constexpr (Switched) {
+          a = alpha ? 0.5 * (alpha[i] + alpha[j]) : alpha_;
+          b = alpha_ > 0 ? a * beta_per_alpha : beta_;
+        }
         // phi = h vx / q, pi_ij = (-alpha cbar phi + beta phi^2) / rhobar, with one division
         // (two dependent ones would make the loop wait on the divider)
         const double q = dx.squaredNorm() + eta2_ * h * h, hv = h * vx;
-        const double pi_ij = hv * (beta_ * hv - alpha_ * cbar * q) / (q * q * rhobar);
+        const double pi_ij = hv * (b * hv - a * cbar * q) / (q * q * rhobar);
         const Vec<Dim> g = dx * pair.dwdr_r();
         dv -= ps.m[j] * pi_ij * g;
         du += 0.5 * ps.m[j] * pi_ij * vij.dot(g);
@@ -47,8 +87,8 @@ class ArtificialViscosity : public Stabilizer<Dim> {
     });
   }
 
- private:
   double alpha_, beta_, eta2_;
+  ViscositySwitch switch_;
 };
 
 }  // namespace
