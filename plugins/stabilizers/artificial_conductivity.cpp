@@ -40,22 +40,23 @@ class ArtificialConductivity : public Stabilizer<Dim> {
     for_each_particle(n, [&](Index i) {
       double du = 0;
       const double ui = ps.u[i];
+      // Per pair v_sig F_ij / rhobar with one square root and one division: F_ij = r dW/dr / r
+      // (dwdr_r), so v_sig F_ij = |v_ij . x_ij| dwdr_r (velocity) or
+      // sqrt(|p_i - p_j| r^2 / rhobar) dwdr_r (pressure). No test of u_i = u_j: its term is an
+      // exact 0 anyway, and the loop keeps no branch.
       for (const auto pair : nb.row(i)) {
         const Index j = pair.j();
         const double uij = ui - ps.u[j];
-        if (uij == 0) continue;  // a uniform u: exactly no term (not a 0 x inf risk either)
-        const double rhobar = 0.5 * (ps.rho[i] + ps.rho[j]);
+        const double inv_rhobar = 2 / (ps.rho[i] + ps.rho[j]);
         const Vec<Dim> dx = pair.dx();
-        const double r = std::sqrt(dx.squaredNorm());
-        double vsig;
-        if (velocity_signal_)
-          vsig = r > 0 ? std::abs((ps.v.col(i) - ps.v.col(j)).dot(dx)) / r : 0.0;
-        else
-          vsig = std::sqrt(std::abs(ps.p[i] - ps.p[j]) / rhobar);
-        const double f = r * pair.dwdr_r();  // F_ij = dW/dr <= 0
-        // (u_i - u_j) F_ij <= 0 for u_i > u_j: the hotter particle of the pair cools
-        du += ps.m[j] * alpha_u_ * vsig * uij * f / rhobar;
+        const double vsig_r =
+            velocity_signal_
+                ? std::abs((ps.v.col(i) - ps.v.col(j)).dot(dx))
+                : std::sqrt(std::abs(ps.p[i] - ps.p[j]) * dx.squaredNorm() * inv_rhobar);
+        // (u_i - u_j) F_ij <= 0 for u_i > u_j (dwdr_r <= 0): the hotter particle cools
+        du += ps.m[j] * vsig_r * pair.dwdr_r() * uij * inv_rhobar;
       }
+      du *= alpha_u_;
       out.du[i] += du;
     });
   }

@@ -108,11 +108,11 @@ class ReconstructedViscosity : public Stabilizer<Dim> {
         double rec = 0;
         if (j < n) {
           rec = limited(dx.dot(gi * dx), dx.dot(grad[j] * dx));
-          if (eta_crit_ > 0 && rec != 0) {
-            const double eta = std::sqrt(dx.squaredNorm()) /
-                               std::max(spacing_[std::size_t(i)], spacing_[std::size_t(j)]);
-            if (eta < eta_crit_) {
-              const double f = (eta - eta_crit_) / eta_fold_;
+          if (eta_crit_ > 0 && rec != 0) {  // compared squared: the root for close pairs only
+            const double dn = std::max(spacing_[std::size_t(i)], spacing_[std::size_t(j)]);
+            const double r2 = dx.squaredNorm();
+            if (r2 < eta_crit_ * eta_crit_ * dn * dn) {
+              const double f = (std::sqrt(r2) / dn - eta_crit_) / eta_fold_;
               rec *= std::exp(-f * f);
             }
           }
