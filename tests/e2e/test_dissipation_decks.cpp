@@ -1,0 +1,81 @@
+// End to end with issue 29's dissipation plugins (METHOD.md section 8) on the 1D tube: the shipped
+// conductivity decks' accuracy and energy balance, and thread independence of all three.
+#include <gtest/gtest.h>
+
+#include <boost/property_tree/json_parser.hpp>
+#include <string>
+
+#include "support.hpp"
+
+namespace cspm {
+namespace {
+
+namespace pt = boost::property_tree;
+const std::string kDecks = std::string(CSPM_SOURCE_DIR) + "/share/decks/";
+
+int run(const std::string& deck, const std::string& dir, const std::string& args = "") {
+  return test::run_command(std::string(CSPM_PROGRAM) + " run " + kDecks + deck + " -o " + dir +
+                           " --no-progress -q " + args);
+}
+
+pt::ptree summary(const std::string& dir) {
+  pt::ptree t;
+  pt::read_json(dir + "/summary.json", t);
+  return t;
+}
+
+TEST(DissipationDecks, ConductivityDeckMatchesItsValidation) {
+  // docs/validation/accuracy_tube.md: 5.47e-3 at 400 particles with the deck's dt (the
+  // recommended deck: 5.39e-3). Bound 5.7e-3: 4 % above, so a change that spreads the contact
+  // (the pressure signal gives 6.0e-3) fails; the energy drift stays that of the viscosity
+  // alone (|drift| 1.7e-5 there), the conductivity conserving it pairwise: bound 1e-4.
+  const std::string dir = test::scratch_dir("tube_conductivity");
+  ASSERT_EQ(run("shock_tube_1d_conductivity.ini", dir), 0);
+  const auto s = summary(dir);
+  EXPECT_EQ(s.get<std::string>("status"), "completed");
+  const double e = s.get<double>("exact_riemann.mean_abs_error.rho");
+  std::printf("cspm + av + conductivity: mean |rho - rho_exact| over |x| <= 0.35 = %.4g\n", e);
+  EXPECT_LE(e, 5.7e-3);
+  EXPECT_LT(std::abs(s.get<double>("conservation.energy.relative_drift")), 1e-4);
+}
+
+TEST(DissipationDecks, FixedWallConductivityDeckKeepsTheReflectedPressure) {
+  // docs/validation/accuracy_tube.md: at 1600 particles (cfl 0.2) p2/p1 = 2.1611 against the
+  // exact 2.1610 (the viscosity alone: 2.1673) and an energy drift of 6e-6 (alone: 1.2e-3).
+  // Bounds 1.5e-3 and 4e-4: several times the measured, below what the viscosity alone gives.
+  const std::string dir = test::scratch_dir("fixed_wall_conductivity");
+  ASSERT_EQ(run("shock_tube_1d_fixed_wall_conductivity.ini", dir,
+                "--set simulation.dt= --set simulation.cfl=0.2 --set 'scene.particles=1280 320' "
+                "--set output.times="),
+            0);
+  const auto s = summary(dir);
+  EXPECT_EQ(s.get<std::string>("status"), "completed");
+  const double ratio = s.get<double>("reflection_probe.p2_over_p1_measured");
+  std::printf("fixed wall, av + conductivity, 1600 particles: p2/p1 = %.5f (exact 2.16104)\n",
+              ratio);
+  EXPECT_NEAR(ratio, 2.16104, 1.5e-3);
+  EXPECT_LT(std::abs(s.get<double>("conservation.energy.relative_drift")), 4e-4);
+}
+
+TEST(DissipationDecks, OneAndTwoThreadsGiveTheSameFile) {
+  // The reconstructed viscosity with its switch and the conductivity: each particle's sums are
+  // formed by one thread in row order and the switch's statistics by reduce, so final.csv is
+  // the same byte for byte.
+  const std::string a = test::scratch_dir("dissipation_t1"),
+                    b = test::scratch_dir("dissipation_t2");
+  const std::string set =
+      "--set 'stabilizers.list=initial_smoothing reconstructed_viscosity artificial_conductivity' "
+      "--set stabilizer.reconstructed_viscosity.switch=morris_monaghan ";
+  ASSERT_EQ(run("shock_tube_1d.ini", a, set + "--threads 1"), 0);
+  ASSERT_EQ(run("shock_tube_1d.ini", b, set + "--threads 2"), 0);
+  const std::string csv = test::read_text(a + "/final.csv");
+  ASSERT_GT(csv.size(), 1000u);
+  EXPECT_EQ(csv, test::read_text(b + "/final.csv"));
+  const auto sa = summary(a), sb = summary(b);
+  EXPECT_EQ(sa.get<double>("statistics.reconstructed_viscosity_switch_mean_alpha"),
+            sb.get<double>("statistics.reconstructed_viscosity_switch_mean_alpha"));
+  EXPECT_GT(sa.get<double>("statistics.reconstructed_viscosity_switch_max_alpha"), 0.1);
+}
+
+}  // namespace
+}  // namespace cspm
