@@ -1,5 +1,5 @@
-// End to end with issue 29's dissipation plugins (METHOD.md section 8) on the 1D tube: the shipped
-// conductivity decks' accuracy and energy balance, and thread independence of all three.
+// End to end with issue 29's plugins (METHOD.md section 8) on the 1D tube: the shipped conductivity
+// and conservative decks' accuracy and energy balance, thread independence of the dissipation.
 #include <gtest/gtest.h>
 
 #include <boost/property_tree/json_parser.hpp>
@@ -57,6 +57,23 @@ TEST(DissipationDecks, FixedWallConductivityDeckKeepsTheReflectedPressure) {
   EXPECT_LT(std::abs(s.get<double>("conservation.energy.relative_drift")), 4e-4);
 }
 
+TEST(DissipationDecks, ConservativeDeckConservesEnergy) {
+  // The issue's bound for the conservative approximation is an energy drift <= 1e-4 on the
+  // tube; the semi-discrete equations conserve it exactly (METHOD.md Eq. K4), so what is left is
+  // SSP-RK3's error: 1.7e-7 measured. Bound 1e-6: 6 x that, and 17 x below CSPM's 1.7e-5 on the
+  // same deck. Accuracy: 5.68e-3 measured (docs/validation/accuracy_tube.md), bound 4 % above.
+  const std::string dir = test::scratch_dir("tube_conservative");
+  ASSERT_EQ(run("shock_tube_1d_conservative.ini", dir), 0);
+  const auto s = summary(dir);
+  EXPECT_EQ(s.get<std::string>("status"), "completed");
+  const double drift = s.get<double>("conservation.energy.relative_drift");
+  const double e = s.get<double>("exact_riemann.mean_abs_error.rho");
+  std::printf("conservative_cspm + av: energy drift %.3g, mean |rho - rho_exact| %.4g\n", drift, e);
+  EXPECT_LT(std::abs(drift), 1e-6);
+  EXPECT_LE(e, 5.9e-3);
+  EXPECT_EQ(s.get<double>("statistics.conservative_cspm_fallbacks_total"), 0.0);
+}
+
 TEST(DissipationDecks, OneAndTwoThreadsGiveTheSameFile) {
   // The reconstructed viscosity with its switch and the conductivity: each particle's sums are
   // formed by one thread in row order and the switch's statistics by reduce, so final.csv is
@@ -75,6 +92,12 @@ TEST(DissipationDecks, OneAndTwoThreadsGiveTheSameFile) {
   EXPECT_EQ(sa.get<double>("statistics.reconstructed_viscosity_switch_mean_alpha"),
             sb.get<double>("statistics.reconstructed_viscosity_switch_mean_alpha"));
   EXPECT_GT(sa.get<double>("statistics.reconstructed_viscosity_switch_max_alpha"), 0.1);
+  // The conservative approximation's two passes likewise.
+  const std::string c = test::scratch_dir("conservative_t1"),
+                    d = test::scratch_dir("conservative_t2");
+  ASSERT_EQ(run("shock_tube_1d_conservative.ini", c, "--threads 1"), 0);
+  ASSERT_EQ(run("shock_tube_1d_conservative.ini", d, "--threads 2"), 0);
+  EXPECT_EQ(test::read_text(c + "/final.csv"), test::read_text(d + "/final.csv"));
 }
 
 }  // namespace

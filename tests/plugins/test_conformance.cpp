@@ -372,7 +372,17 @@ INSTANTIATE_TEST_SUITE_P(Conformance, EosConformance, testing::ValuesIn(cases("e
 // exact (round-off) for linear fields in the interior of a regular lattice; one not listed must
 // still give a constant field zero gradient there and a linear field within the lattice's
 // consistency error. A new approximation that claims exactness goes into the table.
-const std::set<std::string> kLinearExact = {"cspm"};  // Eq. 24-27: M_i^-1 b_i
+const std::set<std::string> kLinearExact = {"cspm",                // Eq. 24-27: M_i^-1 b_i
+                                            "conservative_cspm"};  // K1-K4, regular lattice
+// How many kernel supports from the lattice's edges the interior begins: one for a gradient
+// from particle i's own sums; two for one whose pair terms also use the neighbour's correction
+// (conservative_cspm's G_ij = (ghat_ij - ghat_ji)/2: a neighbour next to an edge has a
+// one-sided support, and in the pairwise pressure sum that reads as the free surface's push).
+const std::map<std::string, int> kInteriorDepth = {{"conservative_cspm", 2}};
+int interior_depth(const std::string& name) {
+  const auto it = kInteriorDepth.find(name);
+  return it == kInteriorDepth.end() ? 1 : it->second;
+}
 
 TEST(Conformance, ApproximationClaimsNameRegisteredPlugins) {
   test::load_plugins();
@@ -383,20 +393,26 @@ TEST(Conformance, ApproximationClaimsNameRegisteredPlugins) {
 class ApproximationConformance : public testing::TestWithParam<Case> {};
 
 /// A regular lattice (spacing 0.1, h = 1.3 spacings as in the decks, uniform density) with its
-/// neighbours and pair data, and which particles' supports lie inside it.
+/// neighbours and pair data, and which particles lie `depth` kernel supports inside it (each
+/// further support adds 6 spacings per axis, so the interior keeps as many particles).
 template <int Dim>
 struct LatticeScene {
-  static constexpr int kPerAxis = Dim == 1 ? 30 : Dim == 2 ? 14 : 9;
-  Particles<Dim> ps = test::lattice<Dim>(kPerAxis, 0.1, 1.3);
+  const int per_axis;
+  Particles<Dim> ps;
   NeighbourStore<Dim> nb;
   std::vector<bool> interior;
 
-  LatticeScene() {
+  explicit LatticeScene(int depth = 1)
+      : per_axis((Dim == 1   ? 30
+                  : Dim == 2 ? 14
+                             : 9) +
+                 6 * (depth - 1)),
+        ps(test::lattice<Dim>(per_axis, 0.1, 1.3)) {
     const auto kernel = test::make<Kernel, Dim>(kKernel);
     build_rows(*test::make<NeighbourSearch, Dim>(kSearch), ps.x, ps.h, kernel->support(), ps.size(),
                nb);
     nb.compute_pairs(ps.x, ps.h, *kernel, PairData::gradients);
-    const double reach = kernel->support() * 0.13, x_max = (kPerAxis - 1) * 0.1;
+    const double reach = depth * kernel->support() * 0.13, x_max = (per_axis - 1) * 0.1;
     for (Index i = 0; i < ps.size(); ++i) {
       bool in = true;
       for (int d = 0; d < Dim; ++d)
@@ -432,7 +448,7 @@ struct LatticeScene {
 
 TEST_P(ApproximationConformance, ConstantFieldHasZeroGradientInTheInterior) {
   for_dim(GetParam().dim, [&]<int Dim>() {
-    LatticeScene<Dim> s;
+    LatticeScene<Dim> s(interior_depth(GetParam().name));
     const auto approx = build<Approximation, Dim>(GetParam().name);
     Vec<Dim> v0;
     for (int d = 0; d < Dim; ++d) v0[d] = 0.3 - 0.5 * d;
@@ -446,7 +462,7 @@ TEST_P(ApproximationConformance, ConstantFieldHasZeroGradientInTheInterior) {
 
 TEST_P(ApproximationConformance, LinearFieldInTheInterior) {
   for_dim(GetParam().dim, [&]<int Dim>() {
-    LatticeScene<Dim> s;
+    LatticeScene<Dim> s(interior_depth(GetParam().name));
     const auto approx = build<Approximation, Dim>(GetParam().name);
     Vec<Dim> a, v0;
     for (int d = 0; d < Dim; ++d) a[d] = 0.7 + d, v0[d] = 0.2 * d;
