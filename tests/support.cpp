@@ -33,6 +33,12 @@ int run_command(const std::string& cmd, std::string* output) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+void run_then_kill(const std::string& cmd, const std::string& ready, double after) {
+  run_command("(" + cmd + " & pid=$!; for i in $(seq 1200); do " + ready +
+              " && break; sleep 0.05; done; sleep " + std::to_string(after) +
+              "; kill -KILL $pid; wait $pid) 2>/dev/null");
+}
+
 std::string scratch_dir(const std::string& name) {
   namespace fs = std::filesystem;
   // Under the running test's own name: ctest -j runs tests of one binary in parallel.

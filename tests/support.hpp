@@ -106,6 +106,11 @@ Particles<Dim> lattice(int per_axis, double dx, double h_over_dx, double jitter 
 /// Runs a shell command, returns its exit code; stdout+stderr go to `output`.
 int run_command(const std::string& cmd, std::string* output = nullptr);
 
+/// Starts `cmd` in the background, waits until the shell test `ready` holds (at most 60 s,
+/// however slow the machine is to start it), then `after` seconds more, and kills it with
+/// SIGKILL: a run killed mid-way, for the tests of what a killed run leaves.
+void run_then_kill(const std::string& cmd, const std::string& ready, double after);
+
 /// A fresh empty folder under the build tree's test scratch space.
 std::string scratch_dir(const std::string& name);
 

@@ -4,6 +4,7 @@
 #include <cspm/plugin.hpp>
 #include <cspm/stabilizer.hpp>
 
+#include "monaghan_pair.hpp"
 #include "viscosity_switch.hpp"
 
 namespace cspm {
@@ -74,10 +75,7 @@ class ArtificialViscosity : public Stabilizer<Dim> {
           a = alpha ? 0.5 * (alpha[i] + alpha[j]) : alpha_;
           b = alpha_ > 0 ? a * beta_per_alpha : beta_;
         }
-        // phi = h vx / q, pi_ij = (-alpha cbar phi + beta phi^2) / rhobar, with one division
-        // (two dependent ones would make the loop wait on the divider)
-        const double q = dx.squaredNorm() + eta2_ * h * h, hv = h * vx;
-        const double pi_ij = hv * (b * hv - a * cbar * q) / (q * q * rhobar);
+        const double pi_ij = monaghan_pi(vx, dx.squaredNorm(), h, cbar, rhobar, a, b, eta2_);
         const Vec<Dim> g = dx * pair.dwdr_r();
         dv -= ps.m[j] * pi_ij * g;
         du += 0.5 * ps.m[j] * pi_ij * vij.dot(g);

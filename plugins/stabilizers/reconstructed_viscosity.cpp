@@ -7,6 +7,7 @@
 #include <cspm/stabilizer.hpp>
 #include <vector>
 
+#include "monaghan_pair.hpp"
 #include "viscosity_switch.hpp"
 
 namespace cspm {
@@ -126,8 +127,7 @@ class ReconstructedViscosity : public Stabilizer<Dim> {
           a = alpha ? 0.5 * (alpha[i] + alpha[j]) : alpha_;
           b = alpha_ > 0 ? a * beta_per_alpha : beta_;
         }
-        const double q = dx.squaredNorm() + eta2_ * h * h, hv = h * vxs;
-        const double pi_ij = hv * (b * hv - a * cbar * q) / (q * q * rhobar);
+        const double pi_ij = monaghan_pi(vxs, dx.squaredNorm(), h, cbar, rhobar, a, b, eta2_);
         const Vec<Dim> g = dx * pair.dwdr_r();
         dv -= ps.m[j] * pi_ij * g;
         // The particles' own v_ij, not v_ij*: with it, sum_i m_i (v_i . dv_i + du_i) = 0 exactly.

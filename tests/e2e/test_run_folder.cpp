@@ -191,15 +191,11 @@ TEST(RunFolder, UnknownOutputFieldNamesFileLineValidNamesAndClosest) {
 TEST(RunFolder, KilledRunKeepsItsLog) {
   const std::string dir = test::scratch_dir("run_killed_log");
   // Killed once the log says the run started (however slow the machine), at most after 60 s.
-  test::run_command("(" + std::string(CSPM_PROGRAM) + " run " + kDecks + "shock_tube_1d.ini -o " +
-                    dir +
-                    " --no-progress -q --threads 1 --set simulation.t_end=1000"
-                    " --set output.frames=false --set scene.particles=3200,800"
-                    " --set simulation.dt=0.00004 & pid=$!; for i in $(seq 1200); do"
-                    " grep -qs 'running 4000 particles' " +
-                    dir +
-                    "/run.log && break;"
-                    " sleep 0.05; done; sleep 0.2; kill -KILL $pid; wait $pid) 2>/dev/null");
+  test::run_then_kill(std::string(CSPM_PROGRAM) + " run " + kDecks + "shock_tube_1d.ini -o " + dir +
+                          " --no-progress -q --threads 1 --set simulation.t_end=1000"
+                          " --set output.frames=false --set scene.particles=3200,800"
+                          " --set simulation.dt=0.00004",
+                      "grep -qs 'running 4000 particles' " + dir + "/run.log", 0.2);
   EXPECT_FALSE(fs::exists(dir + "/summary.json"));  // killed, not finished
   const std::string log = test::read_text(dir + "/run.log");
   EXPECT_TRUE(has(log, "running 4000 particles")) << log;

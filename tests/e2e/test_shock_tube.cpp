@@ -146,15 +146,11 @@ TEST(ShockTube, KilledRunLeavesOnlyCompleteFrames) {
   const std::string dir = test::scratch_dir("tube_killed");
   // A long run with a frame every step-ish, killed hard while writing: once its third frame is
   // listed (however slow the machine is to start it), then 0.3 s on, at most after 60 s.
-  test::run_command("(" + std::string(CSPM_PROGRAM) + " run " + kDecks + "shock_tube_1d.ini -o " +
-                    dir +
-                    " --no-progress -q --threads 1 --set simulation.t_end=1000"
-                    " --set output.interval=0.0005 --set scene.particles=3200,800"
-                    " --set simulation.dt=0.00004 & pid=$!; for i in $(seq 1200); do"
-                    " [ -f " +
-                    dir +
-                    "/particles_00002.vtu ] && break; sleep 0.05; done;"
-                    " sleep 0.3; kill -KILL $pid; wait $pid) 2>/dev/null");
+  test::run_then_kill(std::string(CSPM_PROGRAM) + " run " + kDecks + "shock_tube_1d.ini -o " + dir +
+                          " --no-progress -q --threads 1 --set simulation.t_end=1000"
+                          " --set output.interval=0.0005 --set scene.particles=3200,800"
+                          " --set simulation.dt=0.00004",
+                      "[ -f " + dir + "/particles_00002.vtu ]", 0.3);
   EXPECT_FALSE(std::filesystem::exists(dir + "/summary.json"));  // it was killed, not finished
   pt::ptree pvd;
   pt::read_xml(dir + "/particles.pvd", pvd);  // the .pvd itself is complete
