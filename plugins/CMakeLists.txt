@@ -1,7 +1,7 @@
 # The built-in plugins: one MODULE library per family folder, loaded at run time like any other.
 include(${PROJECT_SOURCE_DIR}/cmake/cspm_add_plugin.cmake)
-set(CSPM_PLUGIN_FAMILIES kernels neighbours eos approximations integrators stabilizers boundaries scenes postprocessors PARENT_SCOPE)
-set(CSPM_PLUGIN_FAMILIES kernels neighbours eos approximations integrators stabilizers boundaries scenes postprocessors)
+set(CSPM_PLUGIN_FAMILIES kernels neighbours eos approximations integrators stabilizers boundaries motions scenes postprocessors PARENT_SCOPE)
+set(CSPM_PLUGIN_FAMILIES kernels neighbours eos approximations integrators stabilizers boundaries motions scenes postprocessors)
 foreach(family IN LISTS CSPM_PLUGIN_FAMILIES)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${family}/*.cpp)
   if(NOT sources)

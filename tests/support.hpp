@@ -10,7 +10,9 @@
 #include <cspm/particles.hpp>
 #include <cspm/registry.hpp>
 #include <cspm/stabilizer.hpp>
+#include <cspm/wall.hpp>
 #include <cspm_internal/neighbour_store.hpp>
+#include <cstdio>
 #include <memory>
 #include <random>
 #include <string>
@@ -29,6 +31,21 @@ std::unique_ptr<Iface<Dim>> make(const std::string& name, const std::string& par
   const auto& reg = Registry::instance();
   const auto& e = reg.lookup(FamilyOf<Iface>::name, name, Dim, "test");
   return reg.create<Iface, Dim>(e, deck.params("p", e.params));
+}
+
+/// Gives wall w the "constant" motion law: velocity v from time `start` (infinite: never).
+template <int Dim>
+void move_at(Wall<Dim>& w, const Vec<Dim>& v, double start) {
+  std::string keys = "velocity =";
+  char num[32];
+  for (int d = 0; d < Dim; ++d) {
+    std::snprintf(num, sizeof num, " %.17g", v[d]);
+    keys += num;
+  }
+  std::snprintf(num, sizeof num, "%.17g", start);
+  keys += std::string("\nstart = ") + (std::isinf(start) ? "never" : num) + "\n";
+  w.motion_law = "constant";
+  w.motion = make<WallMotion, Dim>("constant", keys);
 }
 
 /// Stabilizer::after_step as the run calls it when the scene has no walls: with the neighbour

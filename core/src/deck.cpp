@@ -4,6 +4,7 @@
 #include <boost/property_tree/xml_parser.hpp>
 #include <cspm/deck.hpp>
 #include <cspm/errors.hpp>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -294,8 +295,11 @@ Params Deck::params(const std::string& section, const ParamList& specs,
       throw InputError(path_ + ": [" + section + "]: missing required key '" + spec.name + "' (" +
                        spec.doc + "; expected " + spec.expected() + ")");
     if (!text && spec.optional()) continue;
+    std::string value = text ? *text : *spec.default_value;
+    if (spec.file && !value.empty() && std::filesystem::path(value).is_relative())
+      value = (std::filesystem::path(path_).parent_path() / value).string();
     try {
-      out.set(spec.name, parse_value(spec, text ? *text : *spec.default_value), text.has_value());
+      out.set(spec.name, parse_value(spec, value), text.has_value());
     } catch (const std::invalid_argument& e) {
       throw InputError((text ? where(section, spec.name)
                              : path_ + ": [" + section + "] " + spec.name + " (default)") +

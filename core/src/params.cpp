@@ -71,6 +71,7 @@ std::string ParamSpec::expected() const {
     case ParamType::Boolean:
       return "true or false";
     case ParamType::String:
+      if (file) return "a file name (relative to the deck's folder)";
       return choices.empty() ? "a name" : "one of (" + join(choices) + ")";
     case ParamType::RealList:
       s = "a list of real numbers";

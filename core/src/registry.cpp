@@ -6,9 +6,9 @@
 namespace cspm {
 
 const std::vector<std::string>& families() {
-  static const std::vector<std::string> f{"scene",         "kernel",   "neighbours",
-                                          "approximation", "eos",      "integrator",
-                                          "stabilizer",    "boundary", "postprocessor"};
+  static const std::vector<std::string> f{"scene",  "kernel",       "neighbours", "approximation",
+                                          "eos",    "integrator",   "stabilizer", "boundary",
+                                          "motion", "postprocessor"};
   return f;
 }
 

@@ -126,12 +126,15 @@ std::string summary_json(const SummaryInput<Dim>& in) {
                         {"position", vec<Dim>(bad->position)}};
   if (!in.walls.empty()) {
     OrderedJson& walls = j["walls"] = OrderedJson::array();
-    for (const auto& w : in.walls)
-      walls.push_back({{"name", w.name},
-                       {"point", vec<Dim>(w.point)},
-                       {"normal", vec<Dim>(w.normal)},
-                       {"velocity", vec<Dim>(w.velocity)},
-                       {"start_time", w.start_time}});
+    for (const auto& w : in.walls) {
+      Json entry = Json::object();
+      entry.set("name", w.name);
+      entry.set("point", Json(std::vector<double>(w.point.data(), w.point.data() + Dim)));
+      entry.set("normal", Json(std::vector<double>(w.normal.data(), w.normal.data() + Dim)));
+      entry.set("motion", w.motion_law);
+      if (w.motion) w.motion->write(entry, res.output_dir);
+      walls.push_back(internal::to_ordered_json(entry));
+    }
   }
   if (in.add_parts) {
     // The postprocessors add to the whole summary through cspm::Json, their public type.

@@ -11,6 +11,7 @@
 #include <cspm/execution.hpp>
 #include <cspm/simulation.hpp>
 #include <cspm/version.hpp>
+#include <cspm/wall_contact.hpp>
 #include <cspm_internal/loader.hpp>
 #include <cspm_internal/particle_arrays.hpp>
 #include <cspm_internal/vtk_output.hpp>
@@ -202,6 +203,7 @@ class Simulation {
       timer_.add("output", t0);
     };
     write_frame(0.0);
+    advance_walls(0.0);  // the gas's push from the start
     auto t0 = Clock::now();
 
     double t = 0;
@@ -275,6 +277,7 @@ class Simulation {
           write_frame(t);
           ++next_out;
         }
+        advance_walls(t);
         progress.update(step, t, dt);
       }
     } catch (const std::exception& e) {
@@ -301,18 +304,40 @@ class Simulation {
 
  private:
   /// Walls waiting for the incident shock start moving at the end of the step in which a
-  /// particle within 2h of them first exceeds trigger_ratio x its initial pressure.
+  /// particle within 2h of them first exceeds their law's trigger ratio x its initial pressure.
   void start_walls(const Scalars& p_initial, double t) {
     for (auto& w : setup_.walls) {
-      if (!w.start_on_shock || std::isfinite(w.start_time)) continue;
+      const double ratio = w.motion ? w.motion->shock_trigger() : 0.0;
+      if (!(ratio > 0)) continue;
       for (Index i = 0; i < ps_.n_owned; ++i)
         if (std::abs(w.distance(ps_.x.col(i), t)) < 2 * ps_.h[i] &&
-            ps_.p[i] > w.trigger_ratio * p_initial[i]) {
-          w.start_time = t;
+            ps_.p[i] > ratio * p_initial[i]) {
+          w.motion->start(t);
           spdlog::info("wall '{}' starts moving at t = {:.6g} (shock arrived)", w.name, t);
-          refresh_treatment_walls();
           break;
         }
+    }
+  }
+
+  /// The walls the gas moves, moved on from t: each is shown the mean pressure on its faces.
+  void advance_walls(double t) {
+    for (const auto& w : setup_.walls) {
+      if (!w.motion || !w.motion->coupled()) continue;
+      find_wall_contacts(ps_, std::vector<Wall<Dim>>{w}, t, 1.0, load_contacts_);
+      double sum[2] = {0, 0};
+      long n[2] = {0, 0};
+      for (const auto& c : load_contacts_) {
+        if (c.distance < 0) continue;  // behind a one-sided wall: not gas it holds
+        const int back = c.normal.dot(w.normal) < 0;
+        sum[back] += ps_.p[c.particle];
+        ++n[back];
+      }
+      WallLoad<Dim> load;
+      load.t = t;
+      load.normal = w.normal;
+      if (n[0]) load.p_front = sum[0] / double(n[0]);
+      if (n[1]) load.p_back = sum[1] / double(n[1]);
+      w.motion->advance(load);
     }
   }
 
@@ -458,6 +483,7 @@ class Simulation {
   StepContext<Dim> ctx_;
   std::vector<std::vector<std::string>> wall_treatments_;  // per wall of setup_.walls
   std::vector<std::vector<Wall<Dim>>> treatment_walls_;    // per treatment
+  std::vector<WallContact<Dim>> load_contacts_;            // advance_walls'
   PhaseTimer timer_;
   long rate_evaluations_ = 0;
   double pair_entries_ = 0;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cspm/errors.hpp>
+#include <cspm/registry.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -50,12 +51,9 @@ ParamList wall_params(int dim) {
   p.optional_real("half_extent", "Half the wall's length (2D) or side (3D) [m]; absent: infinite")
       .positive();
   p.boolean("two_sided", false, "Gas on both faces (a finite plate inside the gas)");
-  p.reals("velocity", "", "Velocity once it moves [m/s], " + n + " numbers");
-  p.string("start", "never",
-           "When it starts to move: 'never', 'shock' (when the incident shock arrives: a "
-           "particle within 2h has p above trigger_ratio x its initial p), or a time [s]");
-  p.real("trigger_ratio", 1.5, "Pressure ratio that signals the shock's arrival (start = shock)")
-      .positive();
+  p.string("motion", "",
+           "Its motion law (`cspm plugins`, family motion), whose keys this section takes too; "
+           "absent: the scene's (fixed for a new wall)");
   p.boolean("probe", false, "Record the peak pressure next to it (wall_pressure.csv)");
   p.boolean("mirror_ghosts", true,
             "Mirror ghost particles behind it (when [simulation] mirror_ghosts is on)");
@@ -64,6 +62,45 @@ ParamList wall_params(int dim) {
             "every listed treatment");
   return p;
 }
+
+namespace {
+
+/// The keys of wall w's section: the wall's own and its motion law's, whose defaults are the
+/// scene's values where the law is the scene's.
+ParamList section_params(int dim, const PluginEntry& law, const std::string& scene_law,
+                         const std::map<std::string, std::string>& scene_keys) {
+  ParamList p = wall_params(dim);
+  for (ParamSpec spec : law.params.specs()) {
+    if (p.find(spec.name))
+      throw PluginError("motion law '" + law.name + "' (" + law.library + ") declares key '" +
+                        spec.name + "', which is a wall's own");
+    if (law.name == scene_law)
+      if (const auto it = scene_keys.find(spec.name); it != scene_keys.end()) {
+        spec.default_value = it->second;
+        spec.is_optional = false;
+      }
+    p.add(std::move(spec));
+  }
+  return p;
+}
+
+/// A key of the section that neither the wall nor its law has, but another motion law does:
+/// an error that says which law to choose.
+void check_motion_keys(const Deck& deck, const std::string& section, const ParamList& specs,
+                       const std::string& law, int dim) {
+  const Registry& reg = Registry::instance();
+  for (const auto& key : deck.keys(section)) {
+    if (specs.find(key)) continue;
+    for (const auto& other : reg.names("motion"))
+      if (const PluginEntry* e = reg.find("motion", other);
+          e && e->supports(dim) && e->params.find(key))
+        throw InputError(deck.where(section, key) + ": '" + key + "' is a key of motion law '" +
+                         other + "', and this wall's motion is '" + law +
+                         "' (add motion = " + other + ")");
+  }
+}
+
+}  // namespace
 
 template <int Dim>
 std::vector<std::vector<std::string>> apply_wall_sections(
@@ -77,7 +114,6 @@ std::vector<std::vector<std::string>> apply_wall_sections(
     scene_names.push_back(w.name);
   }
   std::vector<std::vector<std::string>> of(walls.size(), treatments);
-  const ParamList specs = wall_params(Dim);
   for (const auto& section : deck.sections()) {
     if (section.rfind(kPrefix, 0) != 0) continue;
     const std::string name = section.substr(std::string(kPrefix).size());
@@ -85,11 +121,8 @@ std::vector<std::vector<std::string>> apply_wall_sections(
     if (!valid_name(name))
       throw InputError(at + ": wall name '" + name +
                        "': use letters, digits, '_' and '-' only (no spaces)");
-    const Params p = deck.params(section, specs);
-    auto it =
-        std::find_if(walls.begin(), walls.end(), [&](const auto& w) { return w.name == name; });
-    if (it == walls.end()) {
-      if (!p.given("point") || !p.given("normal")) {
+    if (std::none_of(walls.begin(), walls.end(), [&](const auto& w) { return w.name == name; })) {
+      if (!deck.has(section, "point") || !deck.has(section, "normal")) {
         std::string msg =
             at + ": unknown wall '" + name + "'. The scene's walls are " + list_text(scene_names);
         const std::string near = closest_match(name, scene_names);
@@ -99,10 +132,21 @@ std::vector<std::vector<std::string>> apply_wall_sections(
       walls.push_back(Wall<Dim>{});
       walls.back().name = name;
       of.push_back(treatments);
-      it = walls.end() - 1;
     }
-    Wall<Dim>& w = *it;
-    std::vector<std::string>& mine = of[std::size_t(it - walls.begin())];
+  }
+  // Every wall, with a section or not: its keys, then its motion law from them.
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    Wall<Dim>& w = walls[k];
+    const std::string section = kPrefix + w.name;
+    const auto given_law = deck.raw(section, "motion");
+    const std::string law_name = given_law && !given_law->empty() ? *given_law : w.motion_law;
+    const PluginEntry& law = Registry::instance().lookup(
+        "motion", law_name, Dim,
+        given_law ? deck.where(section, "motion")
+                  : deck.path() + ": the scene's wall '" + w.name + "'");
+    const ParamList specs = section_params(Dim, law, w.motion_law, w.motion_keys);
+    check_motion_keys(deck, section, specs, law.name, Dim);
+    const Params p = deck.params(section, specs);
     if (p.given("point")) w.point = vector_of<Dim>(deck, section, "point", p.reals("point"));
     if (p.given("normal")) {
       const Vec<Dim> n = vector_of<Dim>(deck, section, "normal", p.reals("normal"));
@@ -112,30 +156,21 @@ std::vector<std::vector<std::string>> apply_wall_sections(
     }
     if (p.given("half_extent")) w.half_extent = p.real("half_extent");
     if (p.given("two_sided")) w.two_sided = p.boolean("two_sided");
-    if (p.given("velocity"))
-      w.velocity = vector_of<Dim>(deck, section, "velocity", p.reals("velocity"));
-    if (p.given("start")) {
-      const std::string& s = p.string("start");
-      w.start_on_shock = s == "shock";
-      w.start_time = std::numeric_limits<double>::infinity();
-      if (s != "shock" && s != "never") {
-        std::size_t used = 0;
-        double t = -1;
-        try {
-          t = std::stod(s, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != s.size() || !(t >= 0) || !std::isfinite(t))
-          throw InputError(deck.where(section, "start") + ": '" + s +
-                           "' is not 'never', 'shock' or a time >= 0");
-        w.start_time = t;
-      }
-    }
-    if (p.given("trigger_ratio")) w.trigger_ratio = p.real("trigger_ratio");
     if (p.given("probe")) w.probe = p.boolean("probe");
     if (p.given("mirror_ghosts")) w.mirror_ghosts = p.boolean("mirror_ghosts");
+    w.motion_law = law.name;
+    try {
+      w.motion = std::shared_ptr<WallMotion<Dim>>(
+          Registry::instance().create<WallMotion, Dim>(law, p).release());
+    } catch (const InputError& e) {
+      // A law names the key at fault first ("start: ..."): point at its line where the deck has it.
+      const std::string what = e.what(), key = what.substr(0, what.find(':'));
+      const bool keyed = key.size() < what.size() && law.params.find(key) && deck.has(section, key);
+      throw InputError((keyed ? deck.where(section, key) + what.substr(key.size())
+                              : deck.where(section) + " (motion " + law.name + "): " + what));
+    }
     if (p.given("treatments")) {
+      std::vector<std::string>& mine = of[k];
       mine.clear();
       for (const auto& t : p.strings("treatments")) {
         if (t == "none") continue;
@@ -173,12 +208,7 @@ std::string describe_walls(const std::vector<Wall<Dim>>& walls,
     else
       s << ", half extent " << w.half_extent;
     s << (w.two_sided ? ", two-sided" : ", one-sided") << "; ";
-    if (w.velocity.isZero() || (std::isinf(w.start_time) && !w.start_on_shock))
-      s << "fixed";
-    else
-      s << "moves at " << vec(w.velocity) << " m/s from "
-        << (std::isfinite(w.start_time) ? "t = " + std::to_string(w.start_time) + " s"
-                                        : "the shock's arrival");
+    s << (w.motion ? w.motion->describe() : std::string("fixed"));
     s << "; mirror ghosts " << (ghosts && w.mirror_ghosts ? "on" : "off")
       << (w.probe ? "; probed" : "") << "; treatments "
       << (treatments[k].empty() ? std::string("none") : "");

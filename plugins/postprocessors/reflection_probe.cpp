@@ -86,10 +86,15 @@ class ReflectionProbe : public Postprocessor<Dim> {
       t1_ = t;
     }
     if (t < t_arrival_) return;
-    if (std::isnan(wall_start_) || wall_start_ != std::min(wall.start_time, t_arrival_)) {
+    const std::optional<UniformMotion<Dim>> motion = wall.uniform();
+    if (!motion) {
+      not_uniform_ = wall.motion_law;
+      return;
+    }
+    if (std::isnan(wall_start_) || wall_start_ != std::min(motion->start, t_arrival_)) {
       // The wall's motion is now known: the exact reflection for the velocity it has.
-      wall_velocity_ = std::isinf(wall.start_time) ? 0.0 : -wall.normal[0] * wall.velocity[0];
-      wall_start_ = std::min(wall.start_time, t_arrival_);
+      wall_velocity_ = std::isinf(motion->start) ? 0.0 : -wall.normal[0] * motion->velocity[0];
+      wall_start_ = std::min(motion->start, t_arrival_);
       const exact::ReflectedShock r =
           exact::reflect_from_wall({rho_star_, std::abs(u_star_), p_star_}, wall_velocity_, gamma_);
       reflected_ = r.exists;
@@ -97,7 +102,7 @@ class ReflectionProbe : public Postprocessor<Dim> {
       reflected_speed_ = r.speed;
     }
     if (!reflected_) {  // largest pressure next to the receding wall, once it moves
-      if (!(t > wall.start_time)) return;
+      if (!(t > motion->start)) return;
       const double xw = wall.point[0] + wall.shift(t)[0];
       for (Index i = 0; i < ps.n_owned; ++i)
         if (std::abs(ps.x(0, i) - xw) < 5 * ps.volume(i) && !(ps.p[i] <= p_wall_max_))
@@ -153,7 +158,12 @@ class ReflectionProbe : public Postprocessor<Dim> {
       j.set("p_wall_max", p_wall_max_);
       j.set("p_wall_max_over_p1", p_wall_max_ / p1_);
     }
-    j.set("valid", t_final_ >= t_arrival_ && !std::isnan(p1_));
+    j.set("valid", t_final_ >= t_arrival_ && !std::isnan(p1_) && not_uniform_.empty());
+    if (!not_uniform_.empty())
+      j.set("invalid_because",
+            "the exact reflection is for a wall at one velocity, and motion "
+            "law '" +
+                not_uniform_ + "' is not");
     summary.set("reflection_probe", std::move(j));
   }
 
@@ -178,6 +188,7 @@ class ReflectionProbe : public Postprocessor<Dim> {
   // Exact reflected state for the wall's velocity (computed when the wall's motion is known).
   bool reflected_ = false;
   double p2_exact_ = NAN, reflected_speed_ = NAN, wall_velocity_ = 0, wall_start_ = NAN;
+  std::string not_uniform_;  // the wall's motion law, once it moved at more than one velocity
 };
 
 }  // namespace

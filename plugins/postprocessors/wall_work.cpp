@@ -11,7 +11,8 @@ namespace {
 /// A moving wall takes energy from the gas at the rate p A v_B . (-n) (n into the gas): a
 /// receding wall is worked on, an advancing one works. Each step adds, per moving wall, the sum
 /// over the particles on its gas side within one local spacing dn_i of p_i dn_i^(D-1) v_B . (-n)
-/// dt (the particle's share of the face); in 1D that is the particle next to the wall. It
+/// dt (the particle's share of the face; in 1D the particle next to the wall), with the
+/// particles at the end of the step and v_B at its midpoint (the live motion law's). It
 /// extends summary.json's conservation.energy once a wall has moved.
 template <int Dim>
 class WallWork : public Postprocessor<Dim> {
@@ -20,21 +21,23 @@ class WallWork : public Postprocessor<Dim> {
 
   void observe(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double t_end_step,
                double dt, bool) override {
-    const double t = t_end_step - dt;  // the walls' velocities of the step's start
+    // The wall's velocity at the step's midpoint, the particles where the step left them.
+    const double t = t_end_step - 0.5 * dt;
     for (const Wall<Dim>& w : walls) {
       const double vn = w.velocity_at(t).dot(w.normal);
       if (vn == 0) continue;
       moved_ = true;
+      const Vec<Dim> s = w.shift(t_end_step);
       double power = 0;
       for (Index i = 0; i < ps.n_owned; ++i) {
         const Vec<Dim> y = ps.x.col(i);
         const double dn = local_spacing(ps, i);
-        double d = w.distance(y, t), rate = -vn;  // v_B . (-n), n into the particle's side
+        double d = w.distance_at(y, s), rate = -vn;  // v_B . (-n), n into the particle's side
         if (w.two_sided && d < 0) {
           d = -d;
           rate = vn;
         }
-        if (d < 0 || d >= dn || !w.covers(y, t)) continue;
+        if (d < 0 || d >= dn || !w.covers_at(y, s)) continue;
         power += ps.p[i] * std::pow(dn, Dim - 1) * rate;
       }
       work_ += power * dt;

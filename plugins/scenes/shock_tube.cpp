@@ -6,6 +6,7 @@
 #include <cspm/errors.hpp>
 #include <cspm/plugin.hpp>
 #include <cspm/scene.hpp>
+#include <cstdio>
 #include <cstdlib>
 
 namespace cspm {
@@ -166,11 +167,13 @@ class ShockTube : public Scene<Dim> {
         w.name = side == 0 ? "left" : "right";
         w.point[0] = side == 0 ? edges_.front() : edges_.back();
         w.normal[0] = side == 0 ? 1.0 : -1.0;
-        w.velocity[0] = wall_velocity_[std::size_t(side)];
-        const std::string& start = wall_start_[std::size_t(side)];
-        w.start_on_shock = start == "shock" && w.velocity[0] != 0;
-        if (start != "shock" && start != "never") w.start_time = std::stod(start);
-        w.trigger_ratio = trigger_ratio_;
+        char velocity[32], ratio[32];  // exact: %.17g reads back to the same double
+        std::snprintf(velocity, sizeof velocity, "%.17g", wall_velocity_[std::size_t(side)]);
+        std::snprintf(ratio, sizeof ratio, "%.17g", trigger_ratio_);
+        w.motion_law = "constant";
+        w.motion_keys = {{"velocity", velocity},
+                         {"start", wall_start_[std::size_t(side)]},
+                         {"trigger_ratio", ratio}};
         w.probe = true;
         s.walls.push_back(w);
       }

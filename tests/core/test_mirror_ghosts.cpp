@@ -51,8 +51,7 @@ Wall<2> plate(const Vec<2>& point, const Vec<2>& normal, double half_extent,
   w.normal = normal;
   w.half_extent = half_extent;
   w.two_sided = true;
-  w.velocity = velocity;
-  w.start_time = 0;
+  test::move_at(w, velocity, 0.0);
   return w;
 }
 
@@ -218,8 +217,7 @@ TEST(MirrorGhosts, KeepsItsRowsWhileTheyHoldEveryGhostNeeded) {
   for (const Index k : {2, 3, 4}) EXPECT_TRUE(std::isinf(ps.x(0, n + k))) << k;
   // Not once the wall has moved, nor for another particle count.
   EXPECT_FALSE(ghosts.keepable(walls, 0, n - 1));
-  walls[0].velocity << 0.1, 0;
-  walls[0].start_time = 0;
+  test::move_at(walls[0], Vec<2>(0.1, 0), 0.0);
   EXPECT_FALSE(ghosts.keepable(walls, 0.5, n));
 }
 

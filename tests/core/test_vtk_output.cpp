@@ -321,8 +321,7 @@ TEST(VtkOutput, Walls1DMovingVertex) {
   w.name = "piston";
   w.point << 0.3;
   w.normal << -1.0;
-  w.velocity << -2.0;
-  w.start_time = 0.05;
+  test::move_at(w, Vec<1>(-2.0), 0.05);
   const Eigen::AlignedBox<double, 1> box(Vec<1>(0.0), Vec<1>(1.0));
   out.write_walls({}, box);  // no walls: nothing written
   EXPECT_FALSE(fs::exists(dir + "/walls.vtu"));

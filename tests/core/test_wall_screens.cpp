@@ -69,8 +69,7 @@ Wall<2> wall(const char* name, Vec<2> point, Vec<2> normal, double half_extent =
 /// slanted finite wall.
 std::vector<Wall<2>> walls() {
   Wall<2> top = wall("top", {0, 1}, {0, -1});
-  top.velocity = {0, -0.5};
-  top.start_time = 0.1;
+  cspm::test::move_at(top, Vec<2>(0, -0.5), 0.1);
   Wall<2> plate = wall("plate", {0.3, 0}, {-1, 0}, 0.4);
   plate.two_sided = true;
   return {wall("left", {-1, 0}, {1, 0}), top, plate, wall("slanted", {0, -1}, {0.6, 0.8}, 0.5)};

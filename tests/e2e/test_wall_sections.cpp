@@ -83,7 +83,7 @@ TEST(WallSections, BadValuesAreErrorsNamingTheKey) {
   e = error_of(tube("[wall.left]\nnormal = 0\n"));
   EXPECT_NE(e.find("nonzero"), std::string::npos) << e;
   e = error_of(tube("[wall.left]\nstart = soon\n"));
-  EXPECT_NE(e.find("'soon' is not 'never', 'shock' or a time"), std::string::npos) << e;
+  EXPECT_NE(e.find("'soon' is not a time >= 0, 'shock' or 'never"), std::string::npos) << e;
   e = error_of(tube("[wall.left]\nspeed = 1\n"));  // not a key of a wall section
   EXPECT_NE(e.find("speed"), std::string::npos) << e;
   e = error_of(tube("[wall.extra]\npoint = 0.3\n"));  // a new wall without a normal
@@ -97,13 +97,17 @@ TEST(WallSections, CheckListsEveryWallWithItsTreatments) {
       "[wall.right]\ntreatments = none\nstart = 0.1\nvelocity = 0.5\n"
       "[wall.stop]\npoint = 0.5\nnormal = -1\n");
   const std::string out = check_deck(Deck::from_ini_text(text, "walls.ini"));
-  EXPECT_NE(out.find("wall left: point (-0.6), normal (1), infinite, one-sided; fixed; mirror "
-                     "ghosts on; probed; treatments modified_equations"),
-            std::string::npos)
+  EXPECT_NE(
+      out.find(
+          "wall left: point (-0.6), normal (1), infinite, one-sided; constant: at rest; mirror "
+          "ghosts on; probed; treatments modified_equations"),
+      std::string::npos)
       << out;
-  EXPECT_NE(out.find("wall right: point (0.6), normal (-1), infinite, one-sided; moves at (0.5) "
-                     "m/s from t = 0.100000 s; mirror ghosts on; probed; treatments none"),
-            std::string::npos)
+  EXPECT_NE(
+      out.find(
+          "wall right: point (0.6), normal (-1), infinite, one-sided; constant: moves at (0.5) "
+          "m/s from t = 0.100000 s; mirror ghosts on; probed; treatments none"),
+      std::string::npos)
       << out;
   EXPECT_NE(out.find("wall stop: point (0.5), normal (-1)"), std::string::npos) << out;
 }

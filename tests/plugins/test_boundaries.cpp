@@ -16,8 +16,7 @@ Wall<2> wall_2d(double vx = 0, double half_extent = INFINITY) {
   w.name = "w";
   w.normal = Vec<2>(1, 0);
   w.half_extent = half_extent;
-  w.velocity = Vec<2>(vx, 0);
-  w.start_time = vx != 0 ? 0.0 : INFINITY;
+  if (vx != 0) test::move_at(w, Vec<2>(vx, 0), 0.0);
   return w;
 }
 
@@ -69,8 +68,7 @@ TEST(Walls, MovingWallPosition) {
   Wall<1> w;
   w.point[0] = 0.6;
   w.normal[0] = -1;
-  w.velocity[0] = 0.2;
-  w.start_time = 0.4;
+  test::move_at(w, Vec<1>(0.2), 0.4);
   EXPECT_DOUBLE_EQ(w.distance(Vec<1>(0.5), 0.3), 0.1);
   EXPECT_NEAR(w.distance(Vec<1>(0.5), 0.5), 0.12, 1e-15);
   EXPECT_EQ(w.velocity_at(0.3)[0], 0.0);

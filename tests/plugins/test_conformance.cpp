@@ -19,6 +19,7 @@
 #include <cspm/scene.hpp>
 #include <cspm/simulation.hpp>
 #include <cspm/stabilizer.hpp>
+#include <cspm/wall_motion.hpp>
 #include <cspm_internal/neighbour_store.hpp>
 #include <filesystem>
 #include <fstream>
@@ -129,9 +130,9 @@ constexpr const char* kSearch = "all_pairs";
 
 // The families this file checks. A new family fails EveryFamilyHasASuiteAndAPlugin until its
 // suite is added here (as the last one, "Postprocessors", at the end of this file).
-const std::set<std::string> kCoveredFamilies = {"kernel",        "neighbours", "eos",
-                                                "approximation", "integrator", "stabilizer",
-                                                "boundary",      "scene",      "postprocessor"};
+const std::set<std::string> kCoveredFamilies = {
+    "kernel",     "neighbours", "eos",    "approximation", "integrator",
+    "stabilizer", "boundary",   "motion", "scene",         "postprocessor"};
 
 TEST(Conformance, EveryFamilyHasASuiteAndAPlugin) {
   test::load_plugins();
@@ -1044,6 +1045,74 @@ TEST_P(PostprocessorConformance, ValidSummaryAndDeclaredColumns) {
 
 INSTANTIATE_TEST_SUITE_P(Conformance, PostprocessorConformance,
                          testing::ValuesIn(cases("postprocessor")), case_name);
+
+// ---------------------------------------------------------------------------------------------
+// Motion laws: the wall starts at its point, its velocity is the derivative of its shift (also
+// across a coupled law's steps), the answers do not change the law, a uniform law says what it
+// does.
+
+class MotionConformance : public testing::TestWithParam<Case> {};
+
+/// "key = value" lines for a motion law's required parameters: a list gets one number per
+/// dimension (a vector); a table needs rows, which have no default.
+std::string motion_params(const std::string& name, int dim) {
+  if (name == "table") {
+    const auto row = [&](const char* v) {
+      std::string s;
+      for (int d = 0; d < dim; ++d) s += std::string(" ") + v;
+      return s;
+    };
+    return "times = 0.1 0.3 0.3 0.5\nvelocities =" + row("0.5") + row("-1") + row("2") + row("0") +
+           "\n";
+  }
+  std::string lines;
+  for (const ParamSpec& s : Registry::instance().find("motion", name)->params.specs()) {
+    if (!s.required()) continue;
+    std::string v = derived_value(s);
+    if (s.type == ParamType::RealList)
+      for (int d = 1; d < dim; ++d) v += " " + derived_value(s);
+    lines += s.name + " = " + v + "\n";
+  }
+  return lines;
+}
+
+TEST_P(MotionConformance, VelocityIsTheShiftsDerivative) {
+  for_dim(GetParam().dim, [&]<int Dim>() {
+    const auto law =
+        test::make<WallMotion, Dim>(GetParam().name, motion_params(GetParam().name, Dim));
+    EXPECT_FALSE(law->describe().empty());
+    EXPECT_EQ(law->shift(0), Vec<Dim>::Zero()) << "the wall starts at its point";
+    const double dt = 0.01, delta = 1e-6;
+    for (int step = 0; step < 60; ++step) {
+      const double t0 = step * dt;
+      if (law->coupled()) {  // the gas pushes: front and back pressures that vary
+        WallLoad<Dim> load;
+        load.t = t0;
+        load.normal = Vec<Dim>::Unit(0);
+        load.p_front = 1 + 0.5 * std::sin(10 * t0);
+        load.p_back = step % 2 ? NAN : 0.2;
+        const Vec<Dim> before = law->shift(t0 - 0.5 * dt);
+        law->advance(load);
+        EXPECT_EQ(law->shift(t0 - 0.5 * dt), before) << "advance changed the past, t = " << t0;
+      }
+      for (const double f : {0.25, 0.5, 0.75}) {  // inside the step, away from its ends
+        const double t = t0 + f * dt;
+        const Vec<Dim> slope = (law->shift(t + delta) - law->shift(t - delta)) / (2 * delta);
+        const Vec<Dim> v = law->velocity(t);
+        EXPECT_LT((slope - v).norm(), 1e-6 * (1 + v.norm())) << "t = " << t;
+        EXPECT_EQ(law->velocity(t), v) << "asking changed the law";
+      }
+    }
+    if (const auto u = law->uniform()) {
+      for (const double t : {0.05, 0.2, 0.45}) {
+        EXPECT_EQ(law->velocity(t), t >= u->start ? u->velocity : Vec<Dim>::Zero()) << t;
+      }
+    }
+  });
+}
+
+INSTANTIATE_TEST_SUITE_P(Conformance, MotionConformance, testing::ValuesIn(cases("motion")),
+                         case_name);
 
 }  // namespace
 }  // namespace cspm

@@ -27,6 +27,7 @@ struct ParamSpec {
 
   bool required() const { return !default_value.has_value() && !is_optional; }
   bool is_optional = false;  // may be left out: no default, no value
+  bool file = false;  // for String: a file name, relative to the deck's folder unless absolute
 
   bool optional() const { return is_optional; }
   /// Human description of the accepted values, e.g. "a real number > 0".
@@ -59,6 +60,11 @@ class ParamList {
       s_.choices = std::move(c);
       return *this;
     }
+    /// A file name: the value a plugin gets is relative to the deck's folder (or absolute).
+    Ref& file() {
+      s_.file = true;
+      return *this;
+    }
 
    private:
     ParamSpec& s_;
@@ -73,11 +79,13 @@ class ParamList {
   Ref reals(const std::string& name, std::optional<std::string> def, const std::string& doc);
   Ref strings(const std::string& name, std::optional<std::string> def, const std::string& doc);
 
+  /// Adds a declaration as it is (to join lists); a name declared twice is a logic_error.
+  Ref add(ParamSpec s);
+
   const std::vector<ParamSpec>& specs() const { return specs_; }
   const ParamSpec* find(const std::string& name) const;
 
  private:
-  Ref add(ParamSpec s);
   std::vector<ParamSpec> specs_;
 };
 

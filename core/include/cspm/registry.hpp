@@ -33,6 +33,8 @@ template <int Dim>
 class Scene;
 template <int Dim>
 class Postprocessor;
+template <int Dim>
+class WallMotion;
 
 /// Family name of an interface ("kernel", "neighbours", ...): used in decks and messages.
 template <template <int> class Iface>
@@ -51,6 +53,7 @@ CSPM_FAMILY(Stabilizer, "stabilizer");
 CSPM_FAMILY(BoundaryTreatment, "boundary");
 CSPM_FAMILY(Scene, "scene");
 CSPM_FAMILY(Postprocessor, "postprocessor");
+CSPM_FAMILY(WallMotion, "motion");
 #undef CSPM_FAMILY
 
 /// The families in the order `cspm plugins` lists them.

@@ -1,11 +1,15 @@
 // A solid slip wall: a point with a unit normal pointing into the gas, a finite or infinite
-// extent, one or both faces active, and a motion (a velocity from a start time, or from the
-// moment the incident shock arrives). Used by scenes, boundary treatments and the monitor.
+// extent, one or both faces active, and a motion law (wall_motion.hpp). Used by scenes, boundary
+// treatments, the monitor and the outputs.
 #pragma once
 
 #include <cmath>
 #include <cspm/types.hpp>
+#include <cspm/wall_motion.hpp>
 #include <limits>
+#include <map>
+#include <memory>
+#include <optional>
 #include <string>
 
 namespace cspm {
@@ -16,25 +20,27 @@ struct Wall {
   Vec<Dim> point = Vec<Dim>::Zero();   // a point on the wall (its centre when finite) at t = 0
   Vec<Dim> normal = Vec<Dim>::Zero();  // unit normal, pointing into the gas
   double half_extent = std::numeric_limits<double>::infinity();  // along the wall (Dim >= 2)
-  bool two_sided = false;                // gas on both faces (a finite wall inside the gas)
-  Vec<Dim> velocity = Vec<Dim>::Zero();  // once moving
-  double start_time = std::numeric_limits<double>::infinity();  // when it starts to move
-  /// Start when the incident shock arrives: the first step after which a particle within
-  /// `trigger_distance` of the wall has a pressure above trigger_ratio x its initial pressure
-  /// there (the core then sets start_time). Ignored once start_time is finite.
-  bool start_on_shock = false;
-  double trigger_ratio = 1.5;
+  bool two_sided = false;  // gas on both faces (a finite wall inside the gas)
+  /// How a scene moves it: the name of a motion law (the "motion" family) and the values of
+  /// its keys the scene chooses; a deck's [wall.NAME] motion and keys override them.
+  std::string motion_law = "fixed";
+  std::map<std::string, std::string> motion_keys;
+  /// The law, made by the core from those before the run and shared by every copy of the
+  /// wall; none: fixed.
+  std::shared_ptr<WallMotion<Dim>> motion;
   /// Record the peak pressure next to this wall over time (summary.json, wall_pressure.csv).
   bool probe = false;
   /// Mirror ghost particles behind it (when the run uses them: [simulation] mirror_ghosts).
   bool mirror_ghosts = true;
 
   /// Displacement of the wall at time t.
-  Vec<Dim> shift(double t) const {
-    return t > start_time ? Vec<Dim>(velocity * (t - start_time)) : Vec<Dim>::Zero();
-  }
+  Vec<Dim> shift(double t) const { return motion ? motion->shift(t) : Vec<Dim>::Zero(); }
   /// Wall velocity at time t.
-  Vec<Dim> velocity_at(double t) const { return t >= start_time ? velocity : Vec<Dim>::Zero(); }
+  Vec<Dim> velocity_at(double t) const { return motion ? motion->velocity(t) : Vec<Dim>::Zero(); }
+  /// Its velocity and start time if it moves at one velocity from a start time, or is fixed.
+  std::optional<UniformMotion<Dim>> uniform() const {
+    return motion ? motion->uniform() : std::optional(UniformMotion<Dim>{});
+  }
   /// Signed distance of y from the wall plane at time t (> 0 on the side the normal points to).
   double distance(const Vec<Dim>& y, double t) const { return distance_at(y, shift(t)); }
   /// Distance of y's projection onto the wall plane from the wall's centre (0 in 1D).

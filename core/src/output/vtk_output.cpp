@@ -226,8 +226,7 @@ vtkSmartPointer<vtkUnstructuredGrid> particle_grid(const Particles<Dim>& ps, dou
 template <int Dim>
 std::vector<Vec3> wall_outline(const Wall<Dim>& w, double t,
                                const Eigen::AlignedBox<double, Dim>& box) {
-  const double moved = t > w.start_time ? t - w.start_time : 0.0;
-  const Vec<Dim> q = w.point + w.velocity * moved;
+  const Vec<Dim> q = w.point + w.shift(t);
   const bool infinite = !std::isfinite(w.half_extent);
   if (infinite && Dim >= 2 && box.isEmpty()) {
     throw std::invalid_argument("wall '" + w.name +
