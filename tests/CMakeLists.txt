@@ -43,7 +43,7 @@ endforeach()
 gtest_discover_tests(cspm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Install test: cmake --install to a scratch prefix, build the out-of-tree plugin example from
-# the installed share/cspm/examples/custom_boundary against it, run its deck (tests/install/).
+# the installed share/cspm/examples/custom_motion against it, run its deck (tests/install/).
 add_test(NAME Install.OutOfTreePluginExample
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/scratch/install)

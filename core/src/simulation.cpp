@@ -57,7 +57,17 @@ class Simulation {
     setup_ = model_.scene->build(ctx);
     wall_treatments_ = apply_wall_sections(deck_, setup_.walls, model_.boundary_names);
     treatment_walls_.resize(model_.boundaries.size());
-    refresh_treatment_walls();
+    make_treatment_walls();
+    for (std::size_t k = 0; k < model_.boundaries.size(); ++k) {  // asked once (boundary.hpp)
+      contact_reach_.push_back(model_.boundaries[k]->contact_reach());
+      contact_events_.push_back(model_.boundaries[k]->contact_events());
+      if (contact_events_.back().size() > BoundaryTreatment<Dim>::kContactEvents)
+        throw PluginError("boundary treatment '" + model_.boundary_names[k] + "' names " +
+                          std::to_string(contact_events_.back().size()) +
+                          " contact events; at most " +
+                          std::to_string(BoundaryTreatment<Dim>::kContactEvents));
+    }
+    contact_counts_.resize(model_.boundaries.size());
     ps_ = std::move(setup_.particles);
     // The particles' identities: their order in the scene, kept by every copy and output.
     ps_.id = Ids::LinSpaced(ps_.size(), 0, std::int64_t(ps_.size()) - 1);
@@ -254,8 +264,7 @@ class Simulation {
         for (auto& st : model_.stabilizers) after_step(*st);
         timer_.add("smoothing", t0);
         t0 = Clock::now();
-        for (std::size_t k = 0; k < model_.boundaries.size(); ++k)
-          model_.boundaries[k]->after_step(ps_, treatment_ctx(k));
+        for (std::size_t k = 0; k < model_.boundaries.size(); ++k) after_step(k);
         timer_.add("boundaries", t0);
         t = hits ? target : t + dt;
         ++step;
@@ -343,7 +352,7 @@ class Simulation {
 
   /// Each treatment's walls (the ones that name it), copied from the run's: a treatment's
   /// ctx.walls and the wall indices of its contacts refer to its own list.
-  void refresh_treatment_walls() {
+  void make_treatment_walls() {
     for (std::size_t k = 0; k < model_.boundaries.size(); ++k) {
       treatment_walls_[k].clear();
       for (std::size_t w = 0; w < setup_.walls.size(); ++w) {
@@ -358,6 +367,17 @@ class Simulation {
     StepContext<Dim> c = ctx_;
     c.walls = &treatment_walls_[k];
     return c;
+  }
+
+  /// Treatment k after a step: its bulk hook, then its per-contact hook on its contacts.
+  void after_step(std::size_t k) {
+    BoundaryTreatment<Dim>& b = *model_.boundaries[k];
+    const StepContext<Dim> c = treatment_ctx(k);
+    b.after_step(ps_, c);
+    if (!(contact_reach_[k] > 0)) return;
+    contact_counts_[k] = for_each_wall_contact(
+        ps_, *c.walls, c.t + c.dt, contact_reach_[k], contact_counts_[k],
+        [&](const WallContact<Dim>& wc, EventCounts& n) { n.add(b.after_contact(ps_, wc, c)); });
   }
 
   /// A stabilizer's after_step, with the neighbour set it asks for (its ghosts in ps_ for the
@@ -427,6 +447,9 @@ class Simulation {
     std::map<std::string, double> stats = model_.approximation->statistics();
     for (const auto& st : model_.stabilizers) stats.merge(st->statistics());
     for (const auto& b : model_.boundaries) stats.merge(b->statistics());
+    for (std::size_t k = 0; k < model_.boundaries.size(); ++k)
+      for (std::size_t e = 0; e < contact_events_[k].size(); ++e)
+        stats[model_.boundary_names[k] + "_" + contact_events_[k][e]] = contact_counts_[k].n[e];
     stats["neighbour_searches"] = double(rate_search_->verlet().builds());
     stats["neighbour_list_updates"] = double(rate_search_->verlet().updates());
     double own_builds = 0, own_updates = 0;
@@ -484,6 +507,21 @@ class Simulation {
   std::vector<std::vector<std::string>> wall_treatments_;  // per wall of setup_.walls
   std::vector<std::vector<Wall<Dim>>> treatment_walls_;    // per treatment
   std::vector<WallContact<Dim>> load_contacts_;            // advance_walls'
+  /// Per treatment: its per-contact hook's reach and event names, and the events counted.
+  struct EventCounts {
+    double n[BoundaryTreatment<Dim>::kContactEvents] = {};
+    void add(unsigned bits) {
+      for (std::size_t e = 0; e < BoundaryTreatment<Dim>::kContactEvents; ++e)
+        n[e] += bits >> e & 1;
+    }
+    EventCounts& operator+=(const EventCounts& o) {
+      for (std::size_t e = 0; e < BoundaryTreatment<Dim>::kContactEvents; ++e) n[e] += o.n[e];
+      return *this;
+    }
+  };
+  std::vector<double> contact_reach_;
+  std::vector<std::vector<std::string>> contact_events_;
+  std::vector<EventCounts> contact_counts_;
   PhaseTimer timer_;
   long rate_evaluations_ = 0;
   double pair_entries_ = 0;

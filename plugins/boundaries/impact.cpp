@@ -28,31 +28,30 @@ class Impact : public BoundaryTreatment<Dim> {
         .min(0);
     return p;
   }
-  explicit Impact(const Params& p)
-      : Impact(p, p.real("restitution"), p.real("friction"), "impact") {}
+  explicit Impact(const Params& p) : Impact(p, p.real("restitution"), p.real("friction")) {}
 
-  void after_step(Particles<Dim>& ps, const StepContext<Dim>& ctx) override {
-    find_wall_contacts(ps, *ctx.walls, ctx.t + ctx.dt, reach_, contacts_);
-    for (const auto& c : contacts_) {
-      auto v = ps.v.col(c.particle);
-      const double vn = (v - c.wall_velocity).dot(c.normal);
-      if (c.distance < 0) {  // crossed within the step: back onto the gas side
-        ps.x.col(c.particle) -= (1 + e_) * c.distance * c.normal;
-        mirrored_ += 1;
-      }
-      if (vn >= 0) continue;  // moving away from the wall (relative to it): no impact
-      v -= (1 + e_) * vn * c.normal;
-      if (mu_ > 0) {
-        const Vec<Dim> vt = v - c.wall_velocity - (v - c.wall_velocity).dot(c.normal) * c.normal;
-        const double speed = vt.norm();
-        if (speed > 0) v -= std::min(1.0, mu_ * (1 + e_) * -vn / speed) * vt;
-      }
-      ps.flags[c.particle] |= kFlagBoundary;
-      impacts_ += 1;
+  double contact_reach() const override { return reach_; }
+  unsigned after_contact(Particles<Dim>& ps, const WallContact<Dim>& c,
+                         const StepContext<Dim>&) override {
+    unsigned events = 0;
+    auto v = ps.v.col(c.particle);
+    const double vn = (v - c.wall_velocity).dot(c.normal);
+    if (c.distance < 0) {  // crossed within the step: back onto the gas side
+      ps.x.col(c.particle) -= (1 + e_) * c.distance * c.normal;
+      events |= kMirrored;
     }
+    if (vn >= 0) return events;  // moving away from the wall (relative to it): no impact
+    v -= (1 + e_) * vn * c.normal;
+    if (mu_ > 0) {
+      const Vec<Dim> vt = v - c.wall_velocity - (v - c.wall_velocity).dot(c.normal) * c.normal;
+      const double speed = vt.norm();
+      if (speed > 0) v -= std::min(1.0, mu_ * (1 + e_) * -vn / speed) * vt;
+    }
+    ps.flags[c.particle] |= kFlagBoundary;
+    return events | kImpact;
   }
-  std::map<std::string, double> statistics() const override {
-    return {{prefix_ + "_impacts", impacts_}, {prefix_ + "_positions_mirrored", mirrored_}};
+  std::vector<std::string> contact_events() const override {
+    return {"impacts", "positions_mirrored"};  // bits kImpact, kMirrored
   }
 
  protected:
@@ -64,14 +63,11 @@ class Impact : public BoundaryTreatment<Dim> {
         .positive();
     return p;
   }
-  Impact(const Params& p, double e, double mu, std::string prefix)
-      : reach_(p.real("reach")), e_(e), mu_(mu), prefix_(std::move(prefix)) {}
+  Impact(const Params& p, double e, double mu) : reach_(p.real("reach")), e_(e), mu_(mu) {}
 
  private:
+  static constexpr unsigned kImpact = 1, kMirrored = 2;
   double reach_, e_, mu_;
-  std::string prefix_;  // of the statistics' names
-  double impacts_ = 0, mirrored_ = 0;
-  std::vector<WallContact<Dim>> contacts_;
 };
 
 /// The paper's elastic impact under its own name (its decks and studies): impact with e = 1,
@@ -79,7 +75,7 @@ class Impact : public BoundaryTreatment<Dim> {
 template <int Dim>
 struct ElasticImpact : Impact<Dim> {
   static ParamList params() { return Impact<Dim>::common(); }
-  explicit ElasticImpact(const Params& p) : Impact<Dim>(p, 1.0, 0.0, "elastic_impact") {}
+  explicit ElasticImpact(const Params& p) : Impact<Dim>(p, 1.0, 0.0) {}
 };
 
 }  // namespace

@@ -19,20 +19,19 @@ class ZeroNormalVelocity : public BoundaryTreatment<Dim> {
   }
   explicit ZeroNormalVelocity(const Params& p) : reach_(p.real("reach")) {}
 
-  void after_step(Particles<Dim>& ps, const StepContext<Dim>& ctx) override {
-    stats_ = for_each_wall_contact(ps, *ctx.walls, ctx.t + ctx.dt, reach_, stats_,
-                                   [&](const WallContact<Dim>& c, ZeroNormalStats& s) {
-                                     impose_zero_normal_velocity(ps, c, s);
-                                   });
+  double contact_reach() const override { return reach_; }
+  unsigned after_contact(Particles<Dim>& ps, const WallContact<Dim>& c,
+                         const StepContext<Dim>&) override {
+    ZeroNormalStats s;
+    impose_zero_normal_velocity(ps, c, s);
+    return 1u | (s.put_back > 0 ? 2u : 0u);
   }
-
-  std::map<std::string, double> statistics() const override {
-    return stats_.as_map("zero_normal_velocity");
+  std::vector<std::string> contact_events() const override {
+    return {"normal_velocity_corrections", "particles_put_back_on_wall"};
   }
 
  private:
   double reach_;
-  ZeroNormalStats stats_;
 };
 
 }  // namespace

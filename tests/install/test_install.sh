@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Install test: installs the cspm build to a scratch prefix, builds the out-of-tree plugin example
-# (share/examples/custom_boundary, taken from the INSTALLED tree) against it and runs its deck.
+# (share/examples/custom_motion, taken from the INSTALLED tree) against it and runs its deck.
 # Usage: test_install.sh <cspm build folder> <scratch folder>
 set -euo pipefail
 
@@ -62,7 +62,7 @@ while read -r internal; do
 done < <(cd "$source_dir/core" && find internal src -name '*.hpp' 2>/dev/null)
 [[ -f $prefix/share/doc/cspm/plugin-guide.md ]] || fail "the plugin guide is not installed"
 
-src=$prefix/share/cspm/examples/custom_boundary
+src=$prefix/share/cspm/examples/custom_motion
 step "copy the installed example $src to $example"
 [[ -d $src ]] || fail "example not installed at $src"
 cp -r "$src" "$example"
@@ -77,22 +77,33 @@ cmake --build "$example/build" >"$scratch/build.log" 2>&1 ||
   { cat "$scratch/build.log" >&2; fail "building the example failed"; }
 cat "$scratch/build.log"
 if grep -q "warning:" "$scratch/build.log"; then fail "the example plugin compiles with warnings"; fi
-[[ -f $example/build/cspm_inelastic_impact.so ]] || fail "no $example/build/cspm_inelastic_impact.so"
+[[ -f $example/build/cspm_accelerated.so ]] || fail "no $example/build/cspm_accelerated.so"
 
-step "$cspm run $example/inelastic_wall.ini -o $out --no-progress"
+step "$cspm check $example/accelerated_piston.ini"
+check=$("$cspm" check "$example/accelerated_piston.ini") || fail "cspm check failed"
+echo "$check"
+grep -q "wall left: .*accelerated from t = 0" <<<"$check" || fail "check does not list the law"
+
+step "$cspm run $example/accelerated_piston.ini -o $out --no-progress"
 rc=0
-"$cspm" run "$example/inelastic_wall.ini" -o "$out" --no-progress || rc=$?
+"$cspm" run "$example/accelerated_piston.ini" -o "$out" --no-progress || rc=$?
 [[ $rc -eq 0 ]] || fail "cspm run exited with $rc"
 summary=$out/summary.json
 [[ -f $summary ]] || fail "no $summary"
-grep -q '"inelastic_impact' "$summary" || fail "$summary does not mention inelastic_impact"
 grep -q '"status": "completed"' "$summary" || fail "$summary does not say \"status\": \"completed\""
-grep '"inelastic_impact_impacts"' "$summary" || true
+grep -q '"motion": "accelerated"' "$summary" || fail "$summary does not list the wall's law"
+# The piston's work: 1/2 a t^2 = 0.5 m at t = 0.5 s pushes the gas, so energy goes in.
+/usr/bin/python3 - "$summary" <<'PY' || fail "the piston put no energy into the gas"
+import json, sys
+e = json.load(open(sys.argv[1]))["conservation"]["energy"]
+print(f"energy {e['initial']} -> {e['final']}, wall work {e['wall_work']}")
+sys.exit(0 if e["final"] > e["initial"] * 1.05 and e["wall_work"] < 0 else 1)
+PY
 
-step "CSPM_PLUGIN_PATH=$example/build $cspm plugins inelastic_impact"
-desc=$(CSPM_PLUGIN_PATH=$example/build "$cspm" plugins inelastic_impact) ||
-  fail "cspm plugins inelastic_impact failed"
+step "CSPM_PLUGIN_PATH=$example/build $cspm plugins accelerated"
+desc=$(CSPM_PLUGIN_PATH=$example/build "$cspm" plugins accelerated) ||
+  fail "cspm plugins accelerated failed"
 echo "$desc"
-grep -q "^  restitution " <<<"$desc" || fail "the restitution parameter is not listed"
+grep -q "^  acceleration " <<<"$desc" || fail "the acceleration parameter is not listed"
 
 echo "PASS: installed cspm builds and runs the out-of-tree plugin example"

@@ -79,12 +79,28 @@ struct Treated {
   std::unique_ptr<BoundaryTreatment<2>> treatment;
   std::vector<Wall<2>> walls;
   StepContext<2> ctx;
-  Treated(const std::string& name, const std::string& params, Wall<2> wall) {
+  std::string name;
+  std::map<std::string, double> events;  // the per-contact hook's, as the core counts them
+  Treated(const std::string& name_, const std::string& params, Wall<2> wall) : name(name_) {
     treatment = test::make<BoundaryTreatment, 2>(name, params);
     walls = {wall};
     ctx.walls = &walls;
     ctx.t = 1.0;
     ctx.dt = 0.01;
+  }
+  /// After a step, as the core applies a treatment: its bulk hook, then its per-contact hook on
+  /// each of its contacts at t + dt, the events counted as "<name>_<event>".
+  void apply(Particles<2>& ps) {
+    treatment->after_step(ps, ctx);
+    const double reach = treatment->contact_reach();
+    if (!(reach > 0)) return;
+    const std::vector<std::string> names = treatment->contact_events();
+    std::vector<WallContact<2>> contacts;
+    find_wall_contacts(ps, walls, ctx.t + ctx.dt, reach, contacts);
+    for (const auto& c : contacts) {
+      const unsigned bits = treatment->after_contact(ps, c, ctx);
+      for (std::size_t e = 0; e < names.size(); ++e) events[name + "_" + names[e]] += bits >> e & 1;
+    }
   }
 };
 
@@ -92,12 +108,12 @@ TEST(BoundaryZeroNormalVelocity, NormalVelocityBecomesTheWallsTangentialStays) {
   Treated r("zero_normal_velocity", "", wall_2d(0.3));
   // Wall at x = 0.3 * 1.01 = 0.303 after the step; particles just in front of it and one behind.
   auto ps = particles({{0.35, 0}, {0.29, 0}, {0.9, 0}}, {{-1, 0.5}, {-1, 0.2}, {-1, 0}});
-  r.treatment->after_step(ps, r.ctx);
+  r.apply(ps);
   EXPECT_NEAR(ps.v(0, 0), 0.3, 1e-15);
   EXPECT_NEAR(ps.v(1, 0), 0.5, 1e-15);
   EXPECT_NEAR(ps.x(0, 1), 0.303, 1e-15);  // put back onto the wall's face
   EXPECT_EQ(ps.v(0, 2), -1.0);            // not a boundary particle
-  EXPECT_EQ(r.treatment->statistics().at("zero_normal_velocity_particles_put_back_on_wall"), 1);
+  EXPECT_EQ(r.events.at("zero_normal_velocity_particles_put_back_on_wall"), 1);
 }
 
 TEST(BoundaryElasticImpact, MovingWallReflectionIsPhysical) {
@@ -106,7 +122,7 @@ TEST(BoundaryElasticImpact, MovingWallReflectionIsPhysical) {
   // v2 = v1 - 2((v1 - vB).n)n = (-1 + 2.6, 0.5) = (1.6, 0.5). The paper's Eq. 21 as extracted
   // (v_B with coefficient 1) would give 1.3 here.
   auto ps = particles({{0.33, 0}, {0.33, 0.2}, {0.30, 0}}, {{-1, 0.5}, {0.5, 0}, {-1, 0}});
-  r.treatment->after_step(ps, r.ctx);
+  r.apply(ps);
   EXPECT_NEAR(ps.v(0, 0), 1.6, 1e-15);
   EXPECT_NEAR(ps.v(1, 0), 0.5, 1e-15);
   EXPECT_EQ(ps.v(0, 1), 0.5);  // faster than the wall, moving away: untouched
@@ -161,7 +177,7 @@ TEST(BoundaryModifiedEquations, ZeroNormalGuardOnlyStopsParticlesAboutToCross) {
   r.ctx.t = 0;
   // dt = 0.01: particle 0 would travel 0.02 > 0.01 to the wall; particle 1 is 0.05 away.
   auto ps = particles({{0.01, 0}, {0.05, 0}}, {{-2, 0.1}, {-2, 0}});
-  r.treatment->after_step(ps, r.ctx);
+  r.apply(ps);
   EXPECT_EQ(ps.v(0, 0), 0.0);
   EXPECT_EQ(ps.v(1, 0), 0.1);
   EXPECT_EQ(ps.v(0, 1), -2.0);
@@ -178,7 +194,7 @@ TEST(BoundaryImpact, RestitutionAndFrictionActOnTheRelativeVelocity) {
   // normal speed -1.3 with a tangential velocity 0.5; particle 1 crossed the wall by 0.013.
   Treated r("impact", "restitution = 0.5\nfriction = 0.1", wall_2d(0.3));
   auto ps = particles({{0.35, 0}, {0.29, 0}, {0.9, 0}}, {{-1, 0.5}, {-1, 0.05}, {-1, 0}});
-  r.treatment->after_step(ps, r.ctx);
+  r.apply(ps);
   // Normal: -e x (-1.3) = 0.65 relative, 0.95 absolute. Tangential: loses mu (1 + e) 1.3 =
   // 0.195 (particle 0), or all of it when that is more (particle 1: 0.05 < 0.195).
   EXPECT_NEAR(ps.v(0, 0), 0.3 + 0.65, 1e-14);
@@ -193,12 +209,11 @@ TEST(BoundaryImpact, ElasticImpactIsImpactWithEOneMuZeroBitForBit) {
   Treated a("impact", "", wall_2d(0.3)), b("elastic_impact", "", wall_2d(0.3));
   auto pa = particles({{0.35, 0.1}, {0.29, 0}, {0.31, 0}}, {{-1, 0.5}, {-0.7, 0.2}, {0.4, 0}});
   auto pb = pa;
-  a.treatment->after_step(pa, a.ctx);
-  b.treatment->after_step(pb, b.ctx);
+  a.apply(pa);
+  b.apply(pb);
   EXPECT_EQ(pa.v, pb.v);
   EXPECT_EQ(pa.x, pb.x);
-  EXPECT_EQ(a.treatment->statistics().at("impact_impacts"),
-            b.treatment->statistics().at("elastic_impact_impacts"));
+  EXPECT_EQ(a.events.at("impact_impacts"), b.events.at("elastic_impact_impacts"));
 }
 
 }  // namespace
