@@ -2,6 +2,8 @@
 // (Boost.Program_options), their help texts and the messages of bad usage (exit code 2).
 #include "command_line.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <boost/program_options.hpp>
 #include <cctype>
@@ -22,6 +24,7 @@ constexpr int kStyle =
     po::command_line_style::default_style & ~po::command_line_style::allow_guessing;
 constexpr std::size_t kAny = std::numeric_limits<std::size_t>::max();
 constexpr unsigned kWidth = 100;
+constexpr int kThreadsPerCore = 16;
 
 struct Command {
   std::string name;
@@ -157,7 +160,9 @@ void print_usage(std::ostream& out, const std::vector<Command>& cmds) {
          "A deck is an INI (.ini) or XML (.xml) file: share/decks/ has examples, "
          "docs/user/decks.md\n"
          "the keys.\n"
-         "Exit codes: 0 completed, 1 internal error, 2 bad input, 3 run stopped as unstable.\n"
+         "Exit codes: 0 completed, 1 internal error, 2 bad input, 3 run stopped as unstable,\n"
+         "4 interrupted (SIGINT, SIGTERM), 5 an output file could not be written, 6 max_steps\n"
+         "reached (docs/user/command-line.md).\n"
          "Plugins are loaded from <libdir>/cspm/plugins, then CSPM_PLUGIN_PATH (':'-separated\n"
          "folders), then the deck's [plugins] paths and libraries.\n";
 }
@@ -312,6 +317,17 @@ std::optional<int> parse(int argc, const char* const* argv, Values& v) {
                                       {"jobs", v.jobs},
                                       {"threads-per-job", v.threads_per_job}})
     if (const auto rc = positive(option, value)) return rc;
+  // Threads beyond a few per core only cost (and a hundred thousand of them crash the OpenMP
+  // run time as it creates their stacks).
+  const int max_threads = kThreadsPerCore * std::max(1, omp_get_num_procs());
+  for (const auto& [option, value] : {std::pair<const char*, int>{"threads", v.threads},
+                                      {"threads-per-job", v.threads_per_job},
+                                      {"jobs", v.jobs}})
+    if (vm.count(option) && value > max_threads)
+      return usage_error("cspm " + c.name + ": --" + option + " " + std::to_string(value) +
+                         ": expected at most " + std::to_string(max_threads) + " (" +
+                         std::to_string(kThreadsPerCore) + " per core of the " +
+                         std::to_string(omp_get_num_procs()) + " of this machine)");
   if (v.format != "text" && v.format != "markdown") {
     std::string msg = "cspm " + c.name + ": --format " + v.format +
                       ": unknown format. Valid formats are: (text, markdown)";

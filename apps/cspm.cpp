@@ -1,5 +1,6 @@
 // The cspm command line: run, check, bench, study, plugins (docs/user/command-line.md).
-// Exit codes: 0 completed, 1 internal error, 2 bad input, 3 unstable (see cspm/errors.hpp).
+// Exit codes: 0 completed, 1 internal error, 2 bad input, 3 unstable, 4 interrupted, 5 output
+// not written, 6 max_steps reached (cspm/errors.hpp).
 #include <malloc.h>
 #include <omp.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -377,8 +378,16 @@ int main(int argc, char** argv) {
   } catch (const cspm::InputError& e) {
     std::fprintf(stderr, "cspm: error: %s\n", e.what());
     return cspm::kExitBadInput;
+  } catch (const cspm::OutputError& e) {
+    std::fprintf(stderr, "cspm: error: %s\n", e.what());
+    return cspm::kExitOutput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cspm: internal error: %s\n", e.what());
+    return cspm::kExitInternal;
+  } catch (...) {  // a plugin's throw 42: an error, not std::terminate
+    std::fprintf(stderr,
+                 "cspm: internal error: an exception that is no std::exception (thrown by a "
+                 "plugin?)\n");
     return cspm::kExitInternal;
   }
 }

@@ -31,6 +31,38 @@ foreach(fixture bad_abi extra_kernel thread_check)
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fixtures)
   add_dependencies(cspm_tests cspm_fixture_${fixture})
 endforeach()
+# The hostile corpus's plugin libraries (tests/hostile): one that throws where told to, and
+# four with a broken descriptor (a null one, a null register function, registrations throwing).
+cspm_add_plugin(cspm_fixture_hostile_throws fixtures/hostile_throws.cpp)
+set(CSPM_HOSTILE_FIXTURES cspm_fixture_hostile_throws)
+foreach(case 1 2 3 4)
+  cspm_add_plugin(cspm_fixture_hostile_descriptor${case} NO_DESCRIPTOR
+                  fixtures/hostile_descriptors.cpp)
+  target_compile_definitions(cspm_fixture_hostile_descriptor${case} PRIVATE FIXTURE_CASE=${case})
+  list(APPEND CSPM_HOSTILE_FIXTURES cspm_fixture_hostile_descriptor${case})
+endforeach()
+foreach(fixture IN LISTS CSPM_HOSTILE_FIXTURES)
+  set_target_properties(${fixture} PROPERTIES LIBRARY_OUTPUT_DIRECTORY
+                        ${CMAKE_CURRENT_BINARY_DIR}/fixtures)
+  add_dependencies(cspm_tests ${fixture})
+endforeach()
+
+# The hostile-input corpus (tests/hostile/cases.txt, one line per case): each its own ctest,
+# labelled `hostile` (a sanitizer build runs them with ctest -L hostile).
+# Only the names are matched (the lines hold ';' and '[', which CMake lists would split at).
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/hostile/cases.txt CSPM_HOSTILE_TABLE)
+string(REGEX MATCHALL "\n[a-z0-9_-]+ *[|]" CSPM_HOSTILE_NAMES "\n${CSPM_HOSTILE_TABLE}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${CMAKE_CURRENT_SOURCE_DIR}/hostile/cases.txt)
+foreach(name IN LISTS CSPM_HOSTILE_NAMES)
+  string(REGEX REPLACE "[\n |]" "" name "${name}")
+  add_test(NAME Hostile.${name}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile/run_case.sh
+            ${CMAKE_CURRENT_SOURCE_DIR}/hostile/cases.txt ${name} $<TARGET_FILE:cspm>
+            ${CMAKE_CURRENT_BINARY_DIR}/fixtures ${CMAKE_CURRENT_BINARY_DIR}/scratch/hostile)
+  set_tests_properties(Hostile.${name} PROPERTIES LABELS hostile TIMEOUT 60)
+endforeach()
+
 foreach(family IN LISTS CSPM_PLUGIN_FAMILIES)
   if(TARGET cspm_${family})
     add_dependencies(cspm_tests cspm_${family})

@@ -1,9 +1,15 @@
 // Input deck: a line-aware INI reader, the XML reader of Boost.PropertyTree, --set overrides
 // and the checks that turn any typo into an error naming file, line, key and valid choices.
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <boost/property_tree/xml_parser.hpp>
+#include <cerrno>
 #include <cspm/deck.hpp>
 #include <cspm/errors.hpp>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -12,6 +18,9 @@ namespace cspm {
 namespace pt = boost::property_tree;
 
 namespace {
+
+/// The largest deck read: shipped decks are a few kB, a generated one with long lists a few MB.
+constexpr long kMaxDeckBytes = 16L << 20;
 
 pt::ptree::path_type path_of(const std::string& s) {
   return pt::ptree::path_type(s, '\x1f');
@@ -34,12 +43,100 @@ bool valid_name(const std::string& s) {
   });
 }
 
+/// Reads a deck: a regular file only, opened without blocking (a FIFO or a device never holds
+/// the command up, /dev/zero is no endless deck), of at most kMaxDeckBytes.
 std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the deck (does the file exist?)");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    const int err = errno;
+    throw InputError(path + ": cannot open the deck: " + std::strerror(err) +
+                     (err == ENOENT ? " (does the file exist?)" : ""));
+  }
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw InputError(path + ": not a regular file (" +
+                     (S_ISDIR(st.st_mode)                          ? "a folder"
+                      : S_ISFIFO(st.st_mode)                       ? "a FIFO"
+                      : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device"
+                      : S_ISSOCK(st.st_mode)                       ? "a socket"
+                                                                   : "not a file") +
+                     "); a deck is an .ini or .xml file");
+  }
+  if (st.st_size > kMaxDeckBytes) {
+    ::close(fd);
+    throw InputError(path + ": " + std::to_string(st.st_size) +
+                     " bytes, more than a deck may hold (" + std::to_string(kMaxDeckBytes >> 20) +
+                     " MiB); is it the right file?");
+  }
+  std::string text(std::size_t(st.st_size), '\0');
+  std::size_t got = 0;
+  while (got < text.size()) {
+    const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    got += std::size_t(n);
+  }
+  ::close(fd);
+  text.resize(got);
+  // A UTF-8 byte-order mark (some Windows editors write one) is no part of the deck.
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
+  if (text.find('\0') != std::string::npos)
+    throw InputError(
+        path + ":" +
+        std::to_string(1 + std::count(text.begin(), text.begin() + long(text.find('\0')), '\n')) +
+        ": a NUL byte: a deck is a text file (.ini or .xml)");
+  return text;
+}
+
+/// Checks the element structure of XML text before the parser sees it: at most kMaxDepth levels
+/// (the parser recurses per level, and thousands of them overflow the stack), and every closing
+/// tag the one of the element it closes (the parser does not compare their names, so a typo
+/// there passed unnoticed).
+void check_xml_structure(const std::string& text, const std::string& path) {
+  constexpr std::size_t kMaxDepth = 32;
+  std::vector<std::pair<std::string, int>> open;  // element name, line
+  int line = 1;
+  const auto at = [&](int l) { return path + ":" + std::to_string(l) + ": "; };
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\n') ++line;
+    if (text[i] != '<' || i + 1 == text.size()) continue;
+    const char next = text[i + 1];
+    if (next == '!' || next == '?') {  // comments, CDATA, declarations: skipped whole
+      const char* end = text.compare(i, 4, "<!--") == 0        ? "-->"
+                        : text.compare(i, 9, "<![CDATA[") == 0 ? "]]>"
+                                                               : ">";
+      const auto e = text.find(end, i);
+      if (e == std::string::npos) return;  // the parser reports it
+      line += int(std::count(text.begin() + long(i), text.begin() + long(e), '\n'));
+      i = e;
+      continue;
+    }
+    const auto gt = text.find('>', i);
+    if (gt == std::string::npos) return;
+    const bool closing = next == '/';
+    std::size_t b = i + (closing ? 2 : 1), e = b;
+    while (e < gt && !std::isspace(static_cast<unsigned char>(text[e])) && text[e] != '/') ++e;
+    const std::string name = text.substr(b, e - b);
+    if (closing) {
+      if (open.empty())
+        throw InputError(at(line) + "the closing tag </" + name + "> closes nothing");
+      if (open.back().first != name)
+        throw InputError(at(line) + "the closing tag </" + name + "> does not match <" +
+                         open.back().first + "> (line " + std::to_string(open.back().second) + ")");
+      open.pop_back();
+    } else if (text[gt - 1] != '/') {
+      open.emplace_back(name, line);
+      if (open.size() > kMaxDepth)
+        throw InputError(at(line) + "XML nested more than " + std::to_string(kMaxDepth) +
+                         " levels deep; a deck is <cspm>, its sections and their keys");
+    }
+    line += int(std::count(text.begin() + long(i), text.begin() + long(gt), '\n'));
+    i = gt;
+  }
+  if (!open.empty())
+    throw InputError(at(open.back().second) + "<" + open.back().first + "> (line " +
+                     std::to_string(open.back().second) + ") is never closed");
 }
 
 /// Records the lines of sections (depth 1 under the root) and keys (depth 2) in XML text.
@@ -176,6 +273,7 @@ Deck Deck::load(const std::string& path, const std::vector<std::string>& overrid
     throw InputError(path + ": unknown deck format '" + ext + "'; expected a .ini or .xml file");
   Deck d;
   d.path_ = path;
+  check_xml_structure(text, path);
   pt::ptree doc;
   try {
     std::istringstream in(text);
@@ -290,6 +388,14 @@ Params Deck::params(const std::string& section, const ParamList& specs,
   Params out;
   for (const auto& spec : specs.specs()) {
     const auto text = raw(section, spec.name);
+    if (!text && spec.required() && !has_section(section)) {
+      // No such section: a mistyped name is the likelier cause than a forgotten key.
+      const std::string near = closest_match(section, sections());
+      if (!near.empty())
+        throw InputError(where(near) + ": unknown section [" + near + "]. Did you mean [" +
+                         section + "]? (it holds the required key '" + spec.name +
+                         "': " + spec.doc + ")");
+    }
     if (!text && spec.required())
       throw InputError(path_ + ": [" + section + "]: missing required key '" + spec.name + "' (" +
                        spec.doc + "; expected " + spec.expected() + ")");

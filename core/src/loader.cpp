@@ -1,5 +1,6 @@
 // Plugin loader: Boost.DLL opens each library, the plain-C descriptor is checked (ABI, core
 // version, build flavour) before the library registers any C++ object.
+#include <elf.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -9,13 +10,72 @@
 #include <cspm/errors.hpp>
 #include <cspm/plugin.hpp>
 #include <cspm_internal/loader.hpp>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <set>
 
 namespace cspm {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+/// The ELF class and machine of this program: a plugin must have the same.
+#if defined(__x86_64__)
+constexpr std::uint16_t kMachine = EM_X86_64;
+#elif defined(__aarch64__)
+constexpr std::uint16_t kMachine = EM_AARCH64;
+#else
+constexpr std::uint16_t kMachine = 0;  // not checked
+#endif
+
+/// Checks a library file before dlopen maps it: a regular file, an ELF shared object of this
+/// class and machine, whose program and section headers lie inside the file. A truncated
+/// library would be mapped, and the first access past its end is a SIGBUS in the loader.
+void probe_library(const std::string& path) {
+  const auto fail = [&](const std::string& what) {
+    throw PluginError("plugin library '" + path + "' " + what);
+  };
+  std::error_code ec;
+  const auto status = fs::status(path, ec);
+  if (ec || !fs::is_regular_file(status)) fail("is not a regular file");
+  const auto size = fs::file_size(path, ec);
+  if (ec) fail("cannot be read: " + ec.message());
+  std::ifstream in(path, std::ios::binary);
+  Elf64_Ehdr h{};
+  if (!in.read(reinterpret_cast<char*>(&h), sizeof h) ||
+      std::memcmp(h.e_ident, ELFMAG, SELFMAG) != 0)
+    fail("is not an ELF shared library (" + std::to_string(size) + " bytes" +
+         (size < sizeof h ? ", shorter than an ELF header" : ", no ELF magic") + ")");
+  if (h.e_ident[EI_CLASS] != ELFCLASS64)
+    fail("is a " + std::string(h.e_ident[EI_CLASS] == ELFCLASS32 ? "32" : "non-64") +
+         "-bit ELF file; this cspm is 64-bit");
+  if (h.e_ident[EI_DATA] != ELFDATA2LSB) fail("is a big-endian ELF file; this machine is not");
+  if (kMachine && h.e_machine != kMachine)
+    fail("is built for another machine (ELF machine " + std::to_string(h.e_machine) +
+         ", this one is " + std::to_string(kMachine) + ")");
+  if (h.e_type != ET_DYN)
+    fail("is an ELF file but no shared library (ELF type " + std::to_string(h.e_type) + ")");
+  const auto ends = [&](std::uint64_t off, std::uint64_t n, std::uint64_t each) {
+    return n == 0 || (off <= size && each != 0 && n <= (size - off) / each);
+  };
+  if (!ends(h.e_phoff, h.e_phnum, h.e_phentsize) || !ends(h.e_shoff, h.e_shnum, h.e_shentsize))
+    fail("is truncated: its ELF headers reach beyond its " + std::to_string(size) + " bytes");
+  // Each loaded segment's file bytes must be in the file (what dlopen maps).
+  in.seekg(std::streamoff(h.e_phoff));
+  for (int k = 0; k < h.e_phnum; ++k) {
+    Elf64_Phdr ph{};
+    if (!in.read(reinterpret_cast<char*>(&ph), sizeof ph)) fail("is truncated (program headers)");
+    if (ph.p_type == PT_LOAD && (ph.p_offset > size || ph.p_filesz > size - ph.p_offset))
+      fail("is truncated: a segment reaches byte " + std::to_string(ph.p_offset + ph.p_filesz) +
+           " of a file of " + std::to_string(size));
+  }
+}
+
+}  // namespace
 
 PluginLoader& PluginLoader::instance() {
   static PluginLoader* l = new PluginLoader();  // never destroyed: libraries stay loaded
@@ -84,6 +144,7 @@ void PluginLoader::load_file(const std::string& path) {
                       }() +
                       ")");
   }
+  probe_library(key);
   auto* lib = new boost::dll::shared_library();
   try {
     lib->load(key, boost::dll::load_mode::rtld_now);
@@ -104,6 +165,7 @@ void PluginLoader::load_file(const std::string& path) {
     throw PluginError("plugin library '" + key + "' " + what +
                       "; rebuild it against this cspm (" CSPM_VERSION ")");
   };
+  if (!d) fail("returns no descriptor (cspm_plugin_descriptor_v1 gave a null pointer)");
   if (d->abi_version != CSPM_PLUGIN_ABI_VERSION)
     fail("was built for plugin ABI version " + std::to_string(d->abi_version) +
          " but this cspm has ABI version " + std::to_string(CSPM_PLUGIN_ABI_VERSION));
@@ -114,14 +176,23 @@ void PluginLoader::load_file(const std::string& path) {
   if (std::string(d->build_flavour ? d->build_flavour : "") != CSPM_BUILD_FLAVOUR)
     fail(std::string("has build flavour '") + (d->build_flavour ? d->build_flavour : "") +
          "' but this cspm is '" CSPM_BUILD_FLAVOUR "'");
+  if (!d->register_plugins) fail("has no register function in its descriptor");
   handles_.push_back(lib);
   Registry& reg = Registry::instance();
   reg.current_library = key;
   try {
     d->register_plugins(&reg);
-  } catch (...) {
+  } catch (const PluginError&) {
     reg.current_library.clear();
     throw;
+  } catch (const std::exception& e) {
+    reg.current_library.clear();
+    throw PluginError("plugin library '" + key + "' failed to register its plugins: " + e.what());
+  } catch (...) {
+    reg.current_library.clear();
+    throw PluginError("plugin library '" + key +
+                      "' failed to register its plugins with an exception that is no "
+                      "std::exception");
   }
   reg.current_library.clear();
   // The descriptor's names must be exactly what the library registered.

@@ -15,6 +15,9 @@ namespace cspm {
 
 namespace {
 
+/// The most frames a run writes (each is a file; [output] interval is checked against it).
+constexpr long kMaxFrames = 100000;
+
 ParamList simulation_params() {
   ParamList p;
   p.integer("dimension", std::nullopt, "Spatial dimension of the scene").min(1).max(3);
@@ -111,11 +114,24 @@ std::unique_ptr<Iface<Dim>> make(const Deck& deck, const std::string& section,
     return reg.create<Iface, Dim>(entry, params);
   } catch (const InputError& e) {
     throw InputError(deck.path() + ": " + e.what());
+  } catch (const std::exception& e) {
+    // Not the deck's fault as far as the plugin says: the library that failed is the news.
+    throw PluginError(where + ": " + entry.family + " '" + entry.name + "' of " + entry.library +
+                      " failed to start: " + e.what());
+  } catch (...) {
+    throw PluginError(where + ": " + entry.family + " '" + entry.name + "' of " + entry.library +
+                      " failed to start with an exception that is no std::exception");
   }
 }
 
 std::string type_of(const Deck& deck, const Family& f) {
   if (const auto t = deck.raw(f.section, "type")) return *t;
+  if (!f.default_name && !deck.has_section(f.section)) {
+    const std::string near = closest_match(f.section, deck.sections());
+    if (!near.empty())
+      throw InputError(deck.where(near) + ": unknown section [" + near + "]. Did you mean [" +
+                       f.section + "]? (it names the " + f.family + " with its key 'type')");
+  }
   if (!f.default_name)
     throw InputError(deck.path() + ": [" + std::string(f.section) +
                      "]: missing required key 'type' (which " + f.family + " to use)");
@@ -178,11 +194,22 @@ Settings read_settings(const Deck& deck, internal::OrderedJson* resolved) {
     throw InputError(deck.where("simulation") +
                      ": give exactly one of 'dt' (fixed step) or "
                      "'cfl' (adaptive step)");
-  if (sim.given("dt")) s.dt = sim.real("dt");
+  s.max_steps = sim.integer("max_steps");
+  if (sim.given("dt")) {
+    s.dt = sim.real("dt");
+    // A fixed step fixes the step count: too many is an error now, not a run that never ends.
+    const double steps = std::ceil(s.t_end / *s.dt * (1 - 1e-12));
+    if (steps > double(s.max_steps))
+      throw InputError(deck.where("simulation", "dt") + ": dt = " + fmt::format("{:g}", *s.dt) +
+                       " needs " + fmt::format("{:.3g}", steps) +
+                       " steps to t_end = " + fmt::format("{:g}", s.t_end) +
+                       ", more than max_steps = " + std::to_string(s.max_steps) +
+                       "; expected dt >= " + fmt::format("{:.3g}", s.t_end / double(s.max_steps)) +
+                       " (or a larger [simulation] max_steps)");
+  }
   if (sim.given("cfl")) s.cfl = sim.real("cfl");
   s.h_factor = sim.real("h_factor");
   s.variable_h = sim.string("smoothing_length") == "variable";
-  s.max_steps = sim.integer("max_steps");
   const std::string ghosts = sim.string("mirror_ghosts");
   s.mirror_ghosts = ghosts == "on" || (ghosts == "auto" && s.dimension > 1);
   s.neighbour_skin = sim.real("neighbour_skin");
@@ -192,9 +219,24 @@ Settings read_settings(const Deck& deck, internal::OrderedJson* resolved) {
   if (s.output_dir.empty())
     s.output_dir = std::filesystem::path(deck.path()).stem().string() + "_output";
   s.output_times = out.reals("times");
-  if (out.given("interval"))
+  if (out.given("interval")) {
+    // Counted before they are listed: a tiny interval is an error here, not a list that fills
+    // the memory (or a loop that never ends once t + interval == t).
+    const double frames = s.t_end / out.real("interval");
+    if (frames > double(std::min<long>(kMaxFrames, s.max_steps)))
+      throw InputError(
+          deck.where("output", "interval") +
+          ": interval = " + fmt::format("{:g}", out.real("interval")) + " would write " +
+          fmt::format("{:.3g}", frames) + " frames up to t_end = " + fmt::format("{:g}", s.t_end) +
+          ", more than " +
+          (kMaxFrames <= s.max_steps ? "the " + std::to_string(kMaxFrames) + " a run may write"
+                                     : "max_steps = " + std::to_string(s.max_steps) +
+                                           " (a frame takes at least a step)") +
+          "; expected an interval >= " +
+          fmt::format("{:.3g}", s.t_end / double(std::min<long>(kMaxFrames, s.max_steps))));
     for (double t = out.real("interval"); t < s.t_end * (1 - 1e-12); t += out.real("interval"))
       s.output_times.push_back(t);
+  }
   const auto late = std::remove_if(s.output_times.begin(), s.output_times.end(),
                                    [&](double t) { return t > s.t_end * (1 - 1e-12); });
   if (late != s.output_times.end())

@@ -42,8 +42,15 @@ double parse_real(const std::string& text) {
   char* e = nullptr;
   errno = 0;
   const double v = std::strtod(b, &e);
-  if (e == b || *e != '\0' || errno == ERANGE || !std::isfinite(v))
+  if (e == b || *e != '\0')
     throw std::invalid_argument("'" + text + "' is not a finite real number");
+  if (errno == ERANGE && std::abs(v) < 1)
+    throw std::invalid_argument("'" + text +
+                                "' underflows a double (its magnitude is below 2.2e-308)");
+  if (errno == ERANGE || !std::isfinite(v))
+    throw std::invalid_argument("'" + text +
+                                "' is not a finite real number (a double ends at "
+                                "1.8e308)");
   return v;
 }
 
@@ -52,8 +59,9 @@ long parse_integer(const std::string& text) {
   char* e = nullptr;
   errno = 0;
   const long v = std::strtol(b, &e, 10);
-  if (e == b || *e != '\0' || errno == ERANGE)
-    throw std::invalid_argument("'" + text + "' is not an integer");
+  if (e == b || *e != '\0') throw std::invalid_argument("'" + text + "' is not an integer");
+  if (errno == ERANGE)
+    throw std::invalid_argument("'" + text + "' is out of the range of an integer (64 bits)");
   return v;
 }
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cspm/atomic_file.hpp>
 #include <cspm/errors.hpp>
 #include <cspm/execution.hpp>
@@ -18,10 +19,12 @@
 #include <filesystem>
 #include <optional>
 
+#include "interrupt.hpp"
 #include "mirror_ghosts.hpp"
 #include "model.hpp"
 #include "monitor.hpp"
 #include "progress.hpp"
+#include "run_folder.hpp"
 #include "run_log.hpp"
 #include "run_summary.hpp"
 #include "wall_sections.hpp"
@@ -84,6 +87,20 @@ class Simulation {
   RunInfo info;
 
   Index particles() const { return ps_.n_owned; }
+
+  /// The steps to t_end at the initial time step (exact for a fixed dt); more than max_steps is
+  /// an error before the run, not a run that stops after hours.
+  double estimated_steps() const {
+    const double steps = std::ceil(s_.t_end / time_step() * (1 - 1e-12));
+    if (steps > double(s_.max_steps))
+      throw InputError(deck_.where("simulation", s_.dt ? "dt" : "cfl") + ": about " +
+                       fmt::format("{:.3g}", steps) +
+                       " steps to t_end = " + fmt::format("{:g}", s_.t_end) +
+                       " at the initial time step " + fmt::format("{:.3g}", time_step()) +
+                       ", more than max_steps = " + std::to_string(s_.max_steps) +
+                       "; expected a larger [simulation] max_steps, cfl or particle spacing");
+    return steps;
+  }
   /// Every wall with its geometry, motion and treatments (for cspm check).
   std::string walls_text() const {
     return describe_walls(setup_.walls, wall_treatments_, s_.mirror_ghosts);
@@ -172,7 +189,6 @@ class Simulation {
     RunResult res;
     res.output_dir = opts_.output_dir.empty() ? s_.output_dir : opts_.output_dir;
     std::unique_ptr<VtkOutput<Dim>> vtk;
-    if (opts_.write_output) prepare_output_dir(res.output_dir);
     if (opts_.write_output && s_.frames)
       vtk = std::make_unique<VtkOutput<Dim>>(res.output_dir, parse_vtk_encoding(s_.encoding),
                                              s_.fields);
@@ -185,6 +201,7 @@ class Simulation {
     for (auto& st : model_.stabilizers) st->initialize(ps_, ctx_);
     rho0_ = ps_.rho;  // h follows the density from the (possibly smoothed) initial state
     close(ps_);
+    (void)estimated_steps();
     const Totals<Dim> initial = totals(ps_);
     const StabilityMonitor<Dim> monitor(ps_, s_.max_speed_factor);
     const Scalars p_initial = ps_.p;
@@ -201,7 +218,6 @@ class Simulation {
       last_frame_time_ = t;
       timer_.add("output", t0);
     };
-    write_frame(0.0);
     auto t0 = Clock::now();
 
     double t = 0;
@@ -210,14 +226,32 @@ class Simulation {
     Progress progress(s_.t_end, opts_.progress);
     Particles<Dim> last_good;
     std::optional<Instability<Dim>> instability;
+    struct Stop {
+      std::string status;
+      int exit_code;
+      std::string message;
+    };
+    std::optional<Stop> stop;  // interrupted, or max_steps reached: a result, not an error
     double dt = 0;
     spdlog::info("running {} particles in {}D to t = {} ({} threads)", ps_.n_owned, Dim, s_.t_end,
                  omp_get_max_threads());
     try {
+      write_frame(0.0);
       while (next_out < s_.output_times.size()) {
-        if (step >= s_.max_steps)
-          throw std::runtime_error("max_steps = " + std::to_string(s_.max_steps) +
-                                   " reached at t = " + std::to_string(t));
+        if (const int sig = interrupt_signal()) {
+          stop = Stop{"interrupted", kExitInterrupted,
+                      std::string(sig == SIGINT ? "SIGINT" : "SIGTERM") + " received after step " +
+                          std::to_string(step) + " (t = " + fmt::format("{:.6g}", t) + ")"};
+          break;
+        }
+        if (step >= s_.max_steps) {
+          stop = Stop{"max_steps", kExitMaxSteps,
+                      deck_.where("simulation", "max_steps") +
+                          ": max_steps = " + std::to_string(s_.max_steps) +
+                          " reached at t = " + fmt::format("{:.6g}", t) +
+                          " of t_end = " + fmt::format("{:.6g}", s_.t_end)};
+          break;
+        }
         const double target = s_.output_times[next_out];
         dt = time_step();
         if (!(dt > 0) || !std::isfinite(dt)) {
@@ -280,17 +314,31 @@ class Simulation {
     } catch (const std::exception& e) {
       progress.finish();
       res.status = "failed";
-      res.exit_code = kExitInternal;
+      const bool output = dynamic_cast<const OutputError*>(&e);
+      res.exit_code = output ? kExitOutput : kExitInternal;
       res.message = e.what();
+      finish(res, initial, t, step, start, nullptr, vtk.get());
+      if (output) return res;  // the disk's failure, said in the summary and the status line
+      throw;
+    } catch (...) {  // a plugin threw something that is no std::exception
+      progress.finish();
+      res.status = "failed";
+      res.exit_code = kExitInternal;
+      res.message = "an exception that is no std::exception (thrown by a plugin?)";
       finish(res, initial, t, step, start, nullptr, vtk.get());
       throw;
     }
     progress.finish();
-    if (instability) {
+    if (stop) {
+      res.status = stop->status;
+      res.exit_code = stop->exit_code;
+      res.message = stop->message;
+      if (t > last_frame_time_) try_frame(write_frame, res, t);  // the state it stopped at
+    } else if (instability) {
       res.status = "unstable";
       res.exit_code = kExitUnstable;
       res.message = instability->reason;
-      if (t > last_frame_time_) write_frame(t);  // the last good state
+      if (t > last_frame_time_) try_frame(write_frame, res, t);  // the last good state
     } else {
       res.status = "completed";
       res.exit_code = kExitCompleted;
@@ -349,20 +397,6 @@ class Simulation {
     internal::resize_ghosts(ps_, 0);
   }
 
-  void prepare_output_dir(const std::string& dir) {
-    fs::create_directories(dir);
-    // Frames of an earlier run in the same folder would mix with this one's in ParaView.
-    int removed = 0;
-    for (const auto& e : fs::directory_iterator(dir)) {
-      const std::string name = e.path().filename().string();
-      if (name.rfind("particles_", 0) == 0 && e.path().extension() == ".vtu") {
-        fs::remove(e.path());
-        ++removed;
-      }
-    }
-    if (removed) spdlog::info("removed {} frames of an earlier run from {}", removed, dir);
-  }
-
   void finish(RunResult& res, const Totals<Dim>& initial, double t, long step,
               Clock::time_point start, const Instability<Dim>* bad, VtkOutput<Dim>* vtk) {
     res.t_final = t;
@@ -378,11 +412,52 @@ class Simulation {
     res.phase_seconds = timer_.totals();
     if (!opts_.write_output) return;
     const auto t0 = Clock::now();
-    write_text_atomically((fs::path(res.output_dir) / "final.csv").string(), csv_text(ps_));
-    if (vtk) vtk->write_walls(setup_.walls, bounding_box());
+    // Each file on its own: one that cannot be written does not keep the others (the summary
+    // above all) from being written; the run is then "failed" with the first such file named.
+    const auto attempt = [&](const auto& write) {
+      try {
+        write();
+      } catch (const OutputError& e) {
+        fail_output(res, e.what());
+      }
+    };
+    attempt([&] {
+      write_text_atomically((fs::path(res.output_dir) / "final.csv").string(), csv_text(ps_));
+    });
+    attempt([&] {
+      if (vtk) vtk->write_walls(setup_.walls, bounding_box());
+    });
     timer_.add("output", t0);
     res.wall_seconds = seconds_since(start);
-    write_summary(res, initial, bad, vtk);
+    try {
+      write_summary(res, initial, bad, vtk);
+    } catch (const OutputError& e) {
+      // No summary: the terminal is the only place left to say why.
+      spdlog::error("{}; the run's status ({}{}) is in run.log and on this terminal only", e.what(),
+                    res.status, res.message.empty() ? "" : ": " + res.message);
+      fail_output(res, e.what());
+    }
+  }
+
+  /// A write failed: the run is "failed" (exit kExitOutput) with the first such failure named.
+  static void fail_output(RunResult& res, const std::string& what) {
+    spdlog::error("{}", what);
+    if (res.exit_code == kExitOutput) return;  // the first failure is the one to report
+    res.message = res.message.empty() || res.status == "completed"
+                      ? what
+                      : what + " (after: " + res.status + ", " + res.message + ")";
+    res.status = "failed";
+    res.exit_code = kExitOutput;
+  }
+
+  /// The closing frame of a run that stopped early; a write failure fails the run.
+  template <class Write>
+  static void try_frame(const Write& write_frame, RunResult& res, double t) {
+    try {
+      write_frame(t);
+    } catch (const OutputError& e) {
+      fail_output(res, e.what());
+    }
   }
 
   /// The particles and the walls' reference points, with a margin of the largest support: the
@@ -397,7 +472,7 @@ class Simulation {
     return box;
   }
 
-  void write_summary(const RunResult& res, const Totals<Dim>& initial, const Instability<Dim>* bad,
+  void write_summary(RunResult& res, const Totals<Dim>& initial, const Instability<Dim>* bad,
                      VtkOutput<Dim>* vtk) {
     std::map<std::string, double> stats = model_.approximation->statistics();
     for (const auto& st : model_.stabilizers) stats.merge(st->statistics());
@@ -412,6 +487,7 @@ class Simulation {
     stats["stabilizer_neighbour_searches"] = own_builds;
     stats["stabilizer_neighbour_list_updates"] = own_updates;
     const Totals<Dim> final_t = totals(ps_);
+    std::vector<std::string> part_errors;  // the postprocessors' files that could not be written
     const SummaryInput<Dim> in{
         .result = res,
         .deck = deck_,
@@ -421,7 +497,11 @@ class Simulation {
         .walls = setup_.walls,
         .add_parts =
             [&](Json& summary) {
-              for (const auto& pp : model_.postprocessors) pp->write(summary, res.output_dir);
+              for (const auto& pp : model_.postprocessors) try {
+                  pp->write(summary, res.output_dir);
+                } catch (const OutputError& e) {
+                  part_errors.push_back(e.what());
+                }
             },
         .phase_seconds = timer_.totals(),
         .rate_evaluations = rate_evaluations_,
@@ -433,7 +513,13 @@ class Simulation {
         .final_totals = final_t,
         .instability = bad,
     };
-    write_text_atomically((fs::path(res.output_dir) / "summary.json").string(), summary_json(in));
+    std::string text = summary_json(in);
+    if (!part_errors.empty()) {  // the summary says so: its status is that of the run as written
+      fail_output(res, part_errors.front());
+      part_errors.clear();
+      text = summary_json(in);
+    }
+    write_text_atomically((fs::path(res.output_dir) / "summary.json").string(), text);
   }
 
   const Deck& deck_;
@@ -501,8 +587,10 @@ std::string check_deck(const Deck& deck) {
   const Settings s = read_settings(deck);
   return dispatch(s.dimension, [&](auto dim) {
     Simulation<decltype(dim)::value> sim(deck, RunOptions{});
+    const double steps = sim.estimated_steps();
     return std::to_string(sim.particles()) + " particles in " + std::to_string(dim()) +
-           "D, t_end = " + std::to_string(s.t_end) + "\n" + sim.walls_text();
+           "D, t_end = " + std::to_string(s.t_end) + ", " + (s.dt ? "" : "about ") +
+           fmt::format("{:.3g}", steps) + " steps\n" + sim.walls_text();
   });
 }
 
@@ -515,16 +603,19 @@ RunResult run_deck(const Deck& deck, const RunOptions& options) {
   info.date = iso8601_utc(std::chrono::system_clock::now());
   info.host = host_name();
   // The log starts before the model is built, so that its warnings are in it too.
+  std::optional<RunFolder> folder;
   std::optional<RunLog> log;
+  const InterruptGuard interrupts;  // SIGINT, SIGTERM: the loop ends the run as "interrupted"
   if (options.write_output) {
     const std::string dir = options.output_dir.empty() ? s.output_dir : options.output_dir;
-    fs::create_directories(dir);
+    folder.emplace(dir);  // locked and cleared before anything of this run is written
     log.emplace((fs::path(dir) / "run.log").string());
     log->note("cspm " CSPM_VERSION " (plugin ABI " + std::to_string(CSPM_PLUGIN_ABI_VERSION) +
               ", " CSPM_BUILD_FLAVOUR ") on " + (info.host.empty() ? "?" : info.host) + ", " +
               info.date);
     if (!info.command.empty()) log->note("command: " + command_text(info.command));
     log->note("deck: " + deck.path());
+    if (!folder->cleared().empty()) spdlog::info("{}: removed {}", dir, folder->cleared());
   }
   try {
     RunResult res = dispatch(s.dimension, [&](auto dim) {

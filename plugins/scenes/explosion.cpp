@@ -1,7 +1,10 @@
 // 2D (or 3D) explosion (METHOD.md section 7.5): a high-pressure disk in low-pressure gas on a
 // square or hexagonal lattice, closed by slip walls, with an optional infinite or finite wall.
+#include <spdlog/fmt/fmt.h>
+
 #include <cmath>
 #include <cspm/errors.hpp>
+#include <cspm/memory_limit.hpp>
 #include <cspm/plugin.hpp>
 #include <cspm/scene.hpp>
 
@@ -46,6 +49,12 @@ class Explosion : public Scene<Dim> {
     if (radius_ >= half_width_) throw InputError("[scene] radius must be < half_width");
     if (wall_ != "none" && !(std::abs(wall_x_) < half_width_))
       throw InputError("[scene] wall_x must lie inside the box (|wall_x| < half_width)");
+    // The lattice's size before it is built (and before its counts are cast to long).
+    const double sy = hex_ ? spacing_ * std::sqrt(3.0) / 2 : spacing_;
+    check_particle_count(
+        std::pow(2 * std::floor(half_width_ / spacing_), Dim - 1) * 2 *
+            std::floor(half_width_ / sy),
+        Dim, fmt::format("[scene] spacing = {:g}, half_width = {:g}", spacing_, half_width_));
   }
 
   SceneSetup<Dim> build(const SceneContext<Dim>& ctx) const override {

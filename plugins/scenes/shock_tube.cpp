@@ -1,9 +1,12 @@
 // 1D shock tube (METHOD.md section 7): regions with uniform states separated by edges, particles
 // evenly spaced per region (count or spacing), optionally of equal mass; free or closed ends (a
 // wall at each, which may move); a Riemann problem when there are two regions.
+#include <spdlog/fmt/fmt.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cspm/errors.hpp>
+#include <cspm/memory_limit.hpp>
 #include <cspm/plugin.hpp>
 #include <cspm/scene.hpp>
 #include <cstdlib>
@@ -60,7 +63,8 @@ class ShockTube : public Scene<Dim> {
     for (const auto& st : wall_start_) {
       char* end = nullptr;
       const double t = std::strtod(st.c_str(), &end);
-      if (st != "shock" && st != "never" && (end == st.c_str() || *end != '\0' || !(t >= 0)))
+      if (st != "shock" && st != "never" &&
+          (end == st.c_str() || *end != '\0' || !(t >= 0) || !std::isfinite(t)))
         throw InputError("[scene] wall_start: '" + st + "' is not 'shock', 'never' or a time >= 0");
     }
     const std::size_t k = edges_.size() - 1;
@@ -91,6 +95,26 @@ class ShockTube : public Scene<Dim> {
     } else {
       spacing_ = p.real("spacing");
     }
+    // The particle count before anything is built: build() makes exactly this many (or stops
+    // earlier on a region that does not divide).
+    // Distances are squared (kernels, neighbour search): the tube must stay well inside the
+    // range of a double.
+    if (const double span = edges_.back() - edges_.front(); !(std::abs(span) < 1e150))
+      throw InputError(fmt::format(
+          "[scene] edges span {:g} m; expected edges within 1e150 of each other (distances are "
+          "squared)",
+          span));
+    double total = 0, mass = 0;
+    for (std::size_t r = 0; r < k; ++r) {
+      const double len = edges_[r + 1] - edges_[r];
+      const double count = r < counts_.size()                           ? counts_[r]
+                           : r > 0 && (equal_mass_ || given_particles_) ? rho_[r] * len / mass
+                                                                        : len / spacing_;
+      if (r == 0) mass = rho_[0] * len / count;
+      total += count;
+    }
+    check_particle_count(total, Dim,
+                         given_particles_ ? "[scene] particles" : "[scene] spacing (with edges)");
   }
 
   SceneSetup<Dim> build(const SceneContext<Dim>& ctx) const override {
@@ -113,7 +137,7 @@ class ShockTube : public Scene<Dim> {
       n[r] = std::lround(count);
       if (n[r] < 1 || std::abs(count - double(n[r])) > 1e-6 * std::max(1.0, count))
         throw InputError("[scene]: region " + std::to_string(r) + " would hold " +
-                         std::to_string(count) +
+                         fmt::format("{:.6g}", count) +
                          " particles; choose counts or a spacing that "
                          "divide each region into a whole number of particles");
       if (r == 0) mass = rho_[0] * len / double(n[0]);
@@ -122,9 +146,10 @@ class ShockTube : public Scene<Dim> {
       for (std::size_t r = 0; r < k; ++r) {
         const double m = rho_[r] * (edges_[r + 1] - edges_[r]) / double(n[r]);
         if (std::abs(m - mass) > 1e-9 * mass)
-          throw InputError("[scene] equal_mass = true but region " + std::to_string(r) +
-                           " has particle mass " + std::to_string(m) +
-                           " != " + std::to_string(mass));
+          throw InputError(fmt::format(
+              "[scene] equal_mass = true but region {} has particle mass {:.6g} != {:.6g} (the "
+              "first region's); expected counts or edges that give every region that mass",
+              r, m, mass));
       }
     long total = 0;
     for (long c : n) total += c;
@@ -169,7 +194,8 @@ class ShockTube : public Scene<Dim> {
         w.velocity[0] = wall_velocity_[std::size_t(side)];
         const std::string& start = wall_start_[std::size_t(side)];
         w.start_on_shock = start == "shock" && w.velocity[0] != 0;
-        if (start != "shock" && start != "never") w.start_time = std::stod(start);
+        if (start != "shock" && start != "never")
+          w.start_time = std::strtod(start.c_str(), nullptr);
         w.trigger_ratio = trigger_ratio_;
         w.probe = true;
         s.walls.push_back(w);

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cspm/atomic_file.hpp>
 #include <cspm/deck.hpp>
+#include <cspm_internal/checked_file.hpp>
 #include <cspm_internal/vtk_output.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -67,11 +68,14 @@ Vec3 pad(const Eigen::Ref<const Vec<Dim>>& v) {
   return out;
 }
 
-/// Writes `grid` to `path` with the writer settings of cspm; throws if the writer fails.
+/// Writes `grid` to `path` (an empty temporary of write_atomically) with the writer settings of
+/// cspm. VTK renders it into memory and cspm writes the bytes itself: vtkXMLWriter reports
+/// success on a full disk and leaves a truncated file, every write of write_file_checked is
+/// checked, and so is the size.
 void write_grid(vtkUnstructuredGrid* grid, const std::string& path, VtkEncoding enc) {
   vtkNew<vtkXMLUnstructuredGridWriter> writer;
   writer->SetInputData(grid);
-  writer->SetFileName(path.c_str());
+  writer->WriteToOutputStringOn();
   writer->SetHeaderTypeToUInt64();
   writer->SetIdTypeToInt64();
   writer->SetByteOrderToLittleEndian();
@@ -88,10 +92,9 @@ void write_grid(vtkUnstructuredGrid* grid, const std::string& path, VtkEncoding 
       writer->SetDataModeToAscii();
       break;
   }
-  if (writer->Write() == 0) {
-    throw std::runtime_error("vtkXMLUnstructuredGridWriter failed on '" + path +
-                             "' (folder missing, disk full or no permission?)");
-  }
+  if (writer->Write() == 0)
+    throw std::runtime_error("vtkXMLUnstructuredGridWriter failed (out of memory?)");
+  internal::write_file_checked(path, writer->GetOutputString());  // a copy: VTK keeps its own
 }
 
 /// A VTK view of `n * components` values owned by the particle store (no copy). The writer only

@@ -1,0 +1,45 @@
+// The particle-count check of scenes (memory_limit.hpp): the bytes a particle costs, measured
+// with `cspm bench` (peak memory per particle of the shipped decks, with their neighbour lists),
+// against the machine's physical memory.
+#include <spdlog/fmt/fmt.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cspm/errors.hpp>
+#include <cspm/memory_limit.hpp>
+
+namespace cspm {
+
+namespace {
+
+/// Bytes per particle by dimension: arrays, a copy of the last good state, the integrator's
+/// stages and the neighbour rows (about 2, 20 and 60 neighbours in 1D, 2D and 3D).
+double bytes_per_particle(int dim) {
+  return dim == 1 ? 600 : dim == 2 ? 2500 : 7000;
+}
+
+double physical_memory() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? double(pages) * double(page) : 0;
+}
+
+std::string gigabytes(double bytes) {
+  return fmt::format("{:.3g} GB", bytes / 1e9);
+}
+
+}  // namespace
+
+void check_particle_count(double count, int dim, const std::string& where) {
+  if (!std::isfinite(count) || count < 0)
+    throw InputError(
+        fmt::format("{}: would make {} particles; expected a finite particle count", where, count));
+  const double need = count * bytes_per_particle(dim), have = physical_memory();
+  if (have > 0 && need > have)
+    throw InputError(fmt::format(
+        "{}: would make {:.3g} particles, needing about {} of memory (about {:g} bytes each in "
+        "{}D); this machine has {}. Expected at most about {:.3g} particles here",
+        where, count, gigabytes(need), bytes_per_particle(dim), dim, gigabytes(have),
+        have / bytes_per_particle(dim)));
+}
+
+}  // namespace cspm

@@ -1,0 +1,81 @@
+// The output folder of one run (run_folder.hpp): an advisory lock held for the run's duration
+// (released by the kernel however the process ends, so a killed run never leaves it stale), then
+// the earlier run's files removed before this run writes anything.
+#include "run_folder.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cspm/errors.hpp>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+namespace cspm {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// An earlier run's file: its summary, final state, frames, their collection, the walls, and
+/// the temporaries of a killed run (".NAME.tmp.*" of write_atomically, ".NAME.tmpPID" before).
+bool earlier_runs(const std::string& name) {
+  if (name == "summary.json" || name == "final.csv" || name == "particles.pvd" ||
+      name == "walls.vtu" || name == "walls.pvd")
+    return true;
+  if (name.rfind("particles_", 0) == 0 && fs::path(name).extension() == ".vtu") return true;
+  if (name.rfind("walls_", 0) == 0 && fs::path(name).extension() == ".vtu") return true;
+  return name.size() > 1 && name[0] == '.' && name.find(".tmp") != std::string::npos;
+}
+
+}  // namespace
+
+RunFolder::RunFolder(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw OutputError("cannot create the output folder '" + dir +
+                      "': " + (ec ? ec.message() : std::string("a file of that name exists")));
+  const std::string lock = (fs::path(dir) / ".cspm.lock").string();
+  fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd_ < 0)
+    throw OutputError("cannot open the lock file '" + lock + "': " + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    std::string holder;
+    std::ifstream(lock) >> holder;
+    ::close(fd_);
+    fd_ = -1;
+    if (err == EWOULDBLOCK)
+      throw InputError("output folder '" + dir + "' is in use by another cspm run" +
+                       (holder.empty() ? "" : " (process " + holder + ")") +
+                       ", which holds its lock file " + lock +
+                       "; a folder holds one run: choose another with -o DIR or wait for it");
+    throw OutputError("cannot lock '" + lock + "': " + std::strerror(err));
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd_, 0) == 0) (void)!::write(fd_, pid.data(), pid.size());
+  int removed = 0, temps = 0;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (!earlier_runs(name) || e.is_directory(ec)) continue;
+    if (!fs::remove(e.path(), ec) || ec)
+      throw OutputError("cannot remove '" + e.path().string() +
+                        "' of an earlier run: " + ec.message());
+    ++(name[0] == '.' ? temps : removed);
+  }
+  if (removed)
+    cleared_ =
+        std::to_string(removed) + " file(s) of an earlier run (summary, final state, frames)";
+  if (temps)
+    cleared_ += (cleared_.empty() ? "" : " and ") + std::to_string(temps) +
+                " temporary file(s) of a killed run";
+}
+
+RunFolder::~RunFolder() {
+  if (fd_ >= 0) ::close(fd_);  // releases the lock; the file stays (removing it would race)
+}
+
+}  // namespace cspm
