@@ -203,10 +203,20 @@ bool list_added(const std::string& operand, Operand kind, const std::vector<std:
   return !added.empty();
 }
 
+int list_loaded(const std::vector<std::string>& operands, const std::string& format);
+
 /// `cspm plugins [NAME | DECK | FILE.so ...]`: DECK and FILE.so operands are loaded first, so
 /// that a NAME may be one of their plugins; without a NAME, what each of them adds is listed.
 int list_plugins(const std::vector<std::string>& operands, const std::string& format) {
-  cspm::PluginLoader::instance().load_all();
+  // A library of the plugin folders that does not load is named at the end, after what does.
+  std::vector<std::string> broken;
+  cspm::PluginLoader::instance().load_all({}, {}, &broken);
+  const int done = list_loaded(operands, format);
+  for (const auto& b : broken) std::fprintf(stderr, "cspm: error: %s\n", b.c_str());
+  return broken.empty() ? done : cspm::kExitBadInput;
+}
+
+int list_loaded(const std::vector<std::string>& operands, const std::string& format) {
   const auto& reg = cspm::Registry::instance();
   const bool markdown = format == "markdown";
   std::vector<std::string> names;

@@ -62,6 +62,11 @@ foreach(name IN LISTS CSPM_HOSTILE_NAMES)
             ${CMAKE_CURRENT_BINARY_DIR}/fixtures ${CMAKE_CURRENT_BINARY_DIR}/scratch/hostile)
   set_tests_properties(Hostile.${name} PROPERTIES LABELS hostile TIMEOUT 60)
 endforeach()
+# A full disk at every frame (a small tmpfs in a private mount namespace, else RLIMIT_FSIZE).
+add_test(NAME Hostile.FullDiskAtEveryFrame
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile/test_full_disk.sh $<TARGET_FILE:cspm>
+          ${CMAKE_CURRENT_SOURCE_DIR}/hostile/cases ${CMAKE_CURRENT_BINARY_DIR}/scratch/full_disk)
+set_tests_properties(Hostile.FullDiskAtEveryFrame PROPERTIES LABELS hostile TIMEOUT 120)
 
 foreach(family IN LISTS CSPM_PLUGIN_FAMILIES)
   if(TARGET cspm_${family})

@@ -100,15 +100,16 @@ void write_file_checked(const std::string& path, const std::string& content) {
 
 }  // namespace internal
 
-void write_atomically(const std::string& path,
-                      const std::function<void(const std::string&)>& write) {
+namespace {
+
+/// fill(tmp) writes the content to a new exclusive temporary, which is renamed over `path`.
+void replace_atomically(const std::string& path,
+                        const std::function<void(const std::string&)>& fill) {
   const fs::path target(path);
   std::string tmp;
   try {
     tmp = create_temp(target);
-    write(tmp);
-    // A writer that wrote nothing failed without saying so (every file cspm writes has content).
-    if (sync_existing(tmp) == 0) throw OutputError("nothing was written");
+    fill(tmp);
     fs::rename(tmp, target);
   } catch (const std::exception& e) {
     std::error_code ec;
@@ -118,9 +119,20 @@ void write_atomically(const std::string& path,
   fsync_dir(target.parent_path());
 }
 
+}  // namespace
+
+void write_atomically(const std::string& path,
+                      const std::function<void(const std::string&)>& write) {
+  replace_atomically(path, [&](const std::string& tmp) {
+    write(tmp);
+    // A writer that wrote nothing failed without saying so (every file cspm writes has content).
+    if (sync_existing(tmp) == 0) throw OutputError("nothing was written");
+  });
+}
+
 void write_text_atomically(const std::string& path, const std::string& content) {
-  write_atomically(path,
-                   [&](const std::string& tmp) { internal::write_file_checked(tmp, content); });
+  replace_atomically(path,
+                     [&](const std::string& tmp) { internal::write_file_checked(tmp, content); });
 }
 
 }  // namespace cspm

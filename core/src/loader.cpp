@@ -103,14 +103,16 @@ std::vector<std::string> PluginLoader::default_dirs() const {
 }
 
 void PluginLoader::load_all(const std::vector<std::string>& dirs,
-                            const std::vector<std::string>& files) {
+                            const std::vector<std::string>& files,
+                            std::vector<std::string>* broken) {
   const auto defaults = default_dirs();
-  for (std::size_t k = 0; k < defaults.size(); ++k) load_dir(defaults[k], k > 0);
-  for (const auto& d : dirs) load_dir(d, true);
+  for (std::size_t k = 0; k < defaults.size(); ++k) load_dir(defaults[k], k > 0, broken);
+  for (const auto& d : dirs) load_dir(d, true, broken);
   for (const auto& f : files) load_file(f);
 }
 
-void PluginLoader::load_dir(const std::string& dir, bool must_exist) {
+void PluginLoader::load_dir(const std::string& dir, bool must_exist,
+                            std::vector<std::string>* broken) {
   if (std::find(searched_.begin(), searched_.end(), dir) == searched_.end())
     searched_.push_back(dir);
   std::error_code ec;
@@ -125,7 +127,14 @@ void PluginLoader::load_dir(const std::string& dir, bool must_exist) {
     if (entry.is_regular_file() && name.rfind("cspm_", 0) == 0 && entry.path().extension() == ".so")
       found.insert(entry.path().string());
   }
-  for (const auto& f : found) load_file(f);
+  for (const auto& f : found) {
+    try {
+      load_file(f);
+    } catch (const PluginError& e) {
+      if (!broken) throw;
+      broken->push_back(e.what());
+    }
+  }
 }
 
 void PluginLoader::load_file(const std::string& path) {

@@ -12,10 +12,13 @@ namespace cspm {
 
 namespace {
 
-/// Bytes per particle by dimension: arrays, a copy of the last good state, the integrator's
-/// stages and the neighbour rows (about 2, 20 and 60 neighbours in 1D, 2D and 3D).
+/// Bytes per particle by dimension, a little below the peak memory a particle added (arrays, the
+/// last good state, the integrator's stages, the neighbour rows), so that the check never refuses
+/// a run that fits. Measured with `cspm bench DECK --repeat 1 --threads 1` between two sizes:
+/// shock_tube_1d_12800.ini (1D, ~500 B), scaling/explosion_2d_1e5.ini (2D, ~1140 B),
+/// tests/hostile/cases/blast.ini in 3D at spacing 0.05 and 0.025 (~1950 B).
 double bytes_per_particle(int dim) {
-  return dim == 1 ? 600 : dim == 2 ? 2500 : 7000;
+  return dim == 1 ? 400 : dim == 2 ? 1000 : 1800;
 }
 
 double physical_memory() {

@@ -311,21 +311,25 @@ class Simulation {
         }
         progress.update(step, t, dt);
       }
-    } catch (const std::exception& e) {
-      progress.finish();
-      res.status = "failed";
-      const bool output = dynamic_cast<const OutputError*>(&e);
-      res.exit_code = output ? kExitOutput : kExitInternal;
-      res.message = e.what();
-      finish(res, initial, t, step, start, nullptr, vtk.get());
-      if (output) return res;  // the disk's failure, said in the summary and the status line
-      throw;
-    } catch (...) {  // a plugin threw something that is no std::exception
-      progress.finish();
-      res.status = "failed";
-      res.exit_code = kExitInternal;
+    } catch (...) {
+      // Whatever failed (a plugin may throw anything, an int too) is the run's error: the
+      // summary says so; a file that could not be written is a result of its own (exit 5).
+      bool output = false;
       res.message = "an exception that is no std::exception (thrown by a plugin?)";
+      try {
+        throw;
+      } catch (const OutputError& e) {
+        output = true;
+        res.message = e.what();
+      } catch (const std::exception& e) {
+        res.message = e.what();
+      } catch (...) {
+      }
+      progress.finish();
+      res.status = "failed";
+      res.exit_code = output ? kExitOutput : kExitInternal;
       finish(res, initial, t, step, start, nullptr, vtk.get());
+      if (output) return res;
       throw;
     }
     progress.finish();
@@ -433,9 +437,10 @@ class Simulation {
       write_summary(res, initial, bad, vtk);
     } catch (const OutputError& e) {
       // No summary: the terminal is the only place left to say why.
-      spdlog::error("{}; the run's status ({}{}) is in run.log and on this terminal only", e.what(),
-                    res.status, res.message.empty() ? "" : ": " + res.message);
+      const std::string was = res.status + (res.message.empty() ? "" : ": " + res.message);
       fail_output(res, e.what());
+      spdlog::error(
+          "no summary.json: the run's status ({}) is in run.log and on this terminal only", was);
     }
   }
 

@@ -143,13 +143,17 @@ TEST(Cli, ThreadsHoldFromTheSetUpOn) {
   EXPECT_NE(out.find("set-up on 1 threads, expected 2"), std::string::npos) << out;
 }
 
-TEST(Cli, InternalErrorHasItsOwnCode) {
+TEST(Cli, OutputErrorHasItsOwnCode) {
   std::string out;
-  // An output folder that cannot be created (a file is in the way) is an environment failure.
-  const std::string dir = test::scratch_dir("cli_internal");
+  // An output folder that cannot be created (a file is in the way) is an environment failure,
+  // not the program's (an internal error is exit 1: tests/hostile's plugin_rates_throw_*).
+  const std::string dir = test::scratch_dir("cli_output_error");
   test::run_command("touch " + dir + "/file");
-  EXPECT_EQ(cspm("run " + kDeck + " -q --no-progress -o " + dir + "/file/sub", &out), 1) << out;
-  EXPECT_NE(out.find("internal error"), std::string::npos) << out;
+  EXPECT_EQ(cspm("run " + kDeck + " -q --no-progress -o " + dir + "/file/sub", &out), 5) << out;
+  EXPECT_NE(out.find("cspm: error: cannot create the output folder '" + dir + "/file/sub'"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(out.find("internal error"), std::string::npos) << out;
 }
 
 TEST(Cli, RunPrintsWhereTheOutputWentAndTheError) {

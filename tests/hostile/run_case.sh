@@ -7,19 +7,18 @@ set -uo pipefail
 table="${1:?usage: run_case.sh CASES_TXT NAME CSPM FIXTURE_DIR SCRATCH}" name="${2:?}"
 export CSPM="${3:?}" FIX="${4:?}"
 scratch="${5:?}/$name"
-export CASES
-CASES="$(cd "$(dirname "$table")/cases" && pwd)"
+export CASES="${table%/*}/cases"
 export DECKS="$CASES/../../../share/decks"
 line=$(grep -E "^$name[[:space:]]*\|" "$table")
 [[ -n $line ]] || { echo "FAIL: no case '$name' in $table"; exit 1; }
 IFS='|' read -r _ want fragments command <<<"$line"
-want=$(echo "$want" | tr -d '[:space:]')
+want=${want//[[:space:]]/}
 rm -rf "$scratch" && mkdir -p "$scratch" && cd "$scratch" || exit 1
 # A hang is a failure, not a stuck suite: 20 s is ten times the slowest case.
-start=$(date +%s.%N)
+start=$EPOCHREALTIME
 timeout -k 5 20 bash -c "$command" >out.txt 2>&1
 rc=$?
-elapsed=$(echo "$(date +%s.%N) - $start" | bc)
+elapsed=$(printf '%.2f' "$(bc <<<"$EPOCHREALTIME - $start")")
 echo "\$ $command"
 cat out.txt
 echo "exit code $rc (expected $want), ${elapsed} s"
@@ -31,11 +30,12 @@ if [[ $want != 1 ]] && grep -q "internal error:" out.txt; then
   echo "FAIL: an internal error for the user's input"
   fail=1
 fi
-IFS=$'\n'
-for f in $(echo "$fragments" | sed 's/ ;; /\n/g'); do
-  f=$(echo "$f" | sed 's/^[[:space:]]*//; s/[[:space:]]*$//')
-  [[ -z $f ]] && continue
-  grep -qF -- "$f" out.txt || { echo "FAIL: the output does not contain: $f"; fail=1; }
+output=$(<out.txt)
+fragments="$fragments ;; "
+while [[ $fragments == *" ;; "* ]]; do
+  f=${fragments%%" ;; "*} fragments=${fragments#*" ;; "}
+  f=${f#"${f%%[![:space:]]*}"} f=${f%"${f##*[![:space:]]}"}  # trimmed
+  [[ -z $f || $output == *"$f"* ]] || { echo "FAIL: the output does not contain: $f"; fail=1; }
 done
 ((fail == 0)) && echo "PASS" && rm -rf "$scratch"
 exit $fail

@@ -22,9 +22,12 @@ class PluginLoader {
   /// <dir of libcspm_core>/cspm/plugins, then each folder of CSPM_PLUGIN_PATH (':'-separated).
   std::vector<std::string> default_dirs() const;
   /// Loads every plugin library (cspm_*.so) of the default folders, then `dirs`, then `files`.
-  /// Each folder given must exist; each file must load. Errors are PluginError.
+  /// Each folder given must exist; each file must load. Errors are PluginError; with `broken`,
+  /// a library of a folder that fails to load is skipped and its error appended there instead
+  /// (`cspm plugins` lists what loads and names what does not).
   void load_all(const std::vector<std::string>& dirs = {},
-                const std::vector<std::string>& files = {});
+                const std::vector<std::string>& files = {},
+                std::vector<std::string>* broken = nullptr);
   /// Loads one library (no-op if already loaded); throws PluginError with the reason.
   void load_file(const std::string& path);
   const std::vector<LoadedLibrary>& libraries() const { return loaded_; }
@@ -33,7 +36,7 @@ class PluginLoader {
 
  private:
   PluginLoader() = default;
-  void load_dir(const std::string& dir, bool must_exist);
+  void load_dir(const std::string& dir, bool must_exist, std::vector<std::string>* broken);
   std::vector<LoadedLibrary> loaded_;
   std::vector<std::string> searched_;
   std::vector<void*> handles_;  // boost::dll::shared_library*, deliberately never freed
