@@ -83,7 +83,8 @@ TEST(LoaderErrors, TextFileIsNotASharedLibrary) {
   const std::string path = cspm::test::scratch_dir("loader_text") + "/cspm_x.so";
   std::ofstream(path) << "this is not an ELF file\n";
   const std::string msg = load_error(path);
-  EXPECT_TRUE(contains(msg, "cannot load")) << msg;
+  // Probed before dlopen (tests/hostile has the truncated and foreign cases).
+  EXPECT_TRUE(contains(msg, "is not an ELF shared library")) << msg;
   EXPECT_TRUE(contains(msg, "cspm_x.so")) << msg;
   EXPECT_FALSE(is_loaded(path));
 }

@@ -144,10 +144,11 @@ TEST(ShockTube, NoStabilizerIsDetectedUnstable) {
 
 TEST(ShockTube, KilledRunLeavesOnlyCompleteFrames) {
   const std::string dir = test::scratch_dir("tube_killed");
-  // A long run with a frame every step-ish, killed hard while writing: once its third frame is
-  // listed (however slow the machine is to start it), then 0.3 s on, at most after 60 s.
+  // A long run (80 000 frames, within the 100 000 a run may write) with a frame every step-ish,
+  // killed hard while writing: once its third frame is listed (however slow the machine is to
+  // start it), then 0.3 s on, at most after 60 s.
   test::run_then_kill(std::string(CSPM_PROGRAM) + " run " + kDecks + "shock_tube_1d.ini -o " + dir +
-                          " --no-progress -q --threads 1 --set simulation.t_end=1000"
+                          " --no-progress -q --threads 1 --set simulation.t_end=40"
                           " --set output.interval=0.0005 --set scene.particles=3200,800"
                           " --set simulation.dt=0.00004",
                       "[ -f " + dir + "/particles_00002.vtu ]", 0.3);
