@@ -18,6 +18,7 @@
 #include <cspm/errors.hpp>
 #include <cspm/simulation.hpp>
 #include <cspm/version.hpp>
+#include <cspm_internal/json_text.hpp>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -62,7 +63,12 @@ bool cached(const std::string& dir) {
   const std::string summary = dir + "/summary.json";
   if (!fs::is_regular_file(summary)) return false;
   try {
-    return !read_summary(summary)["status"].empty();
+    // A case stopped by a signal, a crash or a disk that could not take its files says nothing
+    // of the case itself: it is run again.
+    const internal::OrderedJson s = internal::read_json_file(summary);
+    const std::string st = s.value("status", "");
+    return !st.empty() && st != "interrupted" && st != "crashed" &&
+           !(st == "failed" && s.value("message", "").rfind("cannot ", 0) == 0);
   } catch (const std::exception&) {
     return false;
   }
@@ -236,7 +242,7 @@ int run_study(const Spec& spec, const Options& o) {
     }
     int status = 0;
     const pid_t pid = g_stop ? -1 : waitpid(-1, &status, 0);
-    if (g_stop) {  // the interrupted cases have no summary.json: they rerun on resume
+    if (g_stop) {  // the interrupted cases say so in their summary.json: they rerun on resume
       for (const auto& [p, i] : running) kill(p, SIGTERM);
       for (const auto& [p, i] : running) waitpid(p, &status, 0);
       std::fprintf(stderr, "cspm study: interrupted; %zu of %zu cases done, rerun to resume\n",

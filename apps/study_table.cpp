@@ -97,11 +97,16 @@ Row read_summary(const std::string& summary_path) {
   const OrderedJson s = internal::read_json_file(summary_path);
   Row r;
   r["status"] = text(s, "status");
-  r["exit_code"] = r["status"] == "completed" ? "0" : r["status"] == "unstable" ? "3" : "1";
+  const std::string& st = r["status"];
+  r["exit_code"] = st == "completed"     ? "0"
+                   : st == "unstable"    ? "3"
+                   : st == "interrupted" ? "4"
+                   : st == "max_steps"   ? "6"
+                                         : "1";
   if (const auto* bad = child(s, "instability")) {
     r["unstable_time"] = num(real(*bad, "time"));
     r["unstable_check"] = check_of(text(*bad, "reason"));
-  } else if (text(s, "message").rfind("max_steps", 0) == 0) {  // the step collapsed
+  } else if (r["status"] == "max_steps") {  // the step collapsed
     r["unstable_time"] = num(real(s, "t_final"));
     r["unstable_check"] = "max_steps";
   }

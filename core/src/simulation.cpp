@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "crash_report.hpp"
 #include "interrupt.hpp"
 #include "mirror_ghosts.hpp"
 #include "model.hpp"
@@ -238,6 +239,7 @@ class Simulation {
     try {
       write_frame(0.0);
       while (next_out < s_.output_times.size()) {
+        CrashReport::at_step(step);
         if (const int sig = interrupt_signal()) {
           stop = Stop{"interrupted", kExitInterrupted,
                       std::string(sig == SIGINT ? "SIGINT" : "SIGTERM") + " received after step " +
@@ -610,11 +612,13 @@ RunResult run_deck(const Deck& deck, const RunOptions& options) {
   // The log starts before the model is built, so that its warnings are in it too.
   std::optional<RunFolder> folder;
   std::optional<RunLog> log;
+  std::optional<CrashReport> crash;
   const InterruptGuard interrupts;  // SIGINT, SIGTERM: the loop ends the run as "interrupted"
   if (options.write_output) {
     const std::string dir = options.output_dir.empty() ? s.output_dir : options.output_dir;
     folder.emplace(dir);  // locked and cleared before anything of this run is written
     log.emplace((fs::path(dir) / "run.log").string());
+    crash.emplace(dir, deck.path());  // a crash still leaves a summary.json saying so
     log->note("cspm " CSPM_VERSION " (plugin ABI " + std::to_string(CSPM_PLUGIN_ABI_VERSION) +
               ", " CSPM_BUILD_FLAVOUR ") on " + (info.host.empty() ? "?" : info.host) + ", " +
               info.date);

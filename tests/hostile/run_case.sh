@@ -24,7 +24,8 @@ cat out.txt
 echo "exit code $rc (expected $want), ${elapsed} s"
 fail=0
 [[ $rc == 124 || $rc == 137 ]] && { echo "FAIL: hang (killed after 20 s)"; fail=1; }
-((rc > 128 && rc != 137)) && { echo "FAIL: crash (signal $((rc - 128)))"; fail=1; }
+# A crash the table expects (a plugin's own segfault) is checked by its exit code and output.
+((rc > 128 && rc != 137 && rc != want)) && { echo "FAIL: crash (signal $((rc - 128)))"; fail=1; }
 [[ $rc == "$want" ]] || { echo "FAIL: exit code $rc, expected $want"; fail=1; }
 if [[ $want != 1 ]] && grep -q "internal error:" out.txt; then
   echo "FAIL: an internal error for the user's input"
