@@ -10,7 +10,6 @@
 #include <cspm/deck.hpp>
 #include <cspm/errors.hpp>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 
 namespace cspm {

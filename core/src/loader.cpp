@@ -64,6 +64,8 @@ void probe_library(const std::string& path) {
   };
   if (!ends(h.e_phoff, h.e_phnum, h.e_phentsize) || !ends(h.e_shoff, h.e_shnum, h.e_shentsize))
     fail("is truncated: its ELF headers reach beyond its " + std::to_string(size) + " bytes");
+  if (h.e_phnum && h.e_phentsize != sizeof(Elf64_Phdr))
+    fail("is no valid ELF file (program header size " + std::to_string(h.e_phentsize) + ")");
   // Each loaded segment's file bytes must be in the file (what dlopen maps).
   in.seekg(std::streamoff(h.e_phoff));
   for (int k = 0; k < h.e_phnum; ++k) {

@@ -47,10 +47,10 @@ double parse_real(const std::string& text) {
   if (errno == ERANGE && std::abs(v) < 1)
     throw std::invalid_argument("'" + text +
                                 "' underflows a double (its magnitude is below 2.2e-308)");
-  if (errno == ERANGE || !std::isfinite(v))
+  if (errno == ERANGE)
     throw std::invalid_argument("'" + text +
-                                "' is not a finite real number (a double ends at "
-                                "1.8e308)");
+                                "' overflows a double (its magnitude is above 1.8e308)");
+  if (!std::isfinite(v)) throw std::invalid_argument("'" + text + "' is not a finite real number");
   return v;
 }
 
