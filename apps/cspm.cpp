@@ -1,5 +1,6 @@
 // The cspm command line: run, check, bench, study, plugins (docs/user/command-line.md).
-// Exit codes: 0 completed, 1 internal error, 2 bad input, 3 unstable (see cspm/errors.hpp).
+// Exit codes: 0 completed, 1 internal error, 2 bad input, 3 unstable, 4 interrupted, 5 output
+// not written, 6 max_steps reached (cspm/errors.hpp).
 #include <malloc.h>
 #include <omp.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -202,10 +203,20 @@ bool list_added(const std::string& operand, Operand kind, const std::vector<std:
   return !added.empty();
 }
 
+int list_loaded(const std::vector<std::string>& operands, const std::string& format);
+
 /// `cspm plugins [NAME | DECK | FILE.so ...]`: DECK and FILE.so operands are loaded first, so
 /// that a NAME may be one of their plugins; without a NAME, what each of them adds is listed.
 int list_plugins(const std::vector<std::string>& operands, const std::string& format) {
-  cspm::PluginLoader::instance().load_all();
+  // A library of the plugin folders that does not load is named at the end, after what does.
+  std::vector<std::string> broken;
+  cspm::PluginLoader::instance().load_all({}, {}, &broken);
+  const int done = list_loaded(operands, format);
+  for (const auto& b : broken) std::fprintf(stderr, "cspm: error: %s\n", b.c_str());
+  return broken.empty() ? done : cspm::kExitBadInput;
+}
+
+int list_loaded(const std::vector<std::string>& operands, const std::string& format) {
   const auto& reg = cspm::Registry::instance();
   const bool markdown = format == "markdown";
   std::vector<std::string> names;
@@ -377,8 +388,16 @@ int main(int argc, char** argv) {
   } catch (const cspm::InputError& e) {
     std::fprintf(stderr, "cspm: error: %s\n", e.what());
     return cspm::kExitBadInput;
+  } catch (const cspm::OutputError& e) {
+    std::fprintf(stderr, "cspm: error: %s\n", e.what());
+    return cspm::kExitOutput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cspm: internal error: %s\n", e.what());
+    return cspm::kExitInternal;
+  } catch (...) {  // a plugin's throw 42: an error, not std::terminate
+    std::fprintf(stderr,
+                 "cspm: internal error: an exception that is no std::exception (thrown by a "
+                 "plugin?)\n");
     return cspm::kExitInternal;
   }
 }
