@@ -9,6 +9,7 @@
 #include <cspm_internal/particle_arrays.hpp>
 #include <cstdint>
 #include <cstring>
+#include <stdexcept>
 #include <tuple>
 
 namespace cspm {
@@ -29,14 +30,28 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
   const Index n = ps.n_owned;
   shifts_.resize(walls.size());
   plates_.clear();
+  sym_.clear();
+  sym_of_.assign(walls.size(), -1);
   for (std::size_t w = 0; w < walls.size(); ++w) {
     shifts_[w] = walls[w].shift(t);
     if (walls[w].two_sided) plates_.push_back(w);
+    if (walls[w].symmetry && walls[w].mirror_ghosts) {
+      sym_of_[w] = int(sym_.size());
+      sym_.push_back(w);
+    }
   }
+  if (sym_.size() > 8) throw std::logic_error("more than 8 symmetry planes");
+  // The largest h a pair with a symmetry ghost can have on the owned side (reach).
+  sym_h_ = sym_.empty() || n == 0
+               ? 0.0
+               : reduce(
+                     n, 0.0, [&](Index b, Index e) { return ps.h.segment(b, e - b).maxCoeff(); },
+                     [](double a, double b) { return std::max(a, b); });
   renewed_ = false;
   if (!enabled_ || walls.empty()) {
     source_.clear();
     wall_.clear();
+    mask_.clear();
     spare_.clear();
     rows_for_ = -1;
     internal::resize_ghosts(ps, 0);
@@ -65,20 +80,32 @@ void MirrorGhosts<Dim>::append(Particles<Dim>& ps, const std::vector<Wall<Dim>>&
   for_each_range(g, [&](Index first, Index last) {
     for (Index k = first; k < last; ++k) {
       const Index i = source_[std::size_t(k)], gi = n + k;
-      const Wall<Dim>& wall = walls[wall_[std::size_t(k)]];
+      const std::size_t w = wall_[std::size_t(k)];
+      const unsigned mask = mask_[std::size_t(k)];
+      const Wall<Dim>& wall = walls[w];
       const Vec<Dim>& nrm = wall.normal;
       const Vec<Dim> y = ps.x.col(i);
-      const double d = wall.distance(y, t), reach = support * ps.h[i];
-      // Needed at t: within support x h of the face the particle is on, over the wall.
+      const double d = wall.distance(y, t), r = reach(wall, support, ps.h[i]);
+      Vec<Dim> image = y - 2 * d * nrm;
+      // Needed at t: within reach of the face the particle is on, over the wall; and its image
+      // within reach of each symmetry plane it is mirrored through next.
       const bool spare =
-          !((d >= 0 || wall.two_sided) && std::abs(d) < reach && wall.covers(y, t, reach));
+          !((d >= 0 || wall.two_sided) && std::abs(d) < r && wall.covers(y, t, r)) ||
+          (mask && (planes_near(walls, w, image, support, ps.h[i], 0, false) & mask) != mask);
       spare_[std::size_t(k)] = spare;
       const Vec<Dim> vb = wall.velocity_at(t);
+      Vec<Dim> vel = ps.v.col(i) - 2 * (ps.v.col(i) - vb).dot(nrm) * nrm;
+      for (std::size_t a = 0; mask >> a; ++a)  // the symmetry planes stand still
+        if (mask >> a & 1u) {
+          const Wall<Dim>& plane = walls[sym_[a]];
+          image -= 2 * plane.distance(image, t) * plane.normal;
+          vel -= 2 * vel.dot(plane.normal) * plane.normal;
+        }
       if (spare && rows == Rows::keep)  // hidden now: no search follows (hide_spare)
         ps.x.col(gi).setConstant(INFINITY);
       else
-        ps.x.col(gi) = y - 2 * d * nrm;
-      ps.v.col(gi) = ps.v.col(i) - 2 * (ps.v.col(i) - vb).dot(nrm) * nrm;
+        ps.x.col(gi) = image;
+      ps.v.col(gi) = vel;
       for (Scalars* f : {&ps.m, &ps.rho, &ps.u, &ps.p, &ps.c, &ps.h}) (*f)[gi] = (*f)[i];
       ps.flags[gi] = kFlagGhost;
       ps.id[gi] = ps.id[i];  // a ghost stands for its source particle
@@ -98,6 +125,7 @@ void MirrorGhosts<Dim>::scan(const Particles<Dim>& ps, const std::vector<Wall<Di
   for (typename Scan::List* l : {&mine.needed, &mine.wide}) {
     l->source.clear();
     l->wall.clear();
+    l->mask.clear();
   }
   const double* xs = ps.x.data();
   const double* hs = ps.h.data();
@@ -126,6 +154,9 @@ void MirrorGhosts<Dim>::scan(const Particles<Dim>& ps, const std::vector<Wall<Di
     }
     const bool two_sided = wall.two_sided;
     const double half = wall.half_extent, widen = 1 + margin;
+    // reach() as a x h + b, without a branch in the loop (b = 0 but for a symmetry plane).
+    const double ra = wall.symmetry ? 0.5 * support : support;
+    const double rb = wall.symmetry ? 0.5 * support * sym_h_ : 0.0;
     bool need[kBlock], wide[kBlock];  // locals: into the Scan's arrays, the loop did not vectorise
 #pragma omp simd
     for (Index q = 0; q < len; ++q) {
@@ -133,7 +164,7 @@ void MirrorGhosts<Dim>::scan(const Particles<Dim>& ps, const std::vector<Wall<Di
       double r[Dim], d = 0;
       for (int k = 0; k < Dim; ++k) r[k] = xs[Dim * i + k] - point[k] - shift[k];
       for (int k = 0; k < Dim; ++k) d += normal[k] * r[k];
-      const double reach = support * hs[i], far = widen * reach;
+      const double reach = ra * hs[i] + rb, far = widen * reach;
       bool ok = ((d >= 0) | two_sided) & (std::abs(d) < reach), ok_wide = std::abs(d) < far;
       if constexpr (finite) {
         double lat2 = 0;
@@ -181,31 +212,76 @@ void MirrorGhosts<Dim>::scan(const Particles<Dim>& ps, const std::vector<Wall<Di
       to->wall.insert(to->wall.end(), from->wall.begin(), from->wall.begin() + count);
     }
   }
+  for (typename Scan::List* l : {&mine.needed, &mine.wide}) l->mask.assign(l->source.size(), 0);
+  if (sym_.empty()) return;
+  compose(ps, walls, support, margin, false, mine.needed, mine.composed);
+  compose(ps, walls, support, margin, true, mine.wide, mine.composed);
+}
+
+template <int Dim>
+std::uint8_t MirrorGhosts<Dim>::planes_near(const std::vector<Wall<Dim>>& walls, std::size_t w,
+                                            const Vec<Dim>& y, double support, double h,
+                                            double margin, bool wide) const {
+  unsigned m = 0;
+  for (std::size_t a = std::size_t(sym_of_[w] + 1); a < sym_.size(); ++a) {
+    const Wall<Dim>& plane = walls[sym_[a]];
+    const double d = plane.distance_at(y, shifts_[sym_[a]]), r = reach(plane, support, h);
+    m |= unsigned(wide ? std::abs(d) < (1 + margin) * r : d >= 0 && d < r) << a;
+  }
+  return std::uint8_t(m);
+}
+
+template <int Dim>
+void MirrorGhosts<Dim>::compose(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls,
+                                double support, double margin, bool wide, typename Scan::List& l,
+                                typename Scan::List& tmp) const {
+  tmp.source.clear();
+  tmp.wall.clear();
+  tmp.mask.clear();
+  const unsigned all = 1u << sym_.size();
+  for (std::size_t k = 0; k < l.source.size(); ++k) {
+    const Index i = l.source[k];
+    const std::size_t w = l.wall[k];
+    const Vec<Dim> y = ps.x.col(i);
+    const Vec<Dim> image = y - 2 * walls[w].distance_at(y, shifts_[w]) * walls[w].normal;
+    const unsigned near = planes_near(walls, w, image, support, ps.h[i], margin, wide);
+    for (unsigned m = 0; m < all; ++m)  // m = 0: the ghost through w itself
+      if ((m & ~near) == 0) {
+        tmp.source.push_back(i);
+        tmp.wall.push_back(w);
+        tmp.mask.push_back(std::uint8_t(m));
+      }
+  }
+  std::swap(l, tmp);
 }
 
 template <int Dim>
 void MirrorGhosts<Dim>::choose(const std::vector<Wall<Dim>>& walls, Index n, int nc, bool renew) {
   // One of the ranges' lists, joined in range order: by particle, then wall.
   const auto join = [&](typename Scan::List Scan::*list, std::vector<Index>& source,
-                        std::vector<std::size_t>& wall) {
+                        std::vector<std::size_t>& wall, std::vector<std::uint8_t>& mask) {
     source.clear();
     wall.clear();
+    mask.clear();
     for (int m = 0; m < nc; ++m) {
       const typename Scan::List& l = scans_[std::size_t(m)].*list;
       source.insert(source.end(), l.source.begin(), l.source.end());
       wall.insert(wall.end(), l.wall.begin(), l.wall.end());
+      mask.insert(mask.end(), l.mask.begin(), l.mask.end());
     }
   };
-  join(&Scan::needed, needed_source_, needed_wall_);
-  // The rows stay while they hold every ghost needed (both lists ascend by particle, then wall).
+  join(&Scan::needed, needed_source_, needed_wall_, needed_mask_);
+  // The rows stay while they hold every ghost needed (both lists ascend by particle, then wall,
+  // then mask).
   const auto hold_needed = [&] {
     std::size_t k = 0;
     for (std::size_t r = 0; r < source_.size() && k < needed_source_.size(); ++r)
-      k += source_[r] == needed_source_[k] && wall_[r] == needed_wall_[k];
+      k += source_[r] == needed_source_[k] && wall_[r] == needed_wall_[k] &&
+           mask_[r] == needed_mask_[k];
     return k == needed_source_.size();
   };
   if (renew || n != rows_for_ || walls.size() != chosen_shifts_.size() || !hold_needed()) {
-    join(&Scan::wide, source_, wall_);
+    join(&Scan::wide, source_, wall_, mask_);
     rows_for_ = n;
     chosen_shifts_ = shifts_;
     renewed_ = true;

@@ -8,6 +8,7 @@
 #include <cspm/particles.hpp>
 #include <cspm/wall.hpp>
 #include <cspm_internal/verlet_list.hpp>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -20,6 +21,14 @@ namespace cspm {
 /// layer hotter than the gas behind it) reads as a steep gradient, which over-compressed the wall
 /// layer (measured: twice the reflected pressure) and then expelled it. The ghosts are rows beyond
 /// n_owned; the wall treatments still act on the owned particles.
+///
+/// A symmetry plane (Wall::symmetry) mirrors the same way, and its ghosts stand for the real
+/// particles of a full run across it: so a ghost through another wall or plane is mirrored
+/// through each symmetry plane too (the corner of two planes, the box wall's ghosts across a
+/// plane), and a particle is mirrored through a plane while it is within support x (h + h_max) / 2
+/// of it (h_max of the owned particles): the reach of a pair, |x_i - x_j| < support x h_ij, with
+/// any owned particle. The symmetry planes must be mutually orthogonal (check_symmetry_planes):
+/// the images then commute, one per subset of planes.
 template <int Dim>
 class MirrorGhosts {
  public:
@@ -91,6 +100,9 @@ class MirrorGhosts {
   std::vector<Vec<Dim>> chosen_shifts_;  // the walls' displacements then
   std::vector<Vec<Dim>> shifts_;         // wall displacements at the build's t
   std::vector<std::size_t> plates_;      // the two-sided walls
+  std::vector<std::size_t> sym_;         // the symmetry planes (bit k of a row's mask: sym_[k])
+  std::vector<int> sym_of_;              // per wall: its place in sym_, or -1
+  double sym_h_ = 0;                     // the largest h of the owned particles (with sym_)
   double max_h_ = 0;                     // of the owned particles at the last append (plates)
   // One range's (particle, wall) pairs of ghosts needed, and within the margin, in particle
   // order; and its scan's masks and lists of a block of particles (need and near per wall, any
@@ -100,8 +112,9 @@ class MirrorGhosts {
     struct List {
       std::vector<Index> source;
       std::vector<std::size_t> wall;
+      std::vector<std::uint8_t> mask;  // symmetry planes mirrored through after the wall
     };
-    List needed, wide;
+    List needed, wide, composed;
     List block_needed, block_wide;  // a block's: at most kScanBlock x walls pairs
     double max_h = 0;               // of the range's owned particles (with plates only)
     std::vector<std::array<bool, kScanBlock>> need, near;
@@ -110,15 +123,30 @@ class MirrorGhosts {
   std::vector<Scan> scans_;
   std::vector<Index> source_;         // ghost row k mirrors owned particle source_[k]
   std::vector<std::size_t> wall_;     // through walls[wall_[k]]
+  std::vector<std::uint8_t> mask_;    // then through the symmetry planes of mask_[k]
   std::vector<char> spare_;           // whether row k was not needed at the last append's t
   std::vector<Index> needed_source_;  // the ghosts needed at that t
   std::vector<std::size_t> needed_wall_;
+  std::vector<std::uint8_t> needed_mask_;
 
   /// The owned particles [b, e) (range c of nc) tested against every wall, into scans_[c].
   void scan(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double support,
             double margin, int c, Index b, Index e);
   /// The ranges' scans (nc) joined; the rows chosen again if renew or they miss a ghost needed.
   void choose(const std::vector<Wall<Dim>>& walls, Index n, int nc, bool renew);
+  /// How far from wall w a particle of smoothing length h is mirrored through it.
+  double reach(const Wall<Dim>& w, double support, double h) const {
+    return w.symmetry ? support * 0.5 * (h + sym_h_) : support * h;
+  }
+  /// The symmetry planes (a mask) that y, the image of a particle of smoothing length h through
+  /// wall w, is near enough to be mirrored through next: within reach of the plane in front of
+  /// it (wide: within reach x (1 + margin) on either side). Only the planes after w when w is one.
+  std::uint8_t planes_near(const std::vector<Wall<Dim>>& walls, std::size_t w, const Vec<Dim>& y,
+                           double support, double h, double margin, bool wide) const;
+  /// The list l with the images of its ghosts through the symmetry planes after each of them
+  /// (in particle, wall, mask order).
+  void compose(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& walls, double support,
+               double margin, bool wide, typename Scan::List& l, typename Scan::List& tmp) const;
 };
 
 /// The run's neighbours with the walls applied: the ghosts and the plate filter over the run's

@@ -55,6 +55,10 @@ ParamList output_params() {
             "The point data of the frames: velocity rho p u h m c flags id, extra (the fields "
             "plugins declared), or all; the positions are always written")
       .choices(fields);
+  p.boolean("mirror_symmetry", false,
+            "With symmetry planes: write the frames and final.csv as the full field, the kept "
+            "particles and their mirror images (normal velocity reversed; an image through the "
+            "planes of mask k has id + k x the scene's particle count)");
   return p;
 }
 
@@ -210,6 +214,7 @@ Settings read_settings(const Deck& deck, internal::OrderedJson* resolved) {
   s.encoding = out.string("encoding");
   s.fields = out.strings("fields");
   if (std::find(s.fields.begin(), s.fields.end(), "all") != s.fields.end()) s.fields.clear();
+  s.mirror_symmetry = out.boolean("mirror_symmetry");
 
   s.window = read("verify", verify_params()).reals("window");
   if (!s.window.empty() && (s.window.size() != 2 || !(s.window[0] < s.window[1])))

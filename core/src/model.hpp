@@ -41,6 +41,7 @@ struct Settings {
   bool frames = true;
   std::string encoding;
   std::vector<std::string> fields;  // the frames' point data (frame_field_names())
+  bool mirror_symmetry = false;     // frames and final.csv as the full field (symmetry planes)
   // [verify]
   std::vector<double> window;  // empty: automatic
   // [monitor]

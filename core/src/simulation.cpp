@@ -24,6 +24,7 @@
 #include "progress.hpp"
 #include "run_log.hpp"
 #include "run_summary.hpp"
+#include "symmetry.hpp"
 #include "wall_sections.hpp"
 
 namespace cspm {
@@ -55,23 +56,32 @@ class Simulation {
     SceneContext<Dim> ctx{model_.eos.get(), s_.h_factor};
     setup_ = model_.scene->build(ctx);
     wall_treatments_ = apply_wall_sections(deck_, setup_.walls, model_.boundary_names);
+    ps_ = std::move(setup_.particles);
+    // The particles' identities: their order in the scene, kept by every copy and output; given
+    // before the symmetry cut, so that a kept particle has the id it has in a full run.
+    ps_.id = Ids::LinSpaced(ps_.size(), 0, std::int64_t(ps_.size()) - 1);
+    symmetry_ = cut_to_symmetry(deck_, ps_, setup_.walls, wall_treatments_);
+    if (!symmetry_.planes.empty()) {
+      // A symmetry plane is its ghosts: they are made even where the walls have none.
+      if (!s_.mirror_ghosts)
+        for (auto& w : setup_.walls) w.mirror_ghosts = w.mirror_ghosts && w.symmetry;
+      spdlog::info("symmetry planes: {} of the scene's {} particles kept (1/{})", ps_.n_owned,
+                   symmetry_.scene_particles, symmetry_.copies());
+    }
+    ghosts_ = s_.mirror_ghosts || !symmetry_.planes.empty();
     treatment_walls_.resize(model_.boundaries.size());
     refresh_treatment_walls();
-    ps_ = std::move(setup_.particles);
-    // The particles' identities: their order in the scene, kept by every copy and output.
-    ps_.id = Ids::LinSpaced(ps_.size(), 0, std::int64_t(ps_.size()) - 1);
     h0_ = ps_.h;
     rho0_ = ps_.rho;
     ctx_.walls = &setup_.walls;
     ctx_.discontinuities = &setup_.discontinuities;
     ctx_.kernel = model_.kernel.get();
-    rate_search_.emplace(s_.mirror_ghosts, *model_.search, *model_.kernel, s_.neighbour_skin,
-                         setup_.walls);
+    rate_search_.emplace(ghosts_, *model_.search, *model_.kernel, s_.neighbour_skin, setup_.walls);
     for (const auto& st : model_.stabilizers)
       if (const auto req = st->step_neighbours())  // asked once (stabilizer.hpp)
         own_sets_.push_back(
             {st.get(), *req,
-             std::make_unique<WallNeighbours<Dim>>(s_.mirror_ghosts, *model_.search, *model_.kernel,
+             std::make_unique<WallNeighbours<Dim>>(ghosts_, *model_.search, *model_.kernel,
                                                    s_.neighbour_skin, setup_.walls)});
     close(ps_);
     if (!model_.postprocessors_listed)
@@ -86,7 +96,14 @@ class Simulation {
   Index particles() const { return ps_.n_owned; }
   /// Every wall with its geometry, motion and treatments (for cspm check).
   std::string walls_text() const {
-    return describe_walls(setup_.walls, wall_treatments_, s_.mirror_ghosts);
+    std::string s = describe_walls(setup_.walls, wall_treatments_, ghosts_);
+    if (symmetry_.planes.empty()) return s;
+    s += "symmetry: " + std::to_string(ps_.n_owned) + " of the scene's " +
+         std::to_string(symmetry_.scene_particles) + " particles kept (1/" +
+         std::to_string(symmetry_.copies()) + ")";
+    for (std::size_t k = 0; k < symmetry_.dropped_walls.size(); ++k)
+      s += (k ? " " : "; walls wholly behind a plane, dropped: ") + symmetry_.dropped_walls[k];
+    return s + "\n";
   }
 
   /// The rates of every owned particle at the state ps (neighbours, approximation, boundaries,
@@ -197,7 +214,7 @@ class Simulation {
                        " at particle " + std::to_string(bad->particle));
     auto write_frame = [&](double t) {
       const auto t0 = Clock::now();
-      if (vtk) vtk->write_frame(ps_, t);
+      if (vtk) vtk->write_frame(shown(), t);
       last_frame_time_ = t;
       timer_.add("output", t0);
     };
@@ -335,6 +352,14 @@ class Simulation {
     return c;
   }
 
+  /// The particles the outputs show: the owned ones, or with [output] mirror_symmetry the full
+  /// field (their mirror images through the symmetry planes too).
+  const Particles<Dim>& shown() {
+    if (!s_.mirror_symmetry || symmetry_.planes.empty()) return ps_;
+    mirrored_field(ps_, setup_.walls, std::int64_t(symmetry_.scene_particles), shown_);
+    return shown_;
+  }
+
   /// A stabilizer's after_step, with the neighbour set it asks for (its ghosts in ps_ for the
   /// call).
   void after_step(Stabilizer<Dim>& st) {
@@ -378,7 +403,7 @@ class Simulation {
     res.phase_seconds = timer_.totals();
     if (!opts_.write_output) return;
     const auto t0 = Clock::now();
-    write_text_atomically((fs::path(res.output_dir) / "final.csv").string(), csv_text(ps_));
+    write_text_atomically((fs::path(res.output_dir) / "final.csv").string(), csv_text(shown()));
     if (vtk) vtk->write_walls(setup_.walls, bounding_box());
     timer_.add("output", t0);
     res.wall_seconds = seconds_since(start);
@@ -421,6 +446,7 @@ class Simulation {
         .walls = setup_.walls,
         .add_parts =
             [&](Json& summary) {
+              if (!symmetry_.planes.empty()) summary.set("symmetry", symmetry_json());
               for (const auto& pp : model_.postprocessors) pp->write(summary, res.output_dir);
             },
         .phase_seconds = timer_.totals(),
@@ -436,12 +462,32 @@ class Simulation {
     write_text_atomically((fs::path(res.output_dir) / "summary.json").string(), summary_json(in));
   }
 
+  /// summary.json's "symmetry": the planes, and what the figures of the summary are of.
+  Json symmetry_json() const {
+    Json planes = Json::array(), dropped = Json::array();
+    for (const auto& p : symmetry_.planes) planes.push(p);
+    for (const auto& w : symmetry_.dropped_walls) dropped.push(w);
+    Json j = Json::object();
+    j.set("planes", planes);
+    j.set("walls_behind", dropped);
+    j.set("scene_particles", long(symmetry_.scene_particles));
+    j.set("copies", long(symmetry_.copies()));
+    j.set("outputs_mirrored", s_.mirror_symmetry);
+    j.set("totals",
+          "particles, conservation and every postprocessor's figures are of the kept part; the "
+          "full field's mass, energy and momentum along each plane are copies x those");
+    return j;
+  }
+
   const Deck& deck_;
   RunOptions opts_;
   Model<Dim> model_;
   const Settings& s_;
   SceneSetup<Dim> setup_;
+  SymmetryCut symmetry_;
+  bool ghosts_ = false;  // mirror ghosts in the run: [simulation] mirror_ghosts or a plane's
   Particles<Dim> ps_;
+  Particles<Dim> shown_;  // the full field, for the outputs (shown)
   Scalars h0_, rho0_;
   NeighbourStore<Dim> nb_;  // the rates' rows
   Rates<Dim> rates_;

@@ -37,11 +37,31 @@ Vec<Dim> vector_of(const Deck& deck, const std::string& section, const std::stri
   return out;
 }
 
+/// A symmetry plane's section may not give it an extent, a second face, a motion or no ghosts.
+void check_symmetry_keys(const Deck& deck, const std::string& section, const Params& p) {
+  const auto no = [&](const char* key, bool bad, const char* why) {
+    if (bad)
+      throw InputError(deck.where(section, key) + ": a symmetry plane (type = symmetry) " + why);
+  };
+  no("half_extent", p.given("half_extent"), "is infinite: remove half_extent");
+  no("two_sided", p.given("two_sided") && p.boolean("two_sided"), "is one-sided");
+  no("velocity", p.given("velocity"), "stands still: remove velocity");
+  no("start", p.given("start") && p.string("start") != "never", "stands still: remove start");
+  no("mirror_ghosts", p.given("mirror_ghosts") && !p.boolean("mirror_ghosts"),
+     "is its mirror ghosts: remove mirror_ghosts = false");
+  no("probe", p.given("probe") && p.boolean("probe"), "has no pressure to probe");
+}
+
 }  // namespace
 
 ParamList wall_params(int dim) {
   ParamList p;
   const std::string n = std::to_string(dim);
+  p.string("type", "wall",
+           "wall: a solid slip wall; symmetry: a symmetry plane (fixed, infinite, one-sided, with "
+           "mirror ghosts and no treatment unless named): only the particles in front of it are "
+           "kept, the gas behind is their mirror image (docs/user/decks.md)")
+      .choices({"wall", "symmetry"});
   p.reals("point", "",
           "A point on the wall (its centre when finite) at t = 0 [m], " + n +
               " numbers; required for a new wall");
@@ -77,6 +97,7 @@ std::vector<std::vector<std::string>> apply_wall_sections(
     scene_names.push_back(w.name);
   }
   std::vector<std::vector<std::string>> of(walls.size(), treatments);
+  std::vector<bool> named(walls.size(), false);  // whether the deck gave the wall's treatments
   const ParamList specs = wall_params(Dim);
   for (const auto& section : deck.sections()) {
     if (section.rfind(kPrefix, 0) != 0) continue;
@@ -99,10 +120,13 @@ std::vector<std::vector<std::string>> apply_wall_sections(
       walls.push_back(Wall<Dim>{});
       walls.back().name = name;
       of.push_back(treatments);
+      named.push_back(false);
       it = walls.end() - 1;
     }
     Wall<Dim>& w = *it;
     std::vector<std::string>& mine = of[std::size_t(it - walls.begin())];
+    if (p.given("type")) w.symmetry = p.string("type") == "symmetry";
+    if (w.symmetry) check_symmetry_keys(deck, section, p);
     if (p.given("point")) w.point = vector_of<Dim>(deck, section, "point", p.reals("point"));
     if (p.given("normal")) {
       const Vec<Dim> n = vector_of<Dim>(deck, section, "normal", p.reals("normal"));
@@ -136,6 +160,7 @@ std::vector<std::vector<std::string>> apply_wall_sections(
     if (p.given("probe")) w.probe = p.boolean("probe");
     if (p.given("mirror_ghosts")) w.mirror_ghosts = p.boolean("mirror_ghosts");
     if (p.given("treatments")) {
+      named[std::size_t(it - walls.begin())] = true;
       mine.clear();
       for (const auto& t : p.strings("treatments")) {
         if (t == "none") continue;
@@ -150,6 +175,9 @@ std::vector<std::vector<std::string>> apply_wall_sections(
       }
     }
   }
+  // A symmetry plane is a plane of the flow, not a wall: no treatment unless it names one.
+  for (std::size_t k = 0; k < walls.size(); ++k)
+    if (walls[k].symmetry && !named[k]) of[k].clear();
   return of;
 }
 
@@ -167,6 +195,15 @@ std::string describe_walls(const std::vector<Wall<Dim>>& walls,
   };
   for (std::size_t k = 0; k < walls.size(); ++k) {
     const Wall<Dim>& w = walls[k];
+    if (w.symmetry) {
+      s << "wall " << w.name << ": symmetry plane through " << vec(w.point) << ", normal "
+        << vec(w.normal) << " (the gas in front kept, its mirror image behind); treatments "
+        << (treatments[k].empty() ? std::string("none") : "");
+      for (std::size_t t = 0; t < treatments[k].size(); ++t)
+        s << (t ? " " : "") << treatments[k][t];
+      s << "\n";
+      continue;
+    }
     s << "wall " << w.name << ": point " << vec(w.point) << ", normal " << vec(w.normal);
     if (std::isinf(w.half_extent))
       s << ", infinite";

@@ -16,7 +16,7 @@ ParamList wall_params(int dim);
 /// Applies the deck's [wall.NAME] sections to the scene's `walls`. A section named after a scene
 /// wall changes the keys it gives; any other adds a wall, which must give point and normal.
 /// Returns each wall's treatments: its `treatments` key, else every name of `treatments` (the
-/// deck's [boundaries] list). Throws InputError naming the file and line of what is wrong; an
+/// deck's [boundaries] list), none for a symmetry plane (type = symmetry). Throws InputError naming the file and line of what is wrong; an
 /// unknown wall name lists the scene's walls and the closest one.
 template <int Dim>
 std::vector<std::vector<std::string>> apply_wall_sections(

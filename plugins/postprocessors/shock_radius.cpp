@@ -23,7 +23,7 @@ double last_value(const Json& s, const char* key) {
 }
 
 /// How it measures, at each output time: the particles in a strip one spacing wide beside a ray
-/// (x axis, y axis, diagonal; its counter-clockwise side) sorted by radius form a profile; its
+/// (x axis, y axis, diagonal; on its side in x, y >= 0) sorted by radius form a profile; its
 /// shock radius uses the reference's definition (exact::shock_radius: half-jump crossing below the
 /// post-shock peak). The pressure error is the mean of |p - p_ref(r)| / p_ref(r) over the x-axis
 /// particles more than three smoothing lengths from the reference shock (outside its smeared
@@ -125,9 +125,11 @@ class ShockRadius : public Postprocessor<Dim> {
       for (Index i = 0; i < ps.n_owned; ++i) {
         const Vec<Dim> y = ps.x.col(i);
         const double along = y.dot(rays[k]);
-        // A strip one spacing wide on the ray's counter-clockwise side (in 2D; 3D: around it),
-        // so a lattice row at half a spacing from an axis is taken once, not with its mirror.
-        const double side = Dim == 2 ? rays[k][0] * y[1] - rays[k][1] * y[0] : 0.0;
+        // A strip one spacing wide on one side of the ray (in 2D; 3D: around it), so a lattice
+        // row at half a spacing from an axis is taken once, not with its mirror: the side in the
+        // quadrant x, y >= 0 (the y ray's clockwise side), so a quarter run has every strip.
+        const double cross = rays[k][0] * y[1] - rays[k][1] * y[0];
+        const double side = Dim == 2 ? (k == 1 ? -cross : cross) : 0.0;
         const bool in_strip =
             Dim == 2 ? side >= 0 && side < 2 * half : (y - along * rays[k]).norm() < 2 * half;
         if (along > 0 && in_strip) on.push_back({along, i});

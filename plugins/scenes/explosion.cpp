@@ -30,6 +30,11 @@ class Explosion : public Scene<Dim> {
         .choices({"none", "infinite", "finite"});
     p.real("wall_x", 0.7, "Position of the wall [m]");
     p.real("wall_half_length", 0.2, "Half the length of the finite wall [m]").positive();
+    p.strings("symmetry", "",
+              "Symmetry planes through the centre, by their normal's axis: x (the plane x = 0, "
+              "wall xsym), y (ysym), z (zsym); the run keeps the positive side (x y: a quarter). "
+              "With a wall, y (and z) only")
+        .choices({"x", "y", "z"});
     return p;
   }
   explicit Explosion(const Params& p)
@@ -41,11 +46,25 @@ class Explosion : public Scene<Dim> {
         hex_(p.string("lattice") == "hex"),
         wall_(p.string("wall")),
         wall_x_(p.real("wall_x")),
-        wall_half_length_(p.real("wall_half_length")) {
+        wall_half_length_(p.real("wall_half_length")),
+        symmetry_(p.strings("symmetry")) {
     if (hex_ && Dim != 2) throw InputError("[scene] lattice = hex is 2D only; use square");
     if (radius_ >= half_width_) throw InputError("[scene] radius must be < half_width");
     if (wall_ != "none" && !(std::abs(wall_x_) < half_width_))
       throw InputError("[scene] wall_x must lie inside the box (|wall_x| < half_width)");
+    for (const auto& a : symmetry_) {
+      if (a[0] - 'x' >= Dim)
+        throw InputError("[scene] symmetry = " + a + ": no such axis in " + std::to_string(Dim) +
+                         "D");
+      if (a == "x" && wall_ != "none")
+        throw InputError(
+            "[scene] symmetry = x: the wall at x = wall_x breaks the symmetry about "
+            "x = 0 (with a wall: y, z)");
+      if (a == "x" && hex_)
+        throw InputError(
+            "[scene] symmetry = x: the hex lattice has particles on x = 0 (use "
+            "lattice = square)");
+    }
   }
 
   SceneSetup<Dim> build(const SceneContext<Dim>& ctx) const override {
@@ -119,6 +138,14 @@ class Explosion : public Scene<Dim> {
     } else {
       s.radial = RadialSetup{in_, out_, radius_, half_width_, s0};
     }
+    // The symmetry planes through the centre: the core keeps the particles in front of them.
+    for (const auto& a : symmetry_) {
+      Wall<Dim> w;
+      w.name = a + "sym";
+      w.normal[a[0] - 'x'] = 1.0;
+      w.symmetry = true;
+      s.walls.push_back(w);
+    }
     s.postprocessors = {"shock_radius", "wall_pressure", "wall_work"};
     return s;
   }
@@ -141,6 +168,7 @@ class Explosion : public Scene<Dim> {
   bool hex_;
   std::string wall_;
   double wall_x_, wall_half_length_;
+  std::vector<std::string> symmetry_;
 };
 
 }  // namespace

@@ -28,6 +28,9 @@ struct Wall {
   bool probe = false;
   /// Mirror ghost particles behind it (when the run uses them: [simulation] mirror_ghosts).
   bool mirror_ghosts = true;
+  /// A symmetry plane (fixed, infinite, one-sided): the gas behind it is the mirror image of the
+  /// gas in front, stood for by mirror ghosts; the core keeps only the particles in front.
+  bool symmetry = false;
 
   /// Displacement of the wall at time t.
   Vec<Dim> shift(double t) const {
