@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <cspm/deck.hpp>
@@ -101,6 +103,19 @@ Particles<Dim> lattice(int per_axis, double dx, double h_over_dx, double jitter 
     ps.c[i] = 1.0;
   }
   return ps;
+}
+
+/// Row i of nb as (x_j, y_j, dW/dr / r) of each neighbour, sorted: two runs whose ghost rows
+/// are numbered differently compared by the ghosts' positions.
+inline std::vector<std::array<double, 3>> sorted_row(const NeighbourStore<2>& nb,
+                                                     const Points<2>& x, Index i) {
+  std::vector<std::array<double, 3>> r;
+  for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
+    const Index j = nb.j[std::size_t(e)];
+    r.push_back({x(0, j), x(1, j), nb.dwdr_r[std::size_t(e)]});
+  }
+  std::sort(r.begin(), r.end());
+  return r;
 }
 
 /// Runs a shell command, returns its exit code; stdout+stderr go to `output`.

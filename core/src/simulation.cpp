@@ -411,10 +411,13 @@ class Simulation {
   }
 
   /// The particles and the walls' reference points, with a margin of the largest support: the
-  /// box infinite walls are clipped to in walls.vtu.
+  /// box infinite walls are clipped to in walls.vtu (the full field's when it is shown, after
+  /// shown()).
   Eigen::AlignedBox<double, Dim> bounding_box() const {
     Eigen::AlignedBox<double, Dim> box;
-    for (Index i = 0; i < ps_.n_owned; ++i) box.extend(Vec<Dim>(ps_.x.col(i)));
+    const bool full = s_.mirror_symmetry && !symmetry_.planes.empty();
+    const Particles<Dim>& all = full ? shown_ : ps_;
+    for (Index i = 0; i < all.n_owned; ++i) box.extend(Vec<Dim>(all.x.col(i)));
     for (const auto& w : setup_.walls) box.extend(w.point);
     const double margin = model_.kernel->support() * (ps_.n_owned ? ps_.h.maxCoeff() : 0.0);
     box.min().array() -= margin;

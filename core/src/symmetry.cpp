@@ -57,26 +57,38 @@ double front_most(const Wall<Dim>& plane, const Wall<Dim>& w) {
   return d + w.half_extent * slant;
 }
 
-/// The rows `keep` of ps (ids, flags and fields too), as its owned particles.
+/// n particles with the fields of ps (every value 0).
+template <int Dim>
+void shaped_like(const Particles<Dim>& ps, Index n, Particles<Dim>& out) {
+  out.fields.clear();
+  for (const auto& f : ps.fields) out.fields[f.first];
+  out.resize(n);
+}
+
+/// Row i of `from` into row j of `to`: all but the position and the velocity.
+template <int Dim>
+void copy_state(const Particles<Dim>& from, Index i, Particles<Dim>& to, Index j) {
+  for (auto [a, b] : {std::pair{&to.m, &from.m},
+                      {&to.rho, &from.rho},
+                      {&to.u, &from.u},
+                      {&to.p, &from.p},
+                      {&to.c, &from.c},
+                      {&to.h, &from.h}})
+    (*a)[j] = (*b)[i];
+  to.flags[j] = from.flags[i];
+  to.id[j] = from.id[i];
+  for (auto& [name, f] : to.fields) f[j] = from.fields.at(name)[i];
+}
+
+/// The rows `keep` of ps, as its owned particles.
 template <int Dim>
 void select(Particles<Dim>& ps, const std::vector<Index>& keep) {
   Particles<Dim> out;
-  for (const auto& f : ps.fields) out.fields[f.first];
-  out.resize(Index(keep.size()));
+  shaped_like(ps, Index(keep.size()), out);
   for (std::size_t k = 0; k < keep.size(); ++k) {
-    const Index i = keep[k], j = Index(k);
-    out.x.col(j) = ps.x.col(i);
-    out.v.col(j) = ps.v.col(i);
-    for (auto [to, from] : {std::pair{&out.m, &ps.m},
-                            {&out.rho, &ps.rho},
-                            {&out.u, &ps.u},
-                            {&out.p, &ps.p},
-                            {&out.c, &ps.c},
-                            {&out.h, &ps.h}})
-      (*to)[j] = (*from)[i];
-    out.flags[j] = ps.flags[i];
-    out.id[j] = ps.id[i];
-    for (auto& [name, f] : out.fields) f[j] = ps.fields.at(name)[i];
+    out.x.col(Index(k)) = ps.x.col(keep[k]);
+    out.v.col(Index(k)) = ps.v.col(keep[k]);
+    copy_state(ps, keep[k], out, Index(k));
   }
   ps = std::move(out);
 }
@@ -176,9 +188,7 @@ void mirrored_field(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& wall
   for (const auto& w : walls)
     if (w.symmetry) planes.push_back(&w);
   const Index n = ps.n_owned, copies = Index(1) << planes.size();
-  out.fields.clear();
-  for (const auto& f : ps.fields) out.fields[f.first];
-  out.resize(n * copies);
+  shaped_like(ps, n * copies, out);
   for (Index k = 0; k < copies; ++k)
     for (Index i = 0; i < n; ++i) {
       const Index j = k * n + i;
@@ -190,16 +200,8 @@ void mirrored_field(const Particles<Dim>& ps, const std::vector<Wall<Dim>>& wall
         }
       out.x.col(j) = y;
       out.v.col(j) = v;
-      for (auto [to, from] : {std::pair{&out.m, &ps.m},
-                              {&out.rho, &ps.rho},
-                              {&out.u, &ps.u},
-                              {&out.p, &ps.p},
-                              {&out.c, &ps.c},
-                              {&out.h, &ps.h}})
-        (*to)[j] = (*from)[i];
-      out.flags[j] = ps.flags[i];
-      out.id[j] = ps.id[i] + k * id_stride;
-      for (auto& [name, f] : out.fields) f[j] = ps.fields.at(name)[i];
+      copy_state(ps, i, out, j);
+      out.id[j] += k * id_stride;
     }
 }
 

@@ -223,18 +223,6 @@ TEST(MirrorGhosts, KeepsItsRowsWhileTheyHoldEveryGhostNeeded) {
   EXPECT_FALSE(ghosts.keepable(walls, 0.5, n));
 }
 
-/// Row i of nb as (x_j, y_j, dW/dr / r) of each neighbour, sorted: ghosts compared by position,
-/// since two lists of ghost rows number them differently.
-std::vector<std::array<double, 3>> row(const NeighbourStore<2>& nb, const Points<2>& x, Index i) {
-  std::vector<std::array<double, 3>> r;
-  for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
-    const Index j = nb.j[std::size_t(e)];
-    r.push_back({x(0, j), x(1, j), nb.dwdr_r[std::size_t(e)]});
-  }
-  std::sort(r.begin(), r.end());
-  return r;
-}
-
 // The ghost rows kept within the margin and the Verlet candidates among them give the pairs of a
 // full search with the ghosts needed at every call, bit for bit: h varies by a factor 3, so a
 // spare ghost row (beyond support x h_i of its wall) is within support x h_ij of neighbours j of
@@ -265,7 +253,8 @@ TEST(WallNeighbours, WithASkinThePairsOfAFullSearch) {
     NeighbourStore<2> na, nb;
     kept.build(a, 0.0, 1.0, PairData::gradients, na);
     full.build(b, 0.0, 1.0, PairData::gradients, nb);
-    for (Index i = 0; i < n; ++i) ASSERT_EQ(row(na, a.x, i), row(nb, b.x, i)) << "row " << i;
+    for (Index i = 0; i < n; ++i)
+      ASSERT_EQ(test::sorted_row(na, a.x, i), test::sorted_row(nb, b.x, i)) << "row " << i;
     internal::resize_ghosts(a, 0);
     internal::resize_ghosts(b, 0);
     for (Index i = 0; i < n; ++i) {  // moves of up to a quarter of what the skin allows

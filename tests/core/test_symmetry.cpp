@@ -43,18 +43,6 @@ Particles<2> full_of(const Particles<2>& q) {
   return f;
 }
 
-/// Row i of nb as (x_j, y_j, dW/dr / r) of each neighbour, sorted: the two runs number their
-/// neighbours differently.
-std::vector<std::array<double, 3>> row(const NeighbourStore<2>& nb, const Points<2>& x, Index i) {
-  std::vector<std::array<double, 3>> r;
-  for (Index e = nb.offset[std::size_t(i)]; e < nb.offset[std::size_t(i) + 1]; ++e) {
-    const Index j = nb.j[std::size_t(e)];
-    r.push_back({x(0, j), x(1, j), nb.dwdr_r[std::size_t(e)]});
-  }
-  std::sort(r.begin(), r.end());
-  return r;
-}
-
 // A quarter of the box [-1, 1]^2 with a plate across y = 0 (x = 0.5, |y| <= 0.3), h varying by a
 // factor 3: with the planes x = 0 and y = 0 its ghosts (through a plane, through both at the
 // corner, a box wall's and the plate's mirrored through a plane) give every kept particle the
@@ -91,7 +79,7 @@ TEST(SymmetryPlanes, TheGhostsGiveTheFullFieldsPairsBitForBit) {
     part.build(q, 0.0, 1.0, PairData::gradients, nq);
     full.build(f, 0.0, 1.0, PairData::gradients, nf);
     for (Index i = 0; i < n; ++i) {
-      const auto a = row(nq, q.x, i), b = row(nf, f.x, i);
+      const auto a = test::sorted_row(nq, q.x, i), b = test::sorted_row(nf, f.x, i);
       ASSERT_EQ(a, b) << "particle " << i << " at (" << q.x(0, i) << ", " << q.x(1, i) << ")";
       compared += long(a.size());
     }

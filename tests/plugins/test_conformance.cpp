@@ -805,13 +805,14 @@ void check_setup(const SceneSetup<Dim>& s, const EquationOfState<Dim>& eos) {
     EXPECT_TRUE(w.point.allFinite());
     EXPECT_GT(w.half_extent, 0.0);
     // Gas side: strictly in front of a one-sided wall (on it would be a zero distance, which
-    // the one-sided differences divide by), off the plane of a two-sided one where it covers.
+    // the one-sided differences divide by), off the plane of a two-sided one where it covers,
+    // and off a symmetry plane (the core keeps the particles in front of it: symmetry.hpp).
     Index bad = 0;
     for (Index i = 0; i < ps.size(); ++i) {
       const Vec<Dim> y = ps.x.col(i);
       if (!w.covers(y, 0.0)) continue;
       const double d = w.distance(y, 0.0);
-      if (w.two_sided ? d == 0.0 : !(d > 0.0)) {
+      if (w.two_sided || w.symmetry ? d == 0.0 : !(d > 0.0)) {
         if (++bad <= 5) ADD_FAILURE() << "particle " << i << " at distance " << d;
       }
     }
