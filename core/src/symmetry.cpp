@@ -40,9 +40,10 @@ bool same_wall(const Wall<Dim>& a, const Wall<Dim>& b) {
   const double tol = 1e-9 * (1 + a.point.norm() + b.point.norm());
   if (a.two_sided != b.two_sided || std::isinf(a.half_extent) != std::isinf(b.half_extent))
     return false;
-  if ((a.normal - b.normal).norm() > 1e-9 ||
-      std::abs(a.distance_at(b.point, Vec<Dim>::Zero())) > tol)
-    return false;
+  // A two-sided wall is the same wall with its normal reversed.
+  const bool parallel =
+      (a.normal - b.normal).norm() <= 1e-9 || (a.two_sided && (a.normal + b.normal).norm() <= 1e-9);
+  if (!parallel || std::abs(a.distance_at(b.point, Vec<Dim>::Zero())) > tol) return false;
   return std::isinf(a.half_extent) ||
          (std::abs(a.half_extent - b.half_extent) <= tol && (a.point - b.point).norm() <= tol);
 }

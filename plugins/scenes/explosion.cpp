@@ -1,5 +1,6 @@
 // 2D (or 3D) explosion (METHOD.md section 7.5): a high-pressure disk in low-pressure gas on a
 // square or hexagonal lattice, closed by slip walls, with an optional infinite or finite wall.
+#include <algorithm>
 #include <cmath>
 #include <cspm/errors.hpp>
 #include <cspm/plugin.hpp>
@@ -53,6 +54,8 @@ class Explosion : public Scene<Dim> {
     if (wall_ != "none" && !(std::abs(wall_x_) < half_width_))
       throw InputError("[scene] wall_x must lie inside the box (|wall_x| < half_width)");
     for (const auto& a : symmetry_) {
+      if (std::count(symmetry_.begin(), symmetry_.end(), a) > 1)
+        throw InputError("[scene] symmetry: '" + a + "' is given twice");
       if (a[0] - 'x' >= Dim)
         throw InputError("[scene] symmetry = " + a + ": no such axis in " + std::to_string(Dim) +
                          "D");

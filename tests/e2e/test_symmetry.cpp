@@ -207,6 +207,8 @@ TEST(Symmetry, BadSymmetryKeysAreErrorsNamingTheLine) {
   EXPECT_NE(e.find("a symmetry plane (type = symmetry) is infinite"), std::string::npos) << e;
   e = check("--set wall.mid.normal=\"1 1\"");  // the lattice has particles on x = y
   EXPECT_NE(e.find("lies on symmetry plane 'mid'"), std::string::npos) << e;
+  e = check("--set \"scene.symmetry=y y\"");
+  EXPECT_NE(e.find("[scene] symmetry: 'y' is given twice"), std::string::npos) << e;
   e = check("--set scene.symmetry=x");
   EXPECT_NE(e.find("symmetry = x: the wall at x = wall_x breaks the symmetry"), std::string::npos)
       << e;
