@@ -27,8 +27,8 @@ namespace cspm {
 /// through each symmetry plane too (the corner of two planes, the box wall's ghosts across a
 /// plane), and a particle is mirrored through a plane while it is within support x (h + h_max) / 2
 /// of it (h_max of the owned particles): the reach of a pair, |x_i - x_j| < support x h_ij, with
-/// any owned particle. The symmetry planes must be mutually orthogonal (check_symmetry_planes):
-/// the images then commute, one per subset of planes.
+/// any owned particle. The symmetry planes must be mutually perpendicular (cut_to_symmetry,
+/// symmetry.hpp): the images then commute, one per subset of planes.
 template <int Dim>
 class MirrorGhosts {
  public:
@@ -114,7 +114,7 @@ class MirrorGhosts {
       std::vector<std::size_t> wall;
       std::vector<std::uint8_t> mask;  // symmetry planes mirrored through after the wall
     };
-    List needed, wide, composed;
+    List needed, wide, composed;    // composed: compose's scratch
     List block_needed, block_wide;  // a block's: at most kScanBlock x walls pairs
     double max_h = 0;               // of the range's owned particles (with plates only)
     std::vector<std::array<bool, kScanBlock>> need, near;
