@@ -1,5 +1,5 @@
 // Probe of the free explosion against the 1D radial finite-volume reference (METHOD.md section
-// 7.5): shock radius along the x and y axes and the diagonal, pressure errors along the x axis.
+// 7.5): shock radius along the axes and the diagonal, pressure errors along the x axis.
 #include <algorithm>
 #include <cmath>
 #include <cspm/exact/radial_euler.hpp>
@@ -22,8 +22,14 @@ double last_value(const Json& s, const char* key) {
   return v ? v->number() : NAN;
 }
 
+/// The rays, in the order of Sample::r_rays: the axes (x, y; and z in 3D), then the diagonal of
+/// the box's first octant ((1, 1) / sqrt 2 in 2D, (1, 1, 1) / sqrt 3 in 3D).
+constexpr const char* kRayKeys[] = {"shock_radius_x", "shock_radius_y", "shock_radius_z",
+                                    "shock_radius_diagonal"};
+
 /// How it measures, at each output time: the particles in a strip one spacing wide beside a ray
-/// (x axis, y axis, diagonal; its counter-clockwise side) sorted by radius form a profile; its
+/// (2D: on its counter-clockwise side; 3D: a cylinder of radius one spacing around it) sorted by
+/// radius form a profile; its
 /// shock radius uses the reference's definition (exact::shock_radius: half-jump crossing below the
 /// post-shock peak). The pressure error is the mean of |p - p_ref(r)| / p_ref(r) over the x-axis
 /// particles more than three smoothing lengths from the reference shock (outside its smeared
@@ -38,11 +44,13 @@ class ShockRadius : public Postprocessor<Dim> {
         {"probe_time", "the last output time the radial probe compared [s]",
          [](const Json& s) { return last_value(s, "t"); }},
         {"shock_radius_error",
-         "largest |r_ray - r_ref| / r_ref over the x, y and diagonal rays at probe_time",
+         "largest |r_ray - r_ref| / r_ref over the axes and the diagonal at probe_time",
          [](const Json& s) {
            const double ref = last_value(s, "shock_radius_reference");
            double worst = 0;  // NaN (an empty cell) if a ray found no shock
-           for (const char* ray : {"shock_radius_x", "shock_radius_y", "shock_radius_diagonal"}) {
+           for (const char* ray : kRayKeys) {
+             const Json* last = last_sample(s);
+             if (last && !last->find(ray)) continue;  // shock_radius_z: 3D only
              const double e = std::abs(last_value(s, ray) - ref) / ref;
              worst = std::isnan(e) || e > worst ? e : worst;
              if (std::isnan(worst)) break;
@@ -88,9 +96,8 @@ class ShockRadius : public Postprocessor<Dim> {
       Json& o = times.push(Json::object());
       o.set("t", s.t);
       o.set("shock_radius_reference", s.r_ref);
-      o.set("shock_radius_x", s.r_rays[0]);
-      o.set("shock_radius_y", s.r_rays[1]);
-      o.set("shock_radius_diagonal", s.r_rays[2]);
+      for (std::size_t k = 0; k < s.r_rays.size(); ++k)
+        o.set(kRayKeys[k + 1 == s.r_rays.size() ? 3 : k], s.r_rays[k]);
       double worst = 0;
       for (double r : s.r_rays) worst = std::max(worst, std::abs(r - s.r_ref));
       o.set("worst_radius_error_in_spacings", worst / setup_.spacing);
@@ -104,7 +111,7 @@ class ShockRadius : public Postprocessor<Dim> {
  private:
   struct Sample {
     double t, r_ref, p_ambient;
-    std::vector<double> r_rays;  // x, y, diagonal
+    std::vector<double> r_rays;  // the axes, then the diagonal (kRayKeys without z in 2D)
     double p_rel_error = NAN, rho_rel_error = NAN;
     long particles_x = 0;
   };
@@ -116,10 +123,11 @@ class ShockRadius : public Postprocessor<Dim> {
     if (ref == reference_.end() || std::abs(ref->t - t) > 1e-9) return;
     Sample s{t, exact::shock_radius(*ref, setup_.outer.p), setup_.outer.p, {}};
     const double half = 0.5 * setup_.spacing;
-    std::vector<Vec<Dim>> rays(3, Vec<Dim>::Zero());
-    rays[0][0] = 1;
-    rays[1][1] = 1;
-    rays[2][0] = rays[2][1] = std::sqrt(0.5);
+    std::vector<Vec<Dim>> rays(Dim + 1, Vec<Dim>::Zero());
+    for (int d = 0; d < Dim; ++d) {
+      rays[std::size_t(d)][d] = 1;
+      rays[Dim][d] = std::sqrt(1.0 / Dim);
+    }
     for (std::size_t k = 0; k < rays.size(); ++k) {
       std::vector<std::pair<double, Index>> on;
       for (Index i = 0; i < ps.n_owned; ++i) {
@@ -168,7 +176,7 @@ class ShockRadius : public Postprocessor<Dim> {
 
 CSPM_REGISTER_PLUGIN(Postprocessor, ShockRadius, "shock_radius",
                      "Explosion against the 1D radial reference at the output times: shock radius "
-                     "along 3 rays, pressure and density errors (summary.json radial_probe)",
+                     "along the axes and the diagonal, pressure and density errors (summary.json radial_probe)",
                      2, 3);
 
 }  // namespace cspm

@@ -1,5 +1,5 @@
-// 2D (or 3D) explosion (METHOD.md section 7.5): a high-pressure disk in low-pressure gas on a
-// square or hexagonal lattice, closed by slip walls, with an optional infinite or finite wall.
+// 2D (or 3D) explosion (METHOD.md section 7.5): a high-pressure disk (ball) in low-pressure gas on a
+// square (cubic) or hexagonal lattice, closed by slip walls, with an optional infinite or finite wall.
 #include <cmath>
 #include <cspm/errors.hpp>
 #include <cspm/plugin.hpp>
@@ -26,10 +26,13 @@ class Explosion : public Scene<Dim> {
         .positive();
     p.string("wall", "none",
              "none; infinite: a wall at x = wall_x across the box, gas on its left only; finite: a "
-             "wall segment at x = wall_x, |y| <= wall_half_length, gas on both sides")
+             "plate at x = wall_x, gas on both sides: a segment |y| <= wall_half_length (2D), a "
+             "disc y^2 + z^2 <= wall_half_length^2 (3D)")
         .choices({"none", "infinite", "finite"});
     p.real("wall_x", 0.7, "Position of the wall [m]");
-    p.real("wall_half_length", 0.2, "Half the length of the finite wall [m]").positive();
+    p.real("wall_half_length", 0.2,
+           "Half the length of the finite wall (2D), the radius of its disc (3D) [m]")
+        .positive();
     return p;
   }
   explicit Explosion(const Params& p)
@@ -129,8 +132,10 @@ class Explosion : public Scene<Dim> {
   /// to the wall, and CSPM feels no force across a void.
   bool keep(const Vec<Dim>& y) const {
     if (wall_ == "infinite" && y[0] > wall_x_ - 0.05 * spacing_) return false;
+    // The plate covers the points whose distance from the x axis is within its half length
+    // (Wall::covers: a segment in 2D, a disc in 3D).
     if (wall_ == "finite" && std::abs(y[0] - wall_x_) < 0.05 * spacing_ &&
-        std::abs(y[1]) <= wall_half_length_ + 0.05 * spacing_)
+        y.tail(Dim - 1).norm() <= wall_half_length_ + 0.05 * spacing_)
       return false;
     return true;
   }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs `cspm bench` over the scaling decks (share/decks/scaling/): the 1D tube from 400 to 12800
-# particles and the 2D explosion at ~1e4, 1e5, 1e6 particles. Usage: scaling_bench.sh [CSPM] [ARGS]
-# (CSPM defaults to build/bin/cspm; ARGS are passed on, e.g. --threads 1 --repeat 5).
+# particles, the 2D explosion at ~1e4, 1e5, 1e6 particles and the 3D one at ~1e4, 1e5.
+# Usage: scaling_bench.sh [CSPM] [ARGS] (CSPM defaults to build/bin/cspm; ARGS are passed on,
+# e.g. --threads 1 --repeat 5).
 set -euo pipefail
 here="$(cd "$(dirname "$0")/../.." && pwd)"
 cspm="${1:-$here/build/bin/cspm}"
@@ -13,4 +14,7 @@ for n in 1e4 1e5 1e6; do
   repeat=3
   [ "$n" = 1e6 ] && repeat=1
   "$cspm" bench "$here/share/decks/scaling/explosion_2d_$n.ini" --repeat "$repeat" --log-level warn "$@"
+done
+for n in 1e4 1e5; do
+  "$cspm" bench "$here/share/decks/scaling/explosion_3d_$n.ini" --repeat 3 --log-level warn "$@"
 done

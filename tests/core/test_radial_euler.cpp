@@ -1,6 +1,7 @@
 // Tests of the radial Euler reference solver (cspm/exact/radial_euler.hpp): the planar limit
 // against the exact Riemann solution, grid convergence, the geometric source balance, conservation,
-// and the cylindrical explosion of METHOD.md sec. 7.5 (shock radius at 0.3 s and 0.5 s).
+// the cylindrical explosion of METHOD.md sec. 7.5 (shock radius at 0.3 s and 0.5 s), and the
+// spherical one of the 3D deck (self-convergence).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -205,6 +206,65 @@ TEST(RadialEuler, CylindricalExplosionShockRadius) {
   }();
   const RadialProfile prof2 = solve_radial(coarse, {0.5}).front();
   EXPECT_NEAR(shock_radius(prof2, kPAmbient), rs05, 2.0 * coarse.r_max / coarse.cells);
+}
+
+// The spherical explosion (the 3D deck, share/decks/explosion_3d_free.ini) has no independent
+// reference: the solver is checked against its own convergence (grids of 1000 to 8000 cells) and
+// against the bounds that the planar and cylindrical problems put on it.
+TEST(RadialEuler, SphericalExplosionConverges) {
+  const std::vector<double> times = {0.2, 0.4};
+  const auto solve = [&](int geometry, int cells) {
+    RadialProblem pb;  // r0 = 0.6, r_max = 1.5, the tube's states
+    pb.geometry = geometry;
+    pb.cells = cells;
+    return solve_radial(pb, times);
+  };
+  const std::vector<int> grids = {1000, 2000, 4000, 8000};
+  std::vector<std::vector<RadialProfile>> sph;
+  for (int cells : grids) sph.push_back(solve(2, cells));
+  const std::vector<RadialProfile> cyl = solve(1, 4000);
+  const RadialProblem pb;
+  const RiemannSolver planar(pb.inner, pb.outer, kGamma);
+  const double c0 = std::sqrt(kGamma * pb.outer.p / pb.outer.rho);
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    const double t = times[k];
+    std::vector<double> rs;
+    for (const auto& profs : sph) rs.push_back(shock_radius(profs[k], kPAmbient));
+    // The shock radius converges: each doubling of the grid moves it less, and the 4000-cell
+    // radius (the one the shock_radius postprocessor uses) is within one of its cells of the
+    // 8000-cell one, far below the one spacing of the particle runs it is compared with.
+    const double d1 = std::abs(rs[0] - rs[1]), d2 = std::abs(rs[1] - rs[2]);
+    const double d3 = std::abs(rs[2] - rs[3]);
+    std::printf("spherical explosion, t = %.1f s: shock radius %.5f %.5f %.5f %.5f m "
+                "(1000 ... 8000 cells)\n",
+                t, rs[0], rs[1], rs[2], rs[3]);
+    EXPECT_LT(d3, 1.5 / 4000) << "t = " << t;
+    EXPECT_LT(d3, d1) << "t = " << t;
+    EXPECT_LE(d2, d1) << "t = " << t;
+    // Mean |rho_N - rho_8000| over the domain (the coarse grid's centres): first order or better
+    // with discontinuities (the planar test's measured 0.94), 0.6 as there.
+    std::vector<double> e;
+    for (std::size_t g = 0; g + 1 < grids.size(); ++g) {
+      const RadialProfile& c = sph[g][k];
+      double sum = 0.0;
+      for (std::size_t i = 0; i < c.r.size(); ++i)
+        sum += std::abs(c.rho[i] - sample(sph.back()[k], c.r[i]).rho);
+      e.push_back(sum / double(c.r.size()));
+    }
+    const double order = std::log2(e[0] / e[1]);
+    std::printf("  mean |rho_N - rho_8000|: %.3e %.3e %.3e (N = 1000, 2000, 4000), order %.2f\n",
+                e[0], e[1], e[2], order);
+    EXPECT_GT(order, 0.6) << "t = " << t;
+    EXPECT_LT(e[2], e[1]) << "t = " << t;
+    // Divergence weakens the shock: slower than the cylindrical one, itself slower than the
+    // planar one, and faster than sound in the ambient gas.
+    const double r_cyl = shock_radius(cyl[k], kPAmbient);
+    EXPECT_LT(rs[2], r_cyl) << "t = " << t;
+    EXPECT_LT(r_cyl, pb.r0 + planar.right_shock_speed() * t) << "t = " << t;
+    EXPECT_GT(rs[2], pb.r0 + c0 * t) << "t = " << t;
+    // The rarefaction head reaches the centre only at r0 / c_in = 0.507 s, in any geometry.
+    EXPECT_NEAR(sample(sph[2][k], 0.0).p, 1.0, 1e-3) << "t = " << t;
+  }
 }
 
 TEST(RadialEuler, TimesAreSortedAndZeroGivesInitialState) {

@@ -1,5 +1,5 @@
 // End to end on the scaling decks (share/decks/scaling/): every deck is valid (cspm check, the
-// particle count its name gives, within 10 %), and the smallest 1D tube runs to completion.
+// particle count its name gives, within 10 %; the 3D ones exactly), and the smallest tube runs.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -32,6 +32,9 @@ TEST(ScalingDecks, ExplosionsHaveAboutTheirParticleCounts) {
     const long got = checked_particles(std::string("explosion_2d_") + name + ".ini");
     EXPECT_NEAR(double(got), n, 0.1 * n) << name;
   }
+  // The 3D decks: a cubic lattice of (2 floor(1.5 / spacing))^3 points, 22^3 and 46^3.
+  EXPECT_EQ(checked_particles("explosion_3d_1e4.ini"), 10648);
+  EXPECT_EQ(checked_particles("explosion_3d_1e5.ini"), 97336);
 }
 
 TEST(ScalingDecks, SmallestTubeCompletes) {
