@@ -176,7 +176,7 @@ class ShockRadius : public Postprocessor<Dim> {
 
 CSPM_REGISTER_PLUGIN(Postprocessor, ShockRadius, "shock_radius",
                      "Explosion against the 1D radial reference at the output times: shock radius "
-                     "along the axes and the diagonal, pressure and density errors (summary.json radial_probe)",
+                     "on the axes and the diagonal, p and rho errors (summary.json radial_probe)",
                      2, 3);
 
 }  // namespace cspm

@@ -1,5 +1,5 @@
-// 2D (or 3D) explosion (METHOD.md section 7.5): a high-pressure disk (ball) in low-pressure gas on a
-// square (cubic) or hexagonal lattice, closed by slip walls, with an optional infinite or finite wall.
+// 2D (3D) explosion (METHOD.md section 7.5): a high-pressure disk (ball) in low-pressure gas on a
+// square (cubic) or hex lattice, closed by slip walls, with an optional infinite or finite wall.
 #include <cmath>
 #include <cspm/errors.hpp>
 #include <cspm/plugin.hpp>

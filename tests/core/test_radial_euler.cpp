@@ -235,9 +235,10 @@ TEST(RadialEuler, SphericalExplosionConverges) {
     // 8000-cell one, far below the one spacing of the particle runs it is compared with.
     const double d1 = std::abs(rs[0] - rs[1]), d2 = std::abs(rs[1] - rs[2]);
     const double d3 = std::abs(rs[2] - rs[3]);
-    std::printf("spherical explosion, t = %.1f s: shock radius %.5f %.5f %.5f %.5f m "
-                "(1000 ... 8000 cells)\n",
-                t, rs[0], rs[1], rs[2], rs[3]);
+    std::printf(
+        "spherical explosion, t = %.1f s: shock radius %.5f %.5f %.5f %.5f m "
+        "(1000 ... 8000 cells)\n",
+        t, rs[0], rs[1], rs[2], rs[3]);
     EXPECT_LT(d3, 1.5 / 4000) << "t = " << t;
     EXPECT_LT(d3, d1) << "t = " << t;
     EXPECT_LE(d2, d1) << "t = " << t;
