@@ -1,7 +1,7 @@
 #!/usr/bin/python3
-# Plots a cspm run folder: per time and field a PNG (2D: particles coloured by the field, walls
-# as black lines; 1D: the profile vs x, with the exact solution of exact.csv at t_final), or with
-# --grid one PNG of fields x times too.
+# Plots a cspm run folder: per time and field a PNG (2D, and 3D as the slice 0 <= z < a spacing:
+# particles coloured by the field, walls as black lines; 1D: the profile vs x, with the exact
+# solution of exact.csv at t_final), or with --grid one PNG of fields x times too.
 """Plot the particles of a cspm run (the folder given to `cspm run -o`).
 
 Usage:
@@ -14,7 +14,9 @@ vtk module; a warning names the frame when a time is not a frame's). Writes
 OUT/<field>_t<time>.png (time = that of the plotted frame, %g) and, with --grid, OUT/grid.png
 (rows = fields, columns = times, one colour scale per row). A 1D plot at t_final also draws the
 exact solution of RUN_DIR/exact.csv (written by the exact_riemann postprocessor when its
-comparison is valid) and the comparison window of summary.json.
+comparison is valid) and the comparison window of summary.json. A 3D run is drawn in the plane z = 0: the particles of the
+layer 0 <= z < their own spacing (m/rho)^(1/3) (the cubic lattice's first layer, z = s/2), with
+the cross sections of the walls by that plane.
 Exit codes: 0 done, 2 bad arguments or input (missing folder/file, time outside the run).
 """
 
@@ -210,7 +212,7 @@ def same_time(a, b):
 
 def field_values(frame, field):
     if field == "speed":
-        return np.linalg.norm(frame["v"], axis=1)
+        return frame["speed"] if "speed" in frame else np.linalg.norm(frame["v"], axis=1)
     return frame[field]
 
 
@@ -283,6 +285,58 @@ class Walls:
             moved = t - start if math.isfinite(t) and t > start else 0.0
             out.append((q + v * moved, np.array([-n[1], n[0]])))
         return out
+
+
+def slice_frame(frame):
+    """A 3D frame as a 2D one: the particles with 0 <= z < their spacing (m/rho)^(1/3), x and y
+    only (the speed keeps all three velocity components)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        spacing = np.cbrt(frame["m"] / frame["rho"])
+    z = frame["x"][:, 2]
+    keep = (z >= 0) & (z < spacing)
+    if not keep.any():
+        raise InputError(f"{frame['source']}: no particle in the slice 0 <= z < spacing")
+    out = {k: (v[keep] if isinstance(v, np.ndarray) else v) for k, v in frame.items()}
+    out["speed"] = np.linalg.norm(frame["v"][keep], axis=1)
+    out["spacing"] = spacing[keep]
+    out["x"] = out["x"][:, :2]
+    out["v"] = out["v"][:, :2]
+    return out
+
+
+def plane_section(polygon, z0=0.0):
+    """The segment (2 x 3) where the plane z = z0 cuts a closed polygon (N x 3), or None (it
+    misses it, or the polygon lies in it)."""
+    pts = []
+    n = len(polygon)
+    for k in range(n):
+        a, b = polygon[k], polygon[(k + 1) % n]
+        da, db = a[2] - z0, b[2] - z0
+        if da == 0 and db == 0:
+            continue  # an edge in the plane: its ends are found by the neighbouring edges
+        if da == 0:
+            pts.append(a)
+        elif da * db < 0:
+            pts.append(a + (b - a) * (da / (da - db)))
+    unique = []
+    for p in pts:
+        if all(np.linalg.norm(p - q) > 1e-12 for q in unique):
+            unique.append(p)
+    return np.array(unique[:2]) if len(unique) >= 2 else None
+
+
+class SlicedWalls:
+    """The walls of a 3D run cut by the plane z = 0: segments, as a 2D run's walls."""
+
+    def __init__(self, walls):
+        self.walls = walls
+
+    def outlines(self, t):
+        cuts = (plane_section(p) for p in self.walls.outlines(t) if len(p) > 2)
+        return [c for c in cuts if c is not None]
+
+    def infinite_lines(self, t):
+        return []  # walls.vtu clips every infinite 3D wall to the particles' box
 
 
 # ----------------------------------------------------------------------------------------------
@@ -381,7 +435,7 @@ def draw_particles(ax, frame, field, norm):
     y0, y1 = ax.get_ylim()
     points_per_metre = min(bbox.width / (x1 - x0), bbox.height / (y1 - y0)) * 72.0 / fig.dpi
     with np.errstate(divide="ignore", invalid="ignore"):
-        spacing = np.sqrt(frame["m"] / frame["rho"])
+        spacing = frame["spacing"] if "spacing" in frame else np.sqrt(frame["m"] / frame["rho"])
     spacing = np.where(np.isfinite(spacing) & (spacing > 0), spacing, frame["h"] / 1.3)
     areas = (1.5 * spacing * points_per_metre) ** 2
     values = field_values(frame, field)
@@ -537,8 +591,8 @@ def main(argv=None):
                     raise InputError(f"{run_dir} has no summary.json or final.csv: "
                                      "cannot tell the run's dimension")
                 _, dim = frame_from_csv(run_dir, 0)
-            if dim not in (1, 2):
-                raise InputError(f"the run is {dim}D: only 1D and 2D runs are plotted")
+            if dim not in (1, 2, 3):
+                raise InputError(f"the run's dimension is {dim}: 1, 2 or 3 expected")
             for t, path in select_frames(available, args.times):
                 frames.append(frame_from_vtu(path, t, dim))
         else:
@@ -549,9 +603,14 @@ def main(argv=None):
                 t_final = float("nan")
             frame["t"] = float(t_final)
             frames.append(frame)
-        if dim not in (1, 2):
-            raise InputError(f"the run is {dim}D: only 1D and 2D runs are plotted")
+        if dim not in (1, 2, 3):
+            raise InputError(f"the run's dimension is {dim}: 1, 2 or 3 expected")
         walls = Walls(run_dir, summary, need_vtk=bool(args.times))
+        if dim == 3:  # drawn as the slice z = 0
+            frames = [slice_frame(f) for f in frames]
+            walls = SlicedWalls(walls)
+            run_name += " (slice z = 0)"
+            dim = 2
         exact = read_exact(run_dir, summary) if dim == 1 else None
         if exact is not None:
             drawn = sum(same_time(f["t"], exact["t"]) for f in frames)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Test of share/scripts/plot_run.py: short 2D explosion (with a finite wall) and 1D tube runs,
-# plotted per time and as a grid; checks the PNGs, the exact solution on the 1D plot at t_final
-# (exact.csv), the warning for a time that is not a frame's, and exit code 2 on bad input.
+# Test of share/scripts/plot_run.py: short 2D and 3D explosion (with a finite wall) and 1D tube
+# runs, plotted per time and as a grid; checks the PNGs, the exact solution on the 1D plot at
+# t_final (exact.csv), the warning for a time that is not a frame's, and exit code 2 on bad input.
 # Usage: test_plot_run.sh <cspm program> <scratch folder>
 # Needs /usr/bin/python3 with numpy, matplotlib and vtk (or $PYTHON); exits 77 (skip) without.
 set -euo pipefail
@@ -30,7 +30,12 @@ step "2D explosion (finite wall), 1D shock tube"
 "$cspm" run "$root/share/decks/shock_tube_1d.ini" -o "$scratch/tube" "${short[@]}" \
   >"$scratch/tube.log" 2>&1 || fail "1D run failed: $(tail -3 "$scratch/tube.log")"
 
-for run in ex2d tube; do
+step "3D explosion (finite wall), plotted as the slice z = 0"
+"$cspm" run "$root/share/decks/explosion_3d_finite_wall.ini" -o "$scratch/ex3d" "${short[@]}" \
+  --set scene.spacing=0.15 --set simulation.dt=0.005 >"$scratch/ex3d.log" 2>&1 ||
+  fail "3D run failed: $(tail -3 "$scratch/ex3d.log")"
+
+for run in ex2d ex3d tube; do
   step "plot $run at t = 0.01 0.02 with --grid"
   "$python" "$script" "$scratch/$run" --times 0.01 0.02 --fields p speed rho --grid \
     --out "$scratch/plots_$run" || fail "plot_run.py on $run failed"
