@@ -28,12 +28,12 @@ constexpr const char* kRayKeys[] = {"shock_radius_x", "shock_radius_y", "shock_r
                                     "shock_radius_diagonal"};
 
 /// How it measures, at each output time: the particles in a strip one spacing wide beside a ray
-/// (2D: on its counter-clockwise side; 3D: a cylinder of radius one spacing around it) sorted by
-/// radius form a profile; its
-/// shock radius uses the reference's definition (exact::shock_radius: half-jump crossing below the
-/// post-shock peak). The pressure error is the mean of |p - p_ref(r)| / p_ref(r) over the x-axis
-/// particles more than three smoothing lengths from the reference shock (outside its smeared
-/// width). The reference is solved once, at the output times (4000 cells, second order).
+/// (2D: on its counter-clockwise side; 3D: within one spacing of it) sorted by radius form a
+/// profile; its shock radius uses the reference's definition (exact::shock_radius: half-jump
+/// crossing below the post-shock peak). The pressure error is the mean of |p - p_ref(r)| / p_ref(r)
+/// over the x-axis particles more than three smoothing lengths from the reference shock (outside
+/// its smeared width). The reference is solved once, at the output times (4000 cells, second
+/// order).
 template <int Dim>
 class ShockRadius : public Postprocessor<Dim> {
  public:
@@ -47,15 +47,15 @@ class ShockRadius : public Postprocessor<Dim> {
          "largest |r_ray - r_ref| / r_ref over the axes and the diagonal at probe_time",
          [](const Json& s) {
            const double ref = last_value(s, "shock_radius_reference");
+           const Json* last = last_sample(s);
            double worst = 0;  // NaN (an empty cell) if a ray found no shock
            for (const char* ray : kRayKeys) {
-             const Json* last = last_sample(s);
              if (last && !last->find(ray)) continue;  // shock_radius_z: 3D only
              const double e = std::abs(last_value(s, ray) - ref) / ref;
              worst = std::isnan(e) || e > worst ? e : worst;
              if (std::isnan(worst)) break;
            }
-           return last_sample(s) ? worst : NAN;
+           return last ? worst : NAN;
          }},
         {"radial_p_error", "mean |p - p_ref| / p_ref along the x axis at probe_time",
          [](const Json& s) { return last_value(s, "pressure_mean_relative_error_x"); }},

@@ -8,6 +8,7 @@
 #include <cspm/deck.hpp>
 #include <cspm/errors.hpp>
 #include <cspm/exact/riemann.hpp>
+#include <cspm/json.hpp>
 #include <cspm/registry.hpp>
 #include <cspm/simulation.hpp>
 #include <filesystem>
@@ -197,6 +198,35 @@ TEST(Postprocessors, ExactRiemannWritesTheExactSolution) {
   pt::read_json(late + "/summary.json", u);
   EXPECT_FALSE(u.get<bool>("exact_riemann.valid"));
   EXPECT_FALSE(fs::exists(late + "/exact.csv"));
+}
+
+// shock_radius's study column takes every ray the run has: x, y and the diagonal in 2D, and z
+// too in 3D (a 2D summary has no shock_radius_z, which must not make the cell empty). The last
+// output time counts (the first one's error here is 0).
+TEST(ShockRadiusColumn, TakesEveryRayOfTheRun) {
+  test::load_plugins();
+  const auto& columns = Registry::instance().find("postprocessor", "shock_radius")->study_columns;
+  const auto column = std::find_if(columns.begin(), columns.end(), [](const StudyColumn& c) {
+    return c.name == "shock_radius_error";
+  });
+  ASSERT_NE(column, columns.end());
+  // A summary whose last sample has reference 1 and the rays (x, y, [z,] diagonal) given.
+  const auto error = [&](const std::vector<double>& rays) {
+    std::string last = R"({"t": 0.2, "shock_radius_reference": 1.0)";
+    const char* keys[] = {"x", "y", "z", "diagonal"};
+    for (std::size_t k = 0; k < rays.size(); ++k) {
+      const char* key = keys[k + 1 == rays.size() ? 3 : k];
+      last += std::string(", \"shock_radius_") + key + "\": " + std::to_string(rays[k]);
+    }
+    const std::string first = R"({"t": 0.1, "shock_radius_reference": 2.0, "shock_radius_x": 2.0})";
+    return column->value(
+        Json::parse(R"({"radial_probe": {"times": [)" + first + ", " + last + "}]}}"));
+  };
+  // 1e-12: the rounding of the differences (1.1 - 1 is 0.1 + 9e-17).
+  EXPECT_NEAR(error({1.1, 0.95, 1.0}), 0.1, 1e-12);         // 2D
+  EXPECT_NEAR(error({1.1, 0.95, 1.25, 1.0}), 0.25, 1e-12);  // 3D: z is the worst
+  EXPECT_NEAR(error({1.0, 1.0, 1.0, 0.7}), 0.3, 1e-12);     // 3D: the diagonal
+  EXPECT_TRUE(std::isnan(column->value(Json::parse("{}"))));
 }
 
 }  // namespace
