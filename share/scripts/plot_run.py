@@ -14,9 +14,9 @@ vtk module; a warning names the frame when a time is not a frame's). Writes
 OUT/<field>_t<time>.png (time = that of the plotted frame, %g) and, with --grid, OUT/grid.png
 (rows = fields, columns = times, one colour scale per row). A 1D plot at t_final also draws the
 exact solution of RUN_DIR/exact.csv (written by the exact_riemann postprocessor when its
-comparison is valid) and the comparison window of summary.json. A 3D run is drawn in the plane z = 0: the particles of the
-layer 0 <= z < their own spacing (m/rho)^(1/3) (the cubic lattice's first layer, z = s/2), with
-the cross sections of the walls by that plane.
+comparison is valid) and the comparison window of summary.json. A 3D run is drawn in the plane
+z = 0: the particles of the layer 0 <= z < their own spacing (m/rho)^(1/3) (the cubic lattice's
+first layer, z = s/2), with the cross sections of the walls by that plane.
 Exit codes: 0 done, 2 bad arguments or input (missing folder/file, time outside the run).
 """
 

@@ -230,9 +230,10 @@ TEST(RadialEuler, SphericalExplosionConverges) {
     const double t = times[k];
     std::vector<double> rs;
     for (const auto& profs : sph) rs.push_back(shock_radius(profs[k], kPAmbient));
-    // The shock radius converges: each doubling of the grid moves it less, and the 4000-cell
-    // radius (the one the shock_radius postprocessor uses) is within one of its cells of the
-    // 8000-cell one, far below the one spacing of the particle runs it is compared with.
+    // The shock radius converges: the later doublings of the grid move it less than the first
+    // (measured 6e-5, 2e-5, 2e-5 m at 0.2 s), and the 4000-cell radius (the shock_radius
+    // postprocessor's) is within one of its cells (3.75e-4 m) of the 8000-cell one, far below
+    // the one spacing (0.075-0.1 m) of the particle runs it is compared with.
     const double d1 = std::abs(rs[0] - rs[1]), d2 = std::abs(rs[1] - rs[2]);
     const double d3 = std::abs(rs[2] - rs[3]);
     std::printf(

@@ -122,8 +122,8 @@ TEST(Explosion3D, FreeBallMatchesSphericalReferenceAndIsMirrorSymmetric) {
     // Mean relative pressure error along the x axis, outside the shock's smeared width: measured
     // 12.8 % at 0.2 s and 29.4 % at 0.4 s (9.2 % and 24.4 % at the deck's spacing 0.075). Most
     // of it is the centre: the ball is 6 spacings across its radius, the initial smoothing spreads
-    // its edge over a kernel (2.6 spacings), and the rarefaction from that edge focuses on the
-    // centre at ~0.3 s instead of the reference's 0.51 s (p = 0.53 there at 0.4 s, against 1).
+    // its edge over a kernel (2.6 spacings), and the rarefaction from that edge reaches the
+    // centre by ~0.2 s instead of the reference's 0.51 s (p = 0.53 there at 0.4 s, against 1).
     // The bounds, about 1.3 x the measured errors, flag a regression of the whole profile.
     const double e = v.get<double>("pressure_mean_relative_error_x");
     EXPECT_LT(e, t < 0.3 ? 0.17 : 0.38) << "t = " << t;
