@@ -77,9 +77,13 @@ for deck in "${decks[@]}"; do
   run=runs/$name
   out=$name
   args=(--no-progress --set simulation.t_end=0.02 --set output.times=0.01)
-  # 2D: a coarse lattice; moving walls: moving from t = 0 (the decks start them when the
-  # shock arrives, after a short run's end)
-  if grep -Eq '^type *= *explosion' "$deck"; then args+=(--set scene.spacing=0.06); fi
+  # 2D: a coarse lattice (3D: 20^3 particles); moving walls: moving from t = 0 (the decks start
+  # them when the shock arrives, after a short run's end)
+  if grep -Eq '^dimension *= *3' "$deck"; then
+    args+=(--set scene.spacing=0.15)
+  elif grep -Eq '^type *= *explosion' "$deck"; then
+    args+=(--set scene.spacing=0.06)
+  fi
   if grep -Eq '^wall_velocity' "$deck"; then args+=(--set "scene.wall_start=0 0"); fi
   step "$name: cspm run ${args[*]:1}"
   "$cspm" run "$deck" -o "$run" "${args[@]}" >"$name.run.log" 2>&1 ||

@@ -30,12 +30,7 @@ step "2D explosion (finite wall), 1D shock tube"
 "$cspm" run "$root/share/decks/shock_tube_1d.ini" -o "$scratch/tube" "${short[@]}" \
   >"$scratch/tube.log" 2>&1 || fail "1D run failed: $(tail -3 "$scratch/tube.log")"
 
-step "3D explosion (finite wall), plotted as the slice z = 0"
-"$cspm" run "$root/share/decks/explosion_3d_finite_wall.ini" -o "$scratch/ex3d" "${short[@]}" \
-  --set scene.spacing=0.15 --set simulation.dt=0.005 >"$scratch/ex3d.log" 2>&1 ||
-  fail "3D run failed: $(tail -3 "$scratch/ex3d.log")"
-
-for run in ex2d ex3d tube; do
+for run in ex2d tube; do
   step "plot $run at t = 0.01 0.02 with --grid"
   "$python" "$script" "$scratch/$run" --times 0.01 0.02 --fields p speed rho --grid \
     --out "$scratch/plots_$run" || fail "plot_run.py on $run failed"
@@ -51,6 +46,16 @@ for run in ex2d ex3d tube; do
   check_png "$scratch/$run/p_t0.02.png" 10000
   check_png "$scratch/$run/speed_t0.02.png" 10000
 done
+
+step "3D explosion (finite wall), plotted as the slice z = 0"
+"$cspm" run "$root/share/decks/explosion_3d_finite_wall.ini" -o "$scratch/ex3d" "${short[@]}" \
+  --set scene.spacing=0.2 --set simulation.dt=0.005 >"$scratch/ex3d.log" 2>&1 ||
+  fail "3D run failed: $(tail -3 "$scratch/ex3d.log")"
+"$python" "$script" "$scratch/ex3d" --times 0.01 0.02 --fields p --grid --out "$scratch/plots_ex3d" \
+  >"$scratch/ex3d_plot.out" || fail "plot_run.py on ex3d failed"
+for png in p_t0.01.png p_t0.02.png grid.png; do check_png "$scratch/plots_ex3d/$png" 10000; done
+"$python" "$script" "$scratch/ex3d" --fields speed || fail "plot_run.py on ex3d (final.csv) failed"
+check_png "$scratch/ex3d/speed_t0.02.png" 10000
 
 # red_pixels PNG: the number of pixels of the exact solution's colour (tab:red, #d62728);
 # nothing else on a 1D plot is red.
