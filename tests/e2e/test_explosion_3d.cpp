@@ -176,7 +176,7 @@ TEST_P(Walls3D, CompletesAndIsMirrorSymmetric) {
     double x_max = -INFINITY;
     for (const auto& r : rows) x_max = std::max(x_max, r[0]);
     EXPECT_LT(x_max, 0.7);
-    // The check can fail: the wall breaks the symmetry about x = 0.
+    // A negative control: the wall breaks the symmetry about x = 0, and the check sees it.
     EXPECT_GT(mirror_error(rows, kX), 1e-3);
   }
   for (const Mirror& m : {kY, kZ, kYZ}) {
