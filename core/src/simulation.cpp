@@ -198,7 +198,10 @@ class Simulation {
                        " at particle " + std::to_string(bad->particle));
     auto write_frame = [&](double t) {
       const auto t0 = Clock::now();
-      if (vtk) vtk->write_frame(ps_, t);
+      if (vtk) {
+        vtk->write_frame(ps_, t);
+        if (!setup_.walls.empty()) vtk->write_walls(setup_.walls, wall_treatments_, frame_box(t));
+      }
       last_frame_time_ = t;
       timer_.add("output", t0);
     };
@@ -380,12 +383,13 @@ class Simulation {
     int removed = 0;
     for (const auto& e : fs::directory_iterator(dir)) {
       const std::string name = e.path().filename().string();
-      if (name.rfind("particles_", 0) == 0 && e.path().extension() == ".vtu") {
+      const bool frame = name.rfind("particles_", 0) == 0 || name.rfind("walls_", 0) == 0;
+      if ((frame && e.path().extension() == ".vtu") || name == "walls.pvd") {
         fs::remove(e.path());
         ++removed;
       }
     }
-    if (removed) spdlog::info("removed {} frames of an earlier run from {}", removed, dir);
+    if (removed) spdlog::info("removed {} frame files of an earlier run from {}", removed, dir);
   }
 
   void finish(RunResult& res, const Totals<Dim>& initial, double t, long step,
@@ -404,18 +408,18 @@ class Simulation {
     if (!opts_.write_output) return;
     const auto t0 = Clock::now();
     write_text_atomically((fs::path(res.output_dir) / "final.csv").string(), csv_text(ps_));
-    if (vtk) vtk->write_walls(setup_.walls, bounding_box());
     timer_.add("output", t0);
     res.wall_seconds = seconds_since(start);
     write_summary(res, initial, bad, vtk);
   }
 
-  /// The particles and the walls' reference points, with a margin of the largest support: the
-  /// box infinite walls are clipped to in walls.vtu.
-  Eigen::AlignedBox<double, Dim> bounding_box() const {
+  /// The particles and the walls' points at time t, with a margin of the largest support: the
+  /// box infinite walls are clipped to in the walls frame at t (one pass over the particles, a
+  /// small part of writing their frame).
+  Eigen::AlignedBox<double, Dim> frame_box(double t) const {
     Eigen::AlignedBox<double, Dim> box;
     for (Index i = 0; i < ps_.n_owned; ++i) box.extend(Vec<Dim>(ps_.x.col(i)));
-    for (const auto& w : setup_.walls) box.extend(w.point);
+    for (const auto& w : setup_.walls) box.extend(Vec<Dim>(w.point + w.shift(t)));
     const double margin = model_.kernel->support() * (ps_.n_owned ? ps_.h.maxCoeff() : 0.0);
     box.min().array() -= margin;
     box.max().array() += margin;

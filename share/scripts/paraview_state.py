@@ -1,5 +1,5 @@
 # ParaView view of a cspm run: particles.pvd as Point Gaussian discs coloured by a field (p by
-# default) with a colour bar, walls.vtu as black lines at the frame time, 2D camera; screenshots.
+# default) with a colour bar, walls.pvd as black lines moving with the time, 2D camera; screenshots.
 """ParaView (paraview.simple) script for a cspm run folder.
 
   pvpython share/scripts/paraview_state.py RUN_DIR [--field p] [--screenshots [DIR]]
@@ -13,11 +13,10 @@ the current folder), or paste `exec(open('.../paraview_state.py').read())` after
 sys.argv = ['paraview_state.py', 'RUN_DIR'].
 
 The particles: discs of radius 0.55 h (h as is: no scale function), at least 3 pixels across in
-a picture of --size. The walls: walls.vtu holds every wall at every frame time (cell data
-`time`); a Threshold on `time` keeps the current one, moved on by a Python animation cue when
-the time changes. Walls of summary.json that walls.vtu has no cell of (infinite walls outside
-its clipping box) are drawn as static lines across the particles' bounds. Every wall is a black
-line (a dot in 1D) on a white halo, in front of the particles.
+a picture of --size. The walls: walls.pvd, a time series like particles.pvd (walls_NNNNN.vtu:
+every wall at that frame's time, infinite ones clipped to the particles' box), so they move with
+the time slider. Every wall is a black line (a dot in 1D) on a white halo, in front of the
+particles.
 """
 
 import argparse
@@ -29,9 +28,8 @@ import sys
 from paraview import servermanager
 from paraview.simple import (
     AnnotateTimeFilter, ColorBy, GetActiveViewOrCreate, GetAnimationScene, GetColorTransferFunction,
-    GetScalarBar, Line, OpenDataFile, PassArrays, PythonAnimationCue, Render, RenameSource,
-    ResetCamera, SaveScreenshot, SaveState, SetActiveSource, SetActiveView, Show, Threshold,
-    XMLUnstructuredGridReader)
+    GetScalarBar, OpenDataFile, PassArrays, Render, RenameSource, ResetCamera, SaveScreenshot,
+    SaveState, SetActiveSource, SetActiveView, Show)
 
 FIELDS = {  # name -> (association, array, component or None, colour bar title)
     "p": ("POINTS", "p", None, "p [Pa]"),
@@ -43,7 +41,6 @@ FIELDS = {  # name -> (association, array, component or None, colour bar title)
     "vx": ("POINTS", "velocity", "X", "vx [m/s]"),
     "vy": ("POINTS", "velocity", "Y", "vy [m/s]"),
 }
-WALLS_SOURCE = "walls at frame time"  # registration name the animation cue looks for
 MIN_DISC_PIXELS = 3.0  # the smallest particle disc's diameter in a screenshot [pixels]
 
 
@@ -90,32 +87,6 @@ def read_summary(run_dir):
             return json.load(f)
     except (OSError, ValueError):
         return {}
-
-
-def wall_ids_in_file(walls_reader):
-    """wall_id values that have cells in walls.vtu (empty set if it cannot be fetched)."""
-    try:
-        data = servermanager.Fetch(walls_reader)
-        ids = data.GetCellData().GetArray("wall_id")
-        return {int(ids.GetTuple1(i)) for i in range(ids.GetNumberOfTuples())} if ids else set()
-    except Exception:  # noqa: BLE001 - only decides which walls get a fallback line
-        return set()
-
-
-def clip_line(q, tangent, lo, hi):
-    """The segment of the line q + s tangent inside the 2D box [lo, hi], or None."""
-    s0, s1 = -math.inf, math.inf
-    for d in range(2):
-        if tangent[d] == 0.0:
-            if not lo[d] <= q[d] <= hi[d]:
-                return None
-            continue
-        a, b = (lo[d] - q[d]) / tangent[d], (hi[d] - q[d]) / tangent[d]
-        s0, s1 = max(s0, min(a, b)), min(s1, max(a, b))
-    if not s0 < s1:
-        return None
-    return ([q[0] + s0 * tangent[0], q[1] + s0 * tangent[1], 0.0],
-            [q[0] + s1 * tangent[0], q[1] + s1 * tangent[1], 0.0])
 
 
 def solid_colour(display, rgb):
@@ -178,15 +149,6 @@ def disc_factor(particles, times, pixels):
     return max(0.55, min_radius / h[0])
 
 
-def set_threshold_range(threshold, lo, hi):
-    if hasattr(threshold, "LowerThreshold"):  # ParaView >= 5.10
-        threshold.ThresholdMethod = "Between"
-        threshold.LowerThreshold = lo
-        threshold.UpperThreshold = hi
-    else:
-        threshold.ThresholdRange = [lo, hi]
-
-
 def frame_times(reader):
     """The frame times of a reader (TimestepValues is a float for a single frame)."""
     values = reader.TimestepValues
@@ -197,55 +159,11 @@ def frame_times(reader):
     return [float(t) for t in values] or [0.0]
 
 
-def nearest(times, t):
-    return min(times, key=lambda s: abs(s - t)) if times else t
-
-
-def half_gap(times):
-    gaps = [b - a for a, b in zip(times, times[1:]) if b > a]
-    return 0.5 * min(gaps) if gaps else 1e-6
-
-
-# The cue's script runs in its own interpreter: everything it needs is in the string.
-CUE_SCRIPT = """
-from paraview.simple import FindSource, GetTimeKeeper
-
-_times = {times!r}
-_tol = {tol!r}
-
-
-def _update():
-    walls = FindSource({name!r})
-    if walls is None or not _times:
-        return
-    t = GetTimeKeeper().Time
-    tw = min(_times, key=lambda s: abs(s - t))
-    if hasattr(walls, "LowerThreshold"):
-        walls.ThresholdMethod = "Between"
-        walls.LowerThreshold = tw - _tol
-        walls.UpperThreshold = tw + _tol
-    else:
-        walls.ThresholdRange = [tw - _tol, tw + _tol]
-
-
-def start_cue(self):
-    _update()
-
-
-def tick(self):
-    _update()
-
-
-def end_cue(self):
-    pass
-"""
-
-
 def main():
     args = parse_args()
     run_dir = os.path.abspath(args.run_dir)
     pvd = os.path.join(run_dir, "particles.pvd")
-    walls_vtu = os.path.join(run_dir, "walls.vtu")
+    walls_pvd = os.path.join(run_dir, "walls.pvd")
     if not os.path.isdir(run_dir):
         fail(f"no run folder {run_dir}")
     if not os.path.isfile(pvd):
@@ -303,49 +221,13 @@ def main():
     set_property(bar, "TitleColor", [0.0, 0.0, 0.0])
     set_property(bar, "LabelColor", [0.0, 0.0, 0.0])
 
-    # --- walls at the frame time
-    tol = half_gap(times)
+    # --- walls, a time series of their own: the scene's time picks their frame
     bounds = particles.GetDataInformation().GetBounds()
     lift = 0.05 * max(bounds[1] - bounds[0], bounds[3] - bounds[2], 1e-12)
-    if os.path.isfile(walls_vtu):
-        walls_reader = XMLUnstructuredGridReader(FileName=[walls_vtu])
-        RenameSource("walls.vtu", walls_reader)
-        walls = Threshold(Input=walls_reader)
-        RenameSource(WALLS_SOURCE, walls)
-        walls.Scalars = ["CELLS", "time"]
-        set_threshold_range(walls, times[0] - tol, times[0] + tol)
-        show_wall(walls, WALLS_SOURCE, view, dim, lift)
-        cue = PythonAnimationCue()
-        cue.Script = CUE_SCRIPT.format(times=times, tol=tol, name=WALLS_SOURCE)
-        scene.Cues.append(cue)
-        in_file = wall_ids_in_file(walls_reader)
-    else:
-        walls, in_file = None, set()
-
-    # static infinite walls that walls.vtu lacks (2D), across the particles' bounds + 10 %
-    if dim == 2:
-        b = particles.GetDataInformation().GetBounds()
-        margin = 0.1 * max(b[1] - b[0], b[3] - b[2], 1e-12)
-        for i, w in enumerate(summary.get("walls") or []):
-            velocity = w.get("velocity") or [0.0, 0.0]
-            if i in in_file or any(v != 0.0 for v in velocity):
-                continue
-            try:
-                q, n = [float(c) for c in w["point"]], [float(c) for c in w["normal"]]
-            except (KeyError, TypeError, ValueError):
-                continue
-            if len(q) != 2 or len(n) != 2:
-                continue
-            tangent = [-n[1], n[0]]
-            grow = [margin * abs(n[0]), margin * abs(n[1])]
-            seg = clip_line(q, tangent, [b[0] - grow[0], b[2] - grow[1]],
-                            [b[1] + grow[0], b[3] + grow[1]])
-            if seg is None:
-                continue
-            line = Line(Point1=seg[0], Point2=seg[1])
-            name = f"wall {w.get('name', i)}"
-            RenameSource(name, line)
-            show_wall(line, name, view, dim, lift)
+    if os.path.isfile(walls_pvd):
+        walls = OpenDataFile(walls_pvd)
+        RenameSource("walls", walls)
+        show_wall(walls, "walls", view, dim, lift)
 
     # --- time and run name
     annotation = AnnotateTimeFilter(Input=particles)
@@ -379,9 +261,6 @@ def main():
         os.makedirs(out, exist_ok=True)
         for k, t in enumerate(times):
             scene.AnimationTime = t
-            if walls is not None:  # the cue also does it; explicit, in case it did not tick
-                tw = nearest(times, t)
-                set_threshold_range(walls, tw - tol, tw + tol)
             Render(view)
             path = os.path.join(out, f"{args.field}_{k:05d}.png")
             SaveScreenshot(path, view, ImageResolution=list(args.size))

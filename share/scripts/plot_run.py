@@ -101,9 +101,9 @@ def read_vtu(path):
     return grid
 
 
-def read_pvd(run_dir):
-    """[(time, path)] of the frames in RUN_DIR/particles.pvd, sorted by time."""
-    path = os.path.join(run_dir, "particles.pvd")
+def read_pvd(run_dir, name="particles.pvd"):
+    """[(time, path)] of the frames in RUN_DIR/NAME, sorted by time."""
+    path = os.path.join(run_dir, name)
     if not os.path.isfile(path):
         raise InputError(f"missing file {path} (was the run made with output.frames = false?)")
     try:
@@ -215,26 +215,19 @@ def field_values(frame, field):
 
 
 class Walls:
-    """The walls of a run at any time: the outlines of RUN_DIR/walls.vtu (one set per frame
-    time) and, for the walls listed in summary.json that walls.vtu has no cell of (infinite
-    walls that its clipping box missed, e.g. the box's own walls), infinite lines."""
+    """The walls of a run at any time: the outlines of the RUN_DIR/walls.pvd frame closest to
+    it (walls_NNNNN.vtu, read when first asked for) and, for the walls listed in summary.json
+    that frame has no cell of (or all of them without walls frames: a run with frames = false),
+    infinite lines moved by the velocity and start time summary.json gives."""
 
     def __init__(self, run_dir, summary, need_vtk):
-        self.by_time = {}  # time -> list of (points N x 3, velocity 3), one per wall cell
-        self.lines = []  # (point 2, normal 2, velocity 2, start_time) of the walls not in the file
-        ids_in_file = set()
-        path = os.path.join(run_dir, "walls.vtu")
-        if os.path.isfile(path):
-            try:
-                ids_in_file = self._read(path)
-            except InputError as e:
-                if need_vtk:
-                    raise
-                warn(f"walls.vtu not read: {e}")
-                return
+        self.need_vtk = need_vtk
+        self.frames = []  # (time, path) of walls.pvd
+        self.read = {}  # path -> (wall ids, [(points N x 3, velocity 3)]), one per wall cell
+        self.lines = {}  # wall index -> (point 2, normal 2, velocity 2, start_time)
+        if os.path.isfile(os.path.join(run_dir, "walls.pvd")):
+            self.frames = read_pvd(run_dir, "walls.pvd")
         for i, w in enumerate((summary or {}).get("walls") or []):
-            if i in ids_in_file:
-                continue
             try:
                 point = np.array(w["point"], dtype=float)
                 normal = np.array(w["normal"], dtype=float)
@@ -244,42 +237,64 @@ class Walls:
             start = w.get("start_time")
             start = math.inf if start is None else float(start)
             if point.shape == (2,) and normal.shape == (2,) and np.linalg.norm(normal) > 0:
-                self.lines.append((point, normal / np.linalg.norm(normal), velocity, start))
+                self.lines[i] = (point, normal / np.linalg.norm(normal), velocity, start)
 
-    def _read(self, path):
+    def _frame(self, t):
+        """(frame time, wall ids, cells) of the walls frame closest to t; None without one."""
+        if not self.frames:
+            return None
+        best, path = (max(self.frames) if not math.isfinite(t)
+                      else min(self.frames, key=lambda f: abs(f[0] - t)))
+        if path not in self.read:
+            try:
+                self.read[path] = self._read(path)
+            except InputError as e:
+                if self.need_vtk:
+                    raise
+                warn(f"walls frames not read: {e}")
+                self.frames = []
+                return None
+        return (best,) + self.read[path]
+
+    @staticmethod
+    def _read(path):
         grid = read_vtu(path)
         _, ns = import_vtk()
         n_cells = grid.GetNumberOfCells()
         if n_cells == 0:
-            return set()
+            return set(), []
         pts = ns.vtk_to_numpy(grid.GetPoints().GetData()).reshape(-1, 3)
         cd, pd = grid.GetCellData(), grid.GetPointData()
-        if cd.GetArray("time") is None:
-            raise InputError(f"{path}: no cell data 'time'")
-        times = ns.vtk_to_numpy(cd.GetArray("time"))
-        ids = ns.vtk_to_numpy(cd.GetArray("wall_id")) if cd.GetArray("wall_id") else None
+        if cd.GetArray("wall_id") is None:
+            raise InputError(f"{path}: no cell data 'wall_id'")
+        ids = ns.vtk_to_numpy(cd.GetArray("wall_id"))
         vel = pd.GetArray("velocity")
         vel = ns.vtk_to_numpy(vel).reshape(-1, 3) if vel is not None else np.zeros_like(pts)
+        cells = []
         for i in range(n_cells):
             cell = grid.GetCell(i)
             pid = [cell.GetPointId(k) for k in range(cell.GetNumberOfPoints())]
-            self.by_time.setdefault(float(times[i]), []).append((pts[pid], vel[pid[0]]))
-        return set(int(k) for k in ids) if ids is not None else set()
+            cells.append((pts[pid], vel[pid[0]]))
+        return set(int(k) for k in ids), cells
 
     def outlines(self, t):
-        """Outlines (N x 3 point arrays) from walls.vtu at time t: those of the closest frame
-        time, moved on by their velocity over the difference (final.csv of a stopped run)."""
-        if not self.by_time:
+        """Outlines (N x 3 point arrays) at time t: those of the closest walls frame, moved on
+        by their velocity over the difference (final.csv of a stopped run)."""
+        frame = self._frame(t)
+        if frame is None:
             return []
-        if not math.isfinite(t):
-            return [p for p, _ in self.by_time[max(self.by_time)]]
-        best = min(self.by_time, key=lambda s: abs(s - t))
-        return [p + v * (t - best) for p, v in self.by_time[best]]
+        best, _, cells = frame
+        dt = t - best if math.isfinite(t) else 0.0
+        return [p + v * dt for p, v in cells]
 
     def infinite_lines(self, t):
         """(point, tangent) of the walls drawn as infinite lines, at time t."""
+        frame = self._frame(t)
+        drawn = frame[1] if frame is not None else set()
         out = []
-        for q, n, v, start in self.lines:
+        for i, (q, n, v, start) in self.lines.items():
+            if i in drawn:
+                continue
             moved = t - start if math.isfinite(t) and t > start else 0.0
             out.append((q + v * moved, np.array([-n[1], n[0]])))
         return out

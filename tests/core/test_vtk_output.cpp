@@ -9,6 +9,7 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkVariant.h>
 #include <vtkXMLUnstructuredGridReader.h>
@@ -314,7 +315,19 @@ double cell_value(vtkUnstructuredGrid* g, const char* name, vtkIdType c) {
   return a ? a->GetComponent(c, 0) : std::nan("");
 }
 
-TEST(VtkOutput, Walls1DMovingVertex) {
+std::string cell_string(vtkUnstructuredGrid* g, const char* name, vtkIdType c) {
+  auto* a = vtkStringArray::SafeDownCast(g->GetCellData()->GetAbstractArray(name));
+  EXPECT_NE(a, nullptr) << name;
+  return a ? a->GetValue(c) : "(none)";
+}
+
+double time_value(vtkUnstructuredGrid* g) {
+  vtkDataArray* time = g->GetFieldData()->GetArray("TimeValue");
+  EXPECT_TRUE(time && time->GetNumberOfTuples() == 1);
+  return time ? time->GetComponent(0, 0) : std::nan("");
+}
+
+TEST(VtkOutput, Walls1DMovingVertexPerFrame) {
   const std::string dir = test::scratch_dir("vtk_output_walls1d");
   VtkOutput<1> out(dir);
   Wall<1> w;
@@ -323,42 +336,50 @@ TEST(VtkOutput, Walls1DMovingVertex) {
   w.normal << -1.0;
   test::move_at(w, Vec<1>(-2.0), 0.05);
   const Eigen::AlignedBox<double, 1> box(Vec<1>(0.0), Vec<1>(1.0));
-  out.write_walls({}, box);  // no walls: nothing written
-  EXPECT_FALSE(fs::exists(dir + "/walls.vtu"));
+  const std::vector<std::vector<std::string>> treatments = {{"zero_normal_velocity", "impact"}};
+  EXPECT_THROW(out.write_walls({w}, treatments, box), std::logic_error);  // no frame yet
   const auto ps = make_particles<1>(10);
   out.write_frame(ps, 0.0);
+  out.write_walls({}, treatments, box);  // no walls: nothing written
+  EXPECT_FALSE(fs::exists(dir + "/walls_00000.vtu"));
+  EXPECT_FALSE(fs::exists(dir + "/walls.pvd"));
+  out.write_walls({w}, treatments, box);
+  EXPECT_EQ(read_pvd(dir + "/walls.pvd").size(), 1u);
   out.write_frame(ps, 0.1);
-  out.write_walls({w}, box);
+  out.write_walls({w}, treatments, box);
   expect_no_temporaries(dir);
 
-  const auto g = read_vtu(dir + "/walls.vtu");
-  ASSERT_EQ(g->GetNumberOfCells(), 2);  // the wall at both frame times
-  ASSERT_EQ(g->GetNumberOfPoints(), 2);
+  const auto entries = read_pvd(dir + "/walls.pvd");
+  ASSERT_EQ(entries.size(), 2u);
   const double pos[] = {0.3, 0.3 - 2.0 * 0.05}, vel[] = {0.0, -2.0}, t[] = {0.0, 0.1};
-  vtkDataArray* normal = point_array(g, "normal", VTK_DOUBLE, 3);
-  vtkDataArray* velocity = point_array(g, "velocity", VTK_DOUBLE, 3);
-  ASSERT_TRUE(normal && velocity);
-  for (vtkIdType c = 0; c < 2; ++c) {
-    EXPECT_EQ(g->GetCellType(c), VTK_VERTEX);
-    const auto pts = cell_points(g, c);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(entries[k].t, t[k]);
+    EXPECT_EQ(entries[k].file, "walls_0000" + std::to_string(k) + ".vtu");
+    const auto g = read_vtu(dir + "/" + entries[k].file);
+    ASSERT_EQ(g->GetNumberOfCells(), 1);  // the wall at this frame's time only
+    ASSERT_EQ(g->GetNumberOfPoints(), 1);
+    EXPECT_EQ(time_value(g), t[k]);
+    vtkDataArray* normal = point_array(g, "normal", VTK_DOUBLE, 3);
+    vtkDataArray* velocity = point_array(g, "velocity", VTK_DOUBLE, 3);
+    ASSERT_TRUE(normal && velocity);
+    EXPECT_EQ(g->GetCellType(0), VTK_VERTEX);
+    const auto pts = cell_points(g, 0);
     ASSERT_EQ(pts.size(), 1u);
-    expect_point(pts[0], pos[c], 0.0, 0.0);
-    EXPECT_EQ(cell_value(g, "wall_id", c), 0.0);
-    EXPECT_EQ(cell_value(g, "time", c), t[c]);
-    EXPECT_EQ(normal->GetComponent(c, 0), -1.0);
-    EXPECT_EQ(normal->GetComponent(c, 1), 0.0);
-    EXPECT_EQ(velocity->GetComponent(c, 0), vel[c]);
-    EXPECT_EQ(velocity->GetComponent(c, 2), 0.0);
+    expect_point(pts[0], pos[k], 0.0, 0.0);
+    EXPECT_EQ(cell_value(g, "wall_id", 0), 0.0);
+    EXPECT_EQ(cell_string(g, "name", 0), "piston");
+    EXPECT_EQ(cell_string(g, "treatments", 0), "zero_normal_velocity, impact");
+    EXPECT_EQ(normal->GetComponent(0, 0), -1.0);
+    EXPECT_EQ(normal->GetComponent(0, 1), 0.0);
+    EXPECT_EQ(velocity->GetComponent(0, 0), vel[k]);
+    EXPECT_EQ(velocity->GetComponent(0, 2), 0.0);
   }
-  vtkDataArray* times = g->GetFieldData()->GetArray("times");
-  ASSERT_NE(times, nullptr);
-  ASSERT_EQ(times->GetNumberOfTuples(), 2);
-  EXPECT_EQ(times->GetComponent(1, 0), 0.1);
 }
 
 TEST(VtkOutput, Walls2DFiniteAndInfinite) {
   const std::string dir = test::scratch_dir("vtk_output_walls2d");
-  VtkOutput<2> out(dir);  // no frames yet: walls at t = 0
+  VtkOutput<2> out(dir);
+  out.write_frame(make_particles<2>(4), 0.0);
   Wall<2> finite;
   finite.point << 0.5, 0.0;
   finite.normal << 1.0, 0.0;
@@ -373,15 +394,16 @@ TEST(VtkOutput, Walls2DFiniteAndInfinite) {
   outside.point << 0.0, 5.0;
   outside.normal << 0.0, -1.0;
   const Eigen::AlignedBox<double, 2> box(Vec<2>(0.0, -1.0), Vec<2>(1.0, 2.0));
-  out.write_walls({finite, floor, diagonal, outside}, box);
+  out.write_walls({finite, floor, diagonal, outside}, {}, box);
 
-  const auto g = read_vtu(dir + "/walls.vtu");
+  const auto g = read_vtu(dir + "/walls_00000.vtu");
   ASSERT_EQ(g->GetNumberOfCells(), 3);
   for (vtkIdType c = 0; c < 3; ++c) {
     EXPECT_EQ(g->GetCellType(c), VTK_LINE);
     EXPECT_EQ(cell_value(g, "wall_id", c), double(c));
-    EXPECT_EQ(cell_value(g, "time", c), 0.0);
+    EXPECT_EQ(cell_string(g, "treatments", c), "");  // none given
   }
+  EXPECT_EQ(time_value(g), 0.0);
   // Tangent (-n_y, n_x): the segment runs from point - e * tangent to point + e * tangent.
   auto p = cell_points(g, 0);
   ASSERT_EQ(p.size(), 2u);
@@ -401,13 +423,14 @@ TEST(VtkOutput, Walls2DFiniteAndInfinite) {
   EXPECT_EQ(normal->GetComponent(2, 2), 0.0);
 
   Wall<2> infinite = floor;
-  EXPECT_THROW(out.write_walls({infinite}, Eigen::AlignedBox<double, 2>()), std::runtime_error);
+  EXPECT_THROW(out.write_walls({infinite}, {}, Eigen::AlignedBox<double, 2>()), std::runtime_error);
   expect_no_temporaries(dir);
 }
 
 TEST(VtkOutput, Walls3DQuadAndClippedPlanes) {
   const std::string dir = test::scratch_dir("vtk_output_walls3d");
   VtkOutput<3> out(dir);
+  out.write_frame(make_particles<3>(4), 0.0);
   Wall<3> finite;
   finite.point << 0.0, 0.0, 0.5;
   finite.normal << 0.0, 0.0, 1.0;
@@ -419,9 +442,9 @@ TEST(VtkOutput, Walls3DQuadAndClippedPlanes) {
   oblique.point << 0.5, 0.5, 0.5;
   oblique.normal = Vec<3>(1.0, 1.0, 1.0).normalized();
   const Eigen::AlignedBox<double, 3> box(Vec<3>::Zero(), Vec<3>::Ones());
-  out.write_walls({finite, level, oblique}, box);
+  out.write_walls({finite, level, oblique}, {}, box);
 
-  const auto g = read_vtu(dir + "/walls.vtu");
+  const auto g = read_vtu(dir + "/walls_00000.vtu");
   ASSERT_EQ(g->GetNumberOfCells(), 3);
   EXPECT_EQ(g->GetCellType(0), VTK_QUAD);
   EXPECT_EQ(g->GetCellType(1), VTK_QUAD);

@@ -1,14 +1,26 @@
 // End to end on the wall decks (share/decks/shock_tube_1d_*wall*.ini, _no_stabilizer): shock
 // reflection from fixed and receding walls against the exact reflected states, conservation,
-// no particle through a wall, and detection of the unstable run.
+// no particle through a wall, the walls frames (walls.pvd) of moving walls, and detection of the
+// unstable run.
 #include <gtest/gtest.h>
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
+#include <vtkIdList.h>
 #include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
+#include <algorithm>
 #include <boost/property_tree/json_parser.hpp>
 #include <boost/property_tree/xml_parser.hpp>
+#include <cmath>
 #include <filesystem>
+#include <utility>
+#include <vector>
 
 #include "support.hpp"
 
@@ -117,15 +129,97 @@ TEST(MovingWall, RecedingAt0p7HasNoReflectedShock) {
   EXPECT_LE(s.get<double>("reflection_probe.p_wall_max_over_p1"), 1.05);
 }
 
-TEST(MovingWall, WallsFileHasTheWallAtEveryFrame) {
+struct WallsFrame {
+  double t;          // its time in walls.pvd
+  std::string file;  // its name there
+  vtkSmartPointer<vtkUnstructuredGrid> grid;
+};
+
+/// The frames walls.pvd of the run in dir lists, read back; each must carry its time as
+/// TimeValue and list the same walls, in order, as summary.json.
+std::vector<WallsFrame> read_walls_frames(const std::string& dir, const pt::ptree& summary) {
+  pt::ptree pvd;
+  pt::read_xml(dir + "/walls.pvd", pvd);
+  std::vector<WallsFrame> out;
+  for (const auto& [k, v] : pvd.get_child("VTKFile.Collection")) {
+    if (k != "DataSet") continue;
+    WallsFrame f{v.get<double>("<xmlattr>.timestep"), v.get<std::string>("<xmlattr>.file"), {}};
+    const std::string file = dir + "/" + f.file;
+    vtkNew<vtkXMLUnstructuredGridReader> reader;
+    reader->SetFileName(file.c_str());
+    reader->Update();
+    f.grid = reader->GetOutput();
+    vtkDataArray* time = f.grid->GetFieldData()->GetArray("TimeValue");
+    EXPECT_TRUE(time && time->GetComponent(0, 0) == f.t) << file;
+    auto* name = vtkStringArray::SafeDownCast(f.grid->GetCellData()->GetAbstractArray("name"));
+    EXPECT_TRUE(name) << file;
+    vtkIdType c = 0;
+    for (const auto& [key, w] : summary.get_child("walls"))
+      EXPECT_EQ(name && c < name->GetNumberOfValues() ? name->GetValue(c++) : "(missing)",
+                w.get<std::string>("name"))
+          << file;
+    EXPECT_EQ(f.grid->GetNumberOfCells(), c) << file;
+    out.push_back(f);
+  }
+  return out;
+}
+
+/// The position (x) of the 1D wall `cell` of a walls frame and its velocity.
+std::pair<double, double> wall_state(const WallsFrame& f, vtkIdType cell) {
+  vtkNew<vtkIdList> ids;
+  f.grid->GetCellPoints(cell, ids);
+  return {f.grid->GetPoint(ids->GetId(0))[0],
+          f.grid->GetPointData()->GetArray("velocity")->GetComponent(ids->GetId(0), 0)};
+}
+
+TEST(MovingWall, WallsFramesHoldTheWallAtEveryFrameTime) {
   std::string dir;
-  run("shock_tube_1d_moving_wall_0p7.ini", "wall_0p7_vtu", "--set simulation.t_end=0.5", 0, &dir);
-  vtkNew<vtkXMLUnstructuredGridReader> reader;
-  const std::string file = dir + "/walls.vtu";
-  reader->SetFileName(file.c_str());
-  reader->Update();
-  // Two walls at the 5 frame times (t = 0, 0.3, 0.4, 0.45, 0.5), one vertex each in 1D.
-  EXPECT_EQ(reader->GetOutput()->GetNumberOfPoints(), 10);
+  const auto s = run("shock_tube_1d_moving_wall_0p7.ini", "wall_0p7_vtu",
+                     "--set simulation.t_end=0.5", 0, &dir);
+  const auto frames = read_walls_frames(dir, s);
+  const std::vector<double> times = {0, 0.3, 0.4, 0.45, 0.5};  // [output] times up to t_end
+  ASSERT_EQ(frames.size(), times.size());
+  const pt::ptree& right = s.get_child("walls").back().second;
+  const double x0 = right.get_child("point").front().second.get_value<double>();
+  const double start = right.get<double>("start_time");
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const WallsFrame& f = frames[k];
+    EXPECT_EQ(f.t, times[k]);
+    EXPECT_EQ(f.file, "walls_0000" + std::to_string(k) + ".vtu");  // the particle frame's NNNNN
+    // point + shift(t): the constant law moves it at 0.7 m/s from the shock's arrival; 1e-12:
+    // rounding of x0 + v (t - start).
+    const auto [x, v] = wall_state(f, 1);
+    const double moved = std::max(0.0, f.t - start);
+    EXPECT_NEAR(x, x0 + 0.7 * moved, 1e-12) << "t = " << f.t;
+    EXPECT_EQ(v, moved > 0 ? 0.7 : 0.0) << "t = " << f.t;
+    auto* treatments =
+        vtkStringArray::SafeDownCast(f.grid->GetCellData()->GetAbstractArray("treatments"));
+    ASSERT_TRUE(treatments);
+    EXPECT_EQ(treatments->GetValue(1), "zero_normal_velocity");
+  }
+  EXPECT_GT(frames.back().t, start);  // the last frame has the wall moved
+}
+
+TEST(MovingWall, HarmonicWallMovesBetweenFramesAsItsLawSays) {
+  std::string dir;
+  const auto s =
+      run("shock_tube_1d_fixed_wall.ini", "wall_harmonic_vtu",
+          "--set wall.right.motion=harmonic --set wall.right.amplitude=-0.025 "
+          "--set wall.right.frequency=0.25 --set simulation.t_end=0.6 --set 'output.times=0.2 0.4'",
+          0, &dir);
+  ASSERT_EQ(s.get<std::string>("status"), "completed");
+  const auto frames = read_walls_frames(dir, s);
+  ASSERT_EQ(frames.size(), 4u);  // t = 0, 0.2, 0.4, 0.6
+  const double x0 = wall_state(frames[0], 1).first;
+  const double omega = 2 * std::acos(-1.0) * 0.25;
+  for (const WallsFrame& f : frames) {
+    // a (1 - cos(omega t)), a omega sin(omega t); 1e-12: rounding of the law and the sum.
+    const auto [x, v] = wall_state(f, 1);
+    EXPECT_NEAR(x, x0 - 0.025 * (1 - std::cos(omega * f.t)), 1e-12) << "t = " << f.t;
+    EXPECT_NEAR(v, -0.025 * omega * std::sin(omega * f.t), 1e-12) << "t = " << f.t;
+    EXPECT_EQ(wall_state(f, 0).first, wall_state(frames[0], 0).first);  // the left stays
+  }
+  EXPECT_LT(wall_state(frames.back(), 1).first, x0 - 0.01);  // moved in by 1 cm by t = 0.6
 }
 
 TEST(Unstable, NoStabilizerIsDetectedBeforePointOneSecond) {

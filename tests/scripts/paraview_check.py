@@ -4,8 +4,10 @@
 
 1. particles.pvd: its time steps are the .pvd's and summary.json's frames, every frame has the
    summary's particle count and the documented point arrays, p and rho > 0.
-2. walls.vtu (when the run has walls): its cell and point arrays, cells at every frame time, and
-   each moving wall where its velocity and start time put it.
+2. walls.pvd (when the run has walls): the particles' time steps; each walls_NNNNN.vtu opened
+   alone has its time (TimeValue), the cell and point arrays (name and treatments as strings),
+   a cell of every wall of summary.json, each moving wall where its velocity and start time put
+   it, and the bounds walls.pvd has at that time.
 3. share/scripts/paraview_state.py run as in the GUI's Python shell (sys.argv set, exec), then
    screenshots for test_paraview.sh to compare: OUT_DIR/full.png (the last frame), with walls
    no_walls.png (the same, walls hidden), and no_particles_NNNNN.png (each frame, particles
@@ -22,9 +24,9 @@ import sys
 import xml.etree.ElementTree as ET
 
 from paraview import servermanager
-from paraview.simple import (FindSource, GetActiveView, GetAnimationScene, GetSources, GetViews,
-                             LoadState, OpenDataFile, Render, ResetSession, SaveScreenshot,
-                             Threshold, XMLUnstructuredGridReader)
+from paraview.simple import (Delete, FindSource, GetActiveView, GetAnimationScene, GetSources,
+                             GetViews, LoadState, OpenDataFile, Render, ResetSession,
+                             SaveScreenshot, XMLUnstructuredGridReader)
 
 POINT_ARRAYS = {"velocity": 3, "rho": 1, "p": 1, "u": 1, "h": 1, "m": 1, "c": 1, "flags": 1}
 STATE_SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "share",
@@ -80,14 +82,30 @@ def check_particles(run_dir, summary):
     return times
 
 
-def wall_cells(threshold, t, tol):
-    """{wall_id: mean point} of the walls.vtu cells at frame time t."""
-    threshold.LowerThreshold, threshold.UpperThreshold = t - tol, t + tol
-    threshold.UpdatePipeline(t)
-    data = servermanager.Fetch(threshold)
-    ids = data.GetCellData().GetArray("wall_id")
-    if ids is None or data.GetNumberOfCells() == 0:
-        return {}
+def wall_frame(path, t, summary):
+    """{wall_id: mean point} of the walls frame `path` opened alone, which must have time t (its
+    TimeValue), the documented arrays and a cell of every wall of summary.json; and its
+    bounds."""
+    reader = XMLUnstructuredGridReader(FileName=[path])
+    reader.UpdatePipelineInformation()
+    name = os.path.basename(path)
+    if frame_times(reader) != [t]:
+        fail(f"{name} opened alone has time steps {frame_times(reader)}, walls.pvd says {t}")
+    reader.UpdatePipeline(t)
+    for array in ("wall_id", "name", "treatments"):
+        if reader.CellData.GetArray(array) is None:
+            fail(f"{name}: no cell array {array} (has {list(reader.CellData.keys())})")
+    for array in ("normal", "velocity"):
+        if reader.PointData.GetArray(array) is None:
+            fail(f"{name}: no point array {array} (has {list(reader.PointData.keys())})")
+    data = servermanager.Fetch(reader)
+    bounds = reader.GetDataInformation().GetBounds()
+    Delete(reader)
+    ids, names = data.GetCellData().GetArray("wall_id"), data.GetCellData().GetAbstractArray("name")
+    listed = [w.get("name") for w in summary.get("walls") or []]
+    got = [names.GetValue(c) for c in range(data.GetNumberOfCells())]
+    if got != listed:
+        fail(f"{name}: walls {got}, summary.json lists {listed}")
     sums = {}
     for c in range(data.GetNumberOfCells()):
         cell_points = data.GetCell(c).GetPoints()
@@ -95,46 +113,40 @@ def wall_cells(threshold, t, tol):
             p = cell_points.GetPoint(k)
             s = sums.setdefault(int(ids.GetTuple1(c)), [0.0, 0.0, 0.0, 0])
             s[0], s[1], s[2], s[3] = s[0] + p[0], s[1] + p[1], s[2] + p[2], s[3] + 1
-    return {i: [s[0] / s[3], s[1] / s[3], s[2] / s[3]] for i, s in sums.items()}
+    return {i: [s[0] / s[3], s[1] / s[3], s[2] / s[3]] for i, s in sums.items()}, bounds
 
 
 def check_walls(run_dir, summary, times):
-    path = os.path.join(run_dir, "walls.vtu")
-    reader = XMLUnstructuredGridReader(FileName=[path])
-    reader.UpdatePipeline()
-    for name in ("wall_id", "time"):
-        if reader.CellData.GetArray(name) is None:
-            fail(f"walls.vtu: no cell array {name} (has {list(reader.CellData.keys())})")
-    for name in ("normal", "velocity"):
-        if reader.PointData.GetArray(name) is None:
-            fail(f"walls.vtu: no point array {name} (has {list(reader.PointData.keys())})")
-    threshold = Threshold(Input=reader)
-    threshold.Scalars = ["CELLS", "time"]
-    threshold.ThresholdMethod = "Between"
-    gaps = [b - a for a, b in zip(times, times[1:])]
-    tol = 0.5 * min(gaps) if gaps else 1e-6
-    at = {t: wall_cells(threshold, t, tol) for t in times}
-    for t, cells in at.items():
-        if not cells or set(cells) != set(at[times[0]]):
-            fail(f"walls.vtu at t = {t}: walls {sorted(cells)}, at t = {times[0]}: "
-                 f"{sorted(at[times[0]])}")
+    pvd = os.path.join(run_dir, "walls.pvd")
+    files = {float(d.get("timestep")): d.get("file")
+             for d in ET.parse(pvd).getroot().iter("DataSet")}
+    series = OpenDataFile(pvd)
+    series.UpdatePipelineInformation()
+    if frame_times(series) != times or sorted(files) != times:
+        fail(f"walls.pvd: time steps {frame_times(series)}, lists {sorted(files)}, the particles "
+             f"{times}")
+    at = {}
+    for t in times:
+        at[t], bounds = wall_frame(os.path.join(run_dir, files[t]), t, summary)
+        series.UpdatePipeline(t)
+        got = series.GetDataInformation().GetBounds()
+        if any(abs(a - b) > 1e-12 * (1 + abs(b)) for a, b in zip(got, bounds)):
+            fail(f"walls.pvd at t = {t}: bounds {got}, {files[t]} has {bounds}")
     moving = 0
     for i, w in enumerate(summary.get("walls") or []):
         v, start = w.get("velocity") or [], w.get("start_time")
         if start is None or not any(c != 0.0 for c in v):
             continue
-        if i not in at[times[0]]:
-            fail(f"walls.vtu has no cell of the moving wall {w.get('name', i)}")
         moving += 1
         for t in times:  # it moves at v from its start time
             shift = max(0.0, t - start) - max(0.0, times[0] - start)
             for d, vd in enumerate(v):
                 expected = at[times[0]][i][d] + vd * shift
                 if abs(at[t][i][d] - expected) > 1e-9 + 1e-6 * abs(vd * shift):
-                    fail(f"walls.vtu: wall {w.get('name', i)} at t = {t} is at "
+                    fail(f"walls.pvd: wall {w.get('name', i)} at t = {t} is at "
                          f"{at[t][i][:len(v)]}, expected {expected} on axis {d}")
-    ok(f"walls.vtu: walls {sorted(at[times[0]])} at all {len(times)} time steps, "
-       f"{moving} moving as summary.json says")
+    ok(f"walls.pvd: walls {sorted(at[times[0]])} at all {len(times)} time steps, each frame "
+       f"alone at its time, {moving} moving as summary.json says")
 
 
 def view_with_state_script(run_dir, out_dir, size):
@@ -205,10 +217,10 @@ def main():
         summary = json.load(f)
     os.makedirs(out_dir, exist_ok=True)
     times = check_particles(run_dir, summary)
-    if os.path.isfile(os.path.join(run_dir, "walls.vtu")):
+    if os.path.isfile(os.path.join(run_dir, "walls.pvd")):
         check_walls(run_dir, summary, times)
     elif summary.get("walls"):
-        fail("summary.json lists walls but there is no walls.vtu")
+        fail("summary.json lists walls but there is no walls.pvd")
     view_with_state_script(run_dir, out_dir, size)
     if len(argv) == 6:
         screenshot_of_state(os.path.abspath(argv[5]), os.path.join(out_dir, "state.png"), size)

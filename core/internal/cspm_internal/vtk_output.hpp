@@ -1,5 +1,6 @@
 // VTK output of a run for ParaView: particle frames (DIR/particles_NNNNN.vtu), their collection
-// (DIR/particles.pvd) and the walls with their motion (DIR/walls.vtu), all written atomically.
+// (DIR/particles.pvd), the walls at each frame (DIR/walls_NNNNN.vtu) and theirs (DIR/walls.pvd),
+// all written atomically.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -49,18 +50,23 @@ class VtkOutput {
   /// Writes DIR/particles_NNNNN.vtu (NNNNN = frame number from 00000) for the owned particles
   /// [0, ps.n_owned): points padded to 3D, one VTK_VERTEX per particle, point data velocity
   /// (3 components), rho, p, u, h, m, c (Float64), flags (Int32), id (Int64) and every entry of
-  /// ps.fields (those the fields chosen name); field data TimeValue. Then rewrites DIR/particles.pvd
-  /// listing every frame so far with its time. Throws std::runtime_error naming the file on
-  /// failure.
+  /// ps.fields (those the fields chosen name); field data TimeValue. Then rewrites
+  /// DIR/particles.pvd listing every frame so far with its time. Throws std::runtime_error naming
+  /// the file on failure.
   void write_frame(const Particles<Dim>& ps, double t);
 
-  /// Writes DIR/walls.vtu: every wall at the time of every frame written so far (t = 0 if none).
-  /// 1D: a vertex; 2D: a segment point +- half_extent along (-n_y, n_x); 3D: a square quad of
-  /// side 2 * half_extent. Infinite walls are clipped to `box` (in 3D the plane-box polygon);
-  /// a wall that misses the box gets no cell at that time. Point data normal, velocity (3
-  /// components); cell data wall_id (Int32), time; field data times. Writes nothing if walls is
-  /// empty.
-  void write_walls(const std::vector<Wall<Dim>>& walls, const Eigen::AlignedBox<double, Dim>& box);
+  /// Writes DIR/walls_NNNNN.vtu with the NNNNN and time t of the particle frame written last
+  /// (throws std::logic_error if none): every wall at t from its motion law, then rewrites
+  /// DIR/walls.pvd listing every walls frame so far. 1D: a vertex; 2D: a segment
+  /// point + shift(t) +- half_extent along (-n_y, n_x); 3D: a square quad of side
+  /// 2 * half_extent. Infinite walls are clipped to `box` (in 3D the plane-box polygon); a wall
+  /// that misses the box gets no cell. Point data normal, velocity (velocity_at(t), 3
+  /// components); cell data wall_id (Int32, the index in walls), name and treatments (strings;
+  /// treatments[i], the names of wall i's treatments, joined by ", "; missing: empty); field
+  /// data TimeValue. Writes nothing if walls is empty.
+  void write_walls(const std::vector<Wall<Dim>>& walls,
+                   const std::vector<std::vector<std::string>>& treatments,
+                   const Eigen::AlignedBox<double, Dim>& box);
 
   /// Number of particle frames written so far.
   std::size_t frames() const { return times_.size(); }
@@ -69,12 +75,14 @@ class VtkOutput {
 
  private:
   void ensure_dir() const;
-  void write_pvd() const;
+  /// Rewrites DIR/STEM.pvd listing the frames `frames` (indices into times_): STEM_NNNNN.vtu.
+  void write_pvd(const std::string& stem, const std::vector<std::size_t>& frames) const;
 
   std::string dir_;
   VtkEncoding enc_;
-  std::vector<std::string> fields_;  // the point data written (every name: all)
-  std::vector<double> times_;        // time of frame k
+  std::vector<std::string> fields_;       // the point data written (every name: all)
+  std::vector<double> times_;             // time of frame k
+  std::vector<std::size_t> wall_frames_;  // the frames with a walls_NNNNN.vtu
   std::unique_ptr<detail::VtkFrameBuffers> buffers_;
 };
 

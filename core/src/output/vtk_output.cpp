@@ -10,6 +10,7 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
 #include <vtkType.h>
 #include <vtkTypeInt64Array.h>
 #include <vtkUnsignedCharArray.h>
@@ -25,6 +26,7 @@
 #include <filesystem>
 #include <limits>
 #include <locale>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -158,6 +160,15 @@ void check_sizes(const Particles<Dim>& ps) {
   }
 }
 
+/// Field data TimeValue = t: the name ParaView reads a lone .vtu's time from.
+void add_time(vtkUnstructuredGrid* grid, double t) {
+  vtkNew<vtkDoubleArray> time;
+  time->SetName("TimeValue");
+  time->SetNumberOfTuples(1);
+  time->SetValue(0, t);
+  grid->GetFieldData()->AddArray(time);
+}
+
 template <int Dim>
 vtkSmartPointer<vtkUnstructuredGrid> particle_grid(const Particles<Dim>& ps, double t,
                                                    const std::vector<std::string>& fields,
@@ -213,11 +224,7 @@ vtkSmartPointer<vtkUnstructuredGrid> particle_grid(const Particles<Dim>& ps, dou
     for (const auto& [name, f] : ps.fields)
       pd->AddArray(wrap<vtkDoubleArray>(name.c_str(), f.data(), n));
 
-  vtkNew<vtkDoubleArray> time;
-  time->SetName("TimeValue");  // the name ParaView reads a lone .vtu's time from
-  time->SetNumberOfTuples(1);
-  time->SetValue(0, t);
-  grid->GetFieldData()->AddArray(time);
+  add_time(grid, t);
   return grid;
 }
 
@@ -320,9 +327,10 @@ std::string number(double v) {
   return s.str();
 }
 
-std::string frame_name(std::size_t k) {
+/// STEM_NNNNN.vtu, the file of frame k.
+std::string frame_name(const char* stem, std::size_t k) {
   char buf[48];
-  std::snprintf(buf, sizeof(buf), "particles_%05zu.vtu", k);
+  std::snprintf(buf, sizeof(buf), "%s_%05zu.vtu", stem, k);
   return buf;
 }
 
@@ -359,39 +367,46 @@ void VtkOutput<Dim>::ensure_dir() const {
 template <int Dim>
 void VtkOutput<Dim>::write_frame(const Particles<Dim>& ps, double t) {
   ensure_dir();
-  const std::string path = (std::filesystem::path(dir_) / frame_name(times_.size())).string();
+  const std::string path =
+      (std::filesystem::path(dir_) / frame_name("particles", times_.size())).string();
   write_atomically(path, [&](const std::string& tmp) {
     if (!buffers_) buffers_ = std::make_unique<detail::VtkFrameBuffers>();  // moved from
     const auto grid = particle_grid(ps, t, fields_, *buffers_);
     write_grid(grid, tmp, enc_);
   });
   times_.push_back(t);  // the frame is complete: list it from now on
-  write_pvd();
+  std::vector<std::size_t> frames(times_.size());
+  std::iota(frames.begin(), frames.end(), std::size_t(0));
+  write_pvd("particles", frames);
 }
 
 template <int Dim>
-void VtkOutput<Dim>::write_pvd() const {
+void VtkOutput<Dim>::write_pvd(const std::string& stem,
+                               const std::vector<std::size_t>& frames) const {
   std::ostringstream s;
   s << "<?xml version=\"1.0\"?>\n"
     << "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
     << "  <Collection>\n";
-  for (std::size_t k = 0; k < times_.size(); ++k) {
+  for (std::size_t k : frames) {
     s << "    <DataSet timestep=\"" << number(times_[k]) << "\" group=\"\" part=\"0\" file=\""
-      << frame_name(k) << "\"/>\n";
+      << frame_name(stem.c_str(), k) << "\"/>\n";
   }
   s << "  </Collection>\n"
     << "</VTKFile>\n";
-  write_text_atomically((std::filesystem::path(dir_) / "particles.pvd").string(), s.str());
+  write_text_atomically((std::filesystem::path(dir_) / (stem + ".pvd")).string(), s.str());
 }
 
 template <int Dim>
 void VtkOutput<Dim>::write_walls(const std::vector<Wall<Dim>>& walls,
+                                 const std::vector<std::vector<std::string>>& treatments,
                                  const Eigen::AlignedBox<double, Dim>& box) {
   if (walls.empty()) return;
+  if (times_.empty()) throw std::logic_error("write_walls before the first write_frame");
+  const std::size_t frame = times_.size() - 1;
+  const double t = times_.back();
   ensure_dir();
-  const std::string path = (std::filesystem::path(dir_) / "walls.vtu").string();
+  const std::string path = (std::filesystem::path(dir_) / frame_name("walls", frame)).string();
   write_atomically(path, [&](const std::string& tmp) {
-    const std::vector<double> times = times_.empty() ? std::vector<double>{0.0} : times_;
     auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
     vtkNew<vtkPoints> points;
     points->SetDataTypeToDouble();
@@ -403,42 +418,42 @@ void VtkOutput<Dim>::write_walls(const std::vector<Wall<Dim>>& walls,
     velocity->SetNumberOfComponents(3);
     vtkNew<vtkIntArray> wall_id;
     wall_id->SetName("wall_id");
-    vtkNew<vtkDoubleArray> time;
-    time->SetName("time");
+    vtkNew<vtkStringArray> name;
+    name->SetName("name");
+    vtkNew<vtkStringArray> treatment;
+    treatment->SetName("treatments");
     vtkNew<vtkCellArray> cells;
     std::vector<int> types;
     std::vector<vtkIdType> ids;
-    for (double t : times) {
-      for (std::size_t iw = 0; iw < walls.size(); ++iw) {
-        const Wall<Dim>& w = walls[iw];
-        const std::vector<Vec3> outline = wall_outline<Dim>(w, t, box);
-        if (outline.empty()) continue;
-        const Vec3 n = pad<Dim>(w.normal), v = pad<Dim>(w.velocity_at(t));
-        ids.clear();
-        for (const Vec3& y : outline) {
-          ids.push_back(points->InsertNextPoint(y.data()));
-          normal->InsertNextTuple(n.data());
-          velocity->InsertNextTuple(v.data());
-        }
-        cells->InsertNextCell(vtkIdType(ids.size()), ids.data());
-        types.push_back(cell_type(Dim, outline.size()));
-        wall_id->InsertNextValue(int(iw));
-        time->InsertNextValue(t);
+    for (std::size_t iw = 0; iw < walls.size(); ++iw) {
+      const Wall<Dim>& w = walls[iw];
+      const std::vector<Vec3> outline = wall_outline<Dim>(w, t, box);
+      if (outline.empty()) continue;
+      const Vec3 n = pad<Dim>(w.normal), v = pad<Dim>(w.velocity_at(t));
+      ids.clear();
+      for (const Vec3& y : outline) {
+        ids.push_back(points->InsertNextPoint(y.data()));
+        normal->InsertNextTuple(n.data());
+        velocity->InsertNextTuple(v.data());
       }
+      cells->InsertNextCell(vtkIdType(ids.size()), ids.data());
+      types.push_back(cell_type(Dim, outline.size()));
+      wall_id->InsertNextValue(int(iw));
+      name->InsertNextValue(w.name);
+      treatment->InsertNextValue(iw < treatments.size() ? join(treatments[iw]) : "");
     }
     grid->SetPoints(points);
     if (!types.empty()) grid->SetCells(types.data(), cells);
     grid->GetPointData()->AddArray(normal);
     grid->GetPointData()->AddArray(velocity);
     grid->GetCellData()->AddArray(wall_id);
-    grid->GetCellData()->AddArray(time);
-    vtkNew<vtkDoubleArray> field_times;
-    field_times->SetName("times");
-    field_times->SetNumberOfTuples(vtkIdType(times.size()));
-    std::copy(times.begin(), times.end(), field_times->GetPointer(0));
-    grid->GetFieldData()->AddArray(field_times);
+    grid->GetCellData()->AddArray(name);
+    grid->GetCellData()->AddArray(treatment);
+    add_time(grid, t);
     write_grid(grid, tmp, enc_);
   });
+  if (wall_frames_.empty() || wall_frames_.back() != frame) wall_frames_.push_back(frame);
+  write_pvd("walls", wall_frames_);
 }
 
 template class VtkOutput<1>;
