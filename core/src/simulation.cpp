@@ -243,7 +243,10 @@ class Simulation {
                        " at particle " + std::to_string(bad->particle));
     auto write_frame = [&](double t) {
       const auto t0 = Clock::now();
-      if (vtk) vtk->write_frame(shown(), t);
+      if (vtk) {
+        vtk->write_frame(shown(), t);
+        if (!setup_.walls.empty()) vtk->write_walls(setup_.walls, wall_treatments_, frame_box(t));
+      }
       last_frame_time_ = t;
       timer_.add("output", t0);
     };
@@ -500,9 +503,6 @@ class Simulation {
     attempt([&] {
       write_text_atomically((fs::path(res.output_dir) / "final.csv").string(), csv_text(shown()));
     });
-    attempt([&] {
-      if (vtk) vtk->write_walls(setup_.walls, bounding_box());
-    });
     timer_.add("output", t0);
     res.wall_seconds = seconds_since(start);
     try {
@@ -537,15 +537,15 @@ class Simulation {
     }
   }
 
-  /// The particles and the walls' reference points, with a margin of the largest support: the
-  /// box infinite walls are clipped to in walls.vtu (the full field's when it is shown, after
-  /// shown()).
-  Eigen::AlignedBox<double, Dim> bounding_box() const {
+  /// The particles shown and the walls' points at time t, with a margin of the largest support:
+  /// the box infinite walls are clipped to in the walls frame at t (the full field's when it is
+  /// shown, after shown()).
+  Eigen::AlignedBox<double, Dim> frame_box(double t) const {
     Eigen::AlignedBox<double, Dim> box;
     const bool full = s_.mirror_symmetry && !symmetry_.planes.empty();
     const Particles<Dim>& all = full ? shown_ : ps_;
     for (Index i = 0; i < all.n_owned; ++i) box.extend(Vec<Dim>(all.x.col(i)));
-    for (const auto& w : setup_.walls) box.extend(w.point);
+    for (const auto& w : setup_.walls) box.extend(Vec<Dim>(w.point + w.shift(t)));
     const double margin = model_.kernel->support() * (ps_.n_owned ? ps_.h.maxCoeff() : 0.0);
     box.min().array() -= margin;
     box.max().array() += margin;
