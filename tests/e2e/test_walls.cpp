@@ -28,6 +28,7 @@ namespace cspm {
 namespace {
 
 namespace pt = boost::property_tree;
+namespace fs = std::filesystem;
 
 /// Runs the deck into test::scratch_dir(name) (its path goes to *dir if given).
 pt::ptree run(const std::string& deck, const std::string& name, const std::string& args,
@@ -220,6 +221,23 @@ TEST(MovingWall, HarmonicWallMovesBetweenFramesAsItsLawSays) {
     EXPECT_EQ(wall_state(f, 0).first, wall_state(frames[0], 0).first);  // the left stays
   }
   EXPECT_LT(wall_state(frames.back(), 1).first, x0 - 0.01);  // moved in by 1 cm by t = 0.6
+}
+
+TEST(MovingWall, NoWallsFilesWithoutFramesNorFromAnEarlierRun) {
+  std::string dir;
+  run("shock_tube_1d_moving_wall_0p7.ini", "wall_no_frames", "--set simulation.t_end=0.1", 0, &dir);
+  ASSERT_TRUE(fs::exists(dir + "/walls.pvd"));
+  ASSERT_TRUE(fs::exists(dir + "/walls_00001.vtu"));
+  // The same folder again with frames = false: the earlier run's walls files are removed and
+  // none are written.
+  const std::string again =
+      std::string(CSPM_PROGRAM) + " run " + CSPM_SOURCE_DIR +
+      "/share/decks/shock_tube_1d_moving_wall_0p7.ini -o " + dir +
+      " --no-progress -q --set simulation.t_end=0.1 --set output.frames=false";
+  std::string out;
+  ASSERT_EQ(test::run_command(again, &out), 0) << out;
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().rfind("walls", 0), std::string::npos) << e.path();
 }
 
 TEST(Unstable, NoStabilizerIsDetectedBeforePointOneSecond) {
