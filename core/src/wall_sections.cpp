@@ -68,7 +68,8 @@ ParamList wall_params(int dim) {
               " numbers; required for a new wall");
   p.reals("normal", "",
           "Normal pointing into the gas, " + n + " numbers (normalised); required for a new wall");
-  p.optional_real("half_extent", "Half the wall's length (2D) or side (3D) [m]; absent: infinite")
+  p.optional_real("half_extent",
+                  "Half the wall's length (2D), the radius of its disc (3D) [m]; absent: infinite")
       .positive();
   p.boolean("two_sided", false, "Gas on both faces (a finite plate inside the gas)");
   p.string("motion", "",
