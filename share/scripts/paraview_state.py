@@ -141,7 +141,9 @@ def disc_factor(particles, times, pixels):
     b = particles.GetDataInformation().GetBounds()
     diag = math.sqrt(sum((b[2 * d + 1] - b[2 * d]) ** 2 for d in range(3))) or 1.0
     # ResetCamera fits the bounding sphere: the shorter side spans about its diameter
-    min_radius = 0.5 * MIN_DISC_PIXELS * diag / max(pixels, 1)
+    # a 1D run is a single row of discs: twice as wide, or a fine tube is a hairline
+    row = b[3] - b[2] == 0 and b[5] - b[4] == 0
+    min_radius = 0.5 * MIN_DISC_PIXELS * (2 if row else 1) * diag / max(pixels, 1)
     h = array_range(particles, "h", [times[0], times[-1]])
     particles.UpdatePipeline(times[0])
     if h is None or not (h[0] > 0.0 and math.isfinite(h[1])):
