@@ -51,6 +51,20 @@ std::string scratch_dir(const std::string& name) {
   return dir.string();
 }
 
+std::vector<std::vector<double>> csv_rows(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::stringstream s(line);
+    rows.emplace_back();
+    for (std::string c; std::getline(s, c, ',');)
+      rows.back().push_back(std::strtod(c.c_str(), nullptr));
+  }
+  return rows;
+}
+
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream s;

@@ -147,5 +147,8 @@ void run_then_kill(const std::string& cmd, const std::string& ready, double afte
 std::string scratch_dir(const std::string& name);
 
 std::string read_text(const std::string& path);
+/// The rows of a CSV file of numbers (final.csv, a trajectory), its header line skipped. strtod:
+/// a subnormal value (a velocity of 1e-310) is out of stod's range.
+std::vector<std::vector<double>> csv_rows(const std::string& path);
 
 }  // namespace cspm::test

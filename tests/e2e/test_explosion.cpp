@@ -68,21 +68,6 @@ TEST(Explosion, FreeExplosionMatchesRadialReference) {
   EXPECT_NE(reader->GetOutput()->GetPointData()->GetArray("p"), nullptr);
 }
 
-/// Columns of final.csv (x,y,vx,vy,rho,p,u,h,m).
-std::vector<std::vector<double>> read_csv(const std::string& file) {
-  std::ifstream in(file);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::string cell;
-    rows.emplace_back();
-    while (std::getline(ss, cell, ',')) rows.back().push_back(std::stod(cell));
-  }
-  return rows;
-}
-
 /// Largest relative difference between each particle and its mirror image (sx, sy = +-1).
 double mirror_error(const std::vector<std::vector<double>>& rows, double sx, double sy) {
   double worst = 0;
@@ -113,7 +98,7 @@ TEST(Explosion, FreeExplosionIsMirrorSymmetric) {
                 "--set scene.spacing=0.05 --set simulation.t_end=0.2 --set output.times= "
                 "--set output.frames=false"),
             0);
-  const auto rows = read_csv(dir + "/final.csv");
+  const auto rows = test::csv_rows(dir + "/final.csv");
   ASSERT_EQ(rows.size(), 3600u);
   EXPECT_LT(mirror_error(rows, 1, -1), 1e-12);
   EXPECT_LT(mirror_error(rows, -1, 1), 1e-12);
@@ -125,7 +110,7 @@ TEST(Explosion, FiniteWallRunIsMirrorSymmetricAboutTheXAxis) {
                 "--set scene.spacing=0.05 --set simulation.t_end=0.2 --set output.times= "
                 "--set output.frames=false"),
             0);
-  EXPECT_LT(mirror_error(read_csv(dir + "/final.csv"), 1, -1), 1e-12);
+  EXPECT_LT(mirror_error(test::csv_rows(dir + "/final.csv"), 1, -1), 1e-12);
 }
 
 // The race check of docs/performance.md: the 2D engine (ghosts, plate filter, Verlet list, CSPM,
@@ -163,7 +148,7 @@ TEST(Explosion, VerletSkinGivesTheResultsOfAFullSearch) {
   const double evaluations = sa.get<double>("statistics.neighbour_list_updates");
   EXPECT_EQ(sb.get<double>("statistics.neighbour_searches"), evaluations);
   EXPECT_LT(sa.get<double>("statistics.neighbour_searches"), 0.1 * evaluations);
-  const auto ra = read_csv(a + "/final.csv"), rb = read_csv(b + "/final.csv");
+  const auto ra = test::csv_rows(a + "/final.csv"), rb = test::csv_rows(b + "/final.csv");
   ASSERT_EQ(ra.size(), rb.size());
   ASSERT_GT(ra.size(), 1000u);
   double worst = 0;

@@ -53,14 +53,7 @@ Outcome run(const std::string& text, const std::string& name) {
   o.threads = 1;
   const RunResult res = run_deck(Deck::from_ini_text(text, r.dir + "/deck.ini"), o);
   EXPECT_EQ(res.status, "completed") << res.message;
-  std::ifstream in(r.dir + "/final.csv");
-  std::string line;
-  std::getline(in, line);  // x,v,rho,p,... (final.csv's header)
-  while (std::getline(in, line)) {
-    std::stringstream s(line);
-    std::vector<double> row;
-    // strtod: a subnormal value (a velocity of 1e-310) is out of stod's range.
-    for (std::string c; std::getline(s, c, ',');) row.push_back(std::strtod(c.c_str(), nullptr));
+  for (const auto& row : test::csv_rows(r.dir + "/final.csv")) {  // x,vx,rho,p,...
     r.x.push_back(row[0]);
     r.rho.push_back(row[2]);
     r.p.push_back(row[3]);
@@ -179,18 +172,9 @@ TEST(MotionLaws, FreePistonFollowsLagrangesBallisticSolution) {
     return u;
   };
   // The trajectory file: t, shift_1, velocity_1, p_front, p_back per step.
-  std::ifstream in(r.dir + "/free_piston_right.csv");
-  ASSERT_TRUE(in) << r.dir;
-  std::string line;
-  std::getline(in, line);
-  EXPECT_EQ(line, "t,shift_1,velocity_1,p_front,p_back");
-  std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    std::stringstream s(line);
-    std::vector<double> row;
-    for (std::string c; std::getline(s, c, ',');) row.push_back(std::stod(c));
-    rows.push_back(row);
-  }
+  const std::string csv = test::read_text(r.dir + "/free_piston_right.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "t,shift_1,velocity_1,p_front,p_back") << r.dir;
+  const auto rows = test::csv_rows(r.dir + "/free_piston_right.csv");
   for (const double t : {0.3, 0.6, 0.9}) {
     const auto it = std::lower_bound(rows.begin(), rows.end(), t,
                                      [](const auto& row, double v) { return row[0] < v - 1e-12; });

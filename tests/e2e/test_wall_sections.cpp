@@ -55,17 +55,7 @@ std::vector<std::vector<double>> final_rows(const std::string& text, const std::
   o.threads = 1;
   const RunResult r = run_deck(Deck::from_ini_text(text, dir + "/deck.ini"), o);
   EXPECT_EQ(r.status, "completed") << r.message;
-  std::ifstream in(dir + "/final.csv");
-  std::string line;
-  std::getline(in, line);  // the header
-  std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    std::stringstream s(line);
-    std::vector<double> row;
-    for (std::string c; std::getline(s, c, ',');) row.push_back(std::stod(c));
-    rows.push_back(row);
-  }
-  return rows;
+  return test::csv_rows(dir + "/final.csv");
 }
 
 TEST(WallSections, UnknownWallNamesTheFileLineWallsAndTheClosest) {

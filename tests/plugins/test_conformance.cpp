@@ -710,21 +710,6 @@ WallDeck wall_deck(int dim) {
            "scene.half_width=1", "scene.radius=0.4", "scene.wall_x=0.5"}};
 }
 
-/// The rows of a final.csv as numbers (header dropped).
-std::vector<std::vector<double>> read_csv(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    std::stringstream s(line);
-    for (std::string cell; std::getline(s, cell, ',');) row.push_back(std::stod(cell));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
 TEST_P(BoundaryConformance, NoParticleThroughAWall) {
   for_dim(GetParam().dim, [&]<int Dim>() {
     const std::string& name = GetParam().name;
@@ -754,7 +739,7 @@ TEST_P(BoundaryConformance, NoParticleThroughAWall) {
     const auto scene =
         Registry::instance().create<Scene, Dim>(se, deck.params("scene", se.params, {"type"}));
     const SceneSetup<Dim> setup = scene->build({eos.get(), 1.0});
-    const auto rows = read_csv(opts.output_dir + "/final.csv");
+    const auto rows = test::csv_rows(opts.output_dir + "/final.csv");
     ASSERT_EQ(Index(rows.size()), setup.particles.size());
     Index behind = 0;
     for (const auto& row : rows) {
