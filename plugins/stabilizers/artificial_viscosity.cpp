@@ -1,6 +1,5 @@
 // Monaghan-Gingold artificial viscosity (METHOD.md section 5, Eq. 28-29): Pi_ij for approaching
 // pairs, added to Dv/Dt as -sum m_j Pi_ij grad W and to Du/Dt as 1/2 sum m_j Pi_ij v_ij.grad W.
-#include <cspm/execution.hpp>
 #include <cspm/plugin.hpp>
 #include <cspm/stabilizer.hpp>
 
@@ -50,39 +49,11 @@ class ArtificialViscosity : public Stabilizer<Dim> {
   }
 
  private:
-  /// The sums; with the switch (METHOD.md section 8.3), alpha_ij = (alpha_i + alpha_j) / 2
-  /// (symmetric: Pi_ij = Pi_ji keeps momentum and energy conserved) and beta scaled with it;
-  /// `alpha` null: alpha_max everywhere (the switch before its field exists). A template: the
-  /// paper's path (no switch) keeps its loop as it was.
   template <bool Switched>
   void add(const Particles<Dim>& ps, const Neighbours<Dim>& nb, Rates<Dim>& out,
            const double* alpha) {
-    const Index n = ps.n_owned;
-    const double beta_per_alpha = alpha_ > 0 ? beta_ / alpha_ : 0;
-    for_each_particle(n, [&](Index i) {
-      Vec<Dim> dv = Vec<Dim>::Zero();
-      double du = 0;
-      for (const auto pair : nb.row(i)) {
-        const Index j = pair.j();
-        const Vec<Dim> vij = ps.v.col(i) - ps.v.col(j);
-        const Vec<Dim> dx = pair.dx();
-        const double vx = vij.dot(dx);
-        if (vx >= 0) continue;
-        const double h = 0.5 * (ps.h[i] + ps.h[j]);
-        const double cbar = 0.5 * (ps.c[i] + ps.c[j]), rhobar = 0.5 * (ps.rho[i] + ps.rho[j]);
-        double a = alpha_, b = beta_;
-        if constexpr (Switched) {
-          a = alpha ? 0.5 * (alpha[i] + alpha[j]) : alpha_;
-          b = alpha_ > 0 ? a * beta_per_alpha : beta_;
-        }
-        const double pi_ij = monaghan_pi(vx, dx.squaredNorm(), h, cbar, rhobar, a, b, eta2_);
-        const Vec<Dim> g = dx * pair.dwdr_r();
-        dv -= ps.m[j] * pi_ij * g;
-        du += 0.5 * ps.m[j] * pi_ij * vij.dot(g);
-      }
-      out.dv.col(i) += dv;
-      out.du[i] += du;
-    });
+    add_monaghan_viscosity<Switched>(ps, nb, out, alpha_, beta_, eta2_, alpha,
+                                     [](Index, Index, const Vec<Dim>&, double vx) { return vx; });
   }
 
   double alpha_, beta_, eta2_;

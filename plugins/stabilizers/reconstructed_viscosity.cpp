@@ -91,24 +91,13 @@ class ReconstructedViscosity : public Stabilizer<Dim> {
            const double* alpha) {
     const Index n = ps.n_owned;
     const Mat<Dim>* grad = out.grad_v.data();
-    const double beta_per_alpha = alpha_ > 0 ? beta_ / alpha_ : 0;
-    for_each_particle(n, [&](Index i) {
-      Vec<Dim> dv = Vec<Dim>::Zero();
-      double du = 0;
-      const Mat<Dim>& gi = grad[i];
-      for (const auto pair : nb.row(i)) {
-        const Index j = pair.j();
-        const Vec<Dim> vij = ps.v.col(i) - ps.v.col(j);
-        const Vec<Dim> dx = pair.dx();
-        const double vx = vij.dot(dx);
-        // Receding particles: no viscosity, as in Eq. 28. Requiring the particles themselves to
-        // approach also keeps the heating 1/2 m_j Pi_ij v_ij . grad W of every pair >= 0.
-        if (vx >= 0) continue;
-        // A ghost (j >= n) has no gradient of its own this stage: its pairs keep the plain
-        // jump (L = 0), i.e. the viscosity of Eq. 28 next to the walls.
-        double rec = 0;
-        if (j < n) {
-          rec = limited(dx.dot(gi * dx), dx.dot(grad[j] * dx));
+    add_monaghan_viscosity<Switched>(
+        ps, nb, out, alpha_, beta_, eta2_, alpha,
+        [&](Index i, Index j, const Vec<Dim>& dx, double vx) {
+          // A ghost (j >= n) has no gradient of its own this stage: its pairs keep the plain
+          // jump (L = 0), i.e. the viscosity of Eq. 28 next to the walls.
+          if (j >= n) return vx;
+          double rec = limited(dx.dot(grad[i] * dx), dx.dot(grad[j] * dx));
           if (eta_crit_ > 0 && rec != 0) {  // compared squared: the root for close pairs only
             const double dn = std::max(spacing_[std::size_t(i)], spacing_[std::size_t(j)]);
             const double r2 = dx.squaredNorm();
@@ -117,25 +106,8 @@ class ReconstructedViscosity : public Stabilizer<Dim> {
               rec *= std::exp(-f * f);
             }
           }
-        }
-        const double vxs = vx - rec;  // v_ij* . x_ij
-        if (vxs >= 0) continue;
-        const double h = 0.5 * (ps.h[i] + ps.h[j]);
-        const double cbar = 0.5 * (ps.c[i] + ps.c[j]), rhobar = 0.5 * (ps.rho[i] + ps.rho[j]);
-        double a = alpha_, b = beta_;
-        if constexpr (Switched) {
-          a = alpha ? 0.5 * (alpha[i] + alpha[j]) : alpha_;
-          b = alpha_ > 0 ? a * beta_per_alpha : beta_;
-        }
-        const double pi_ij = monaghan_pi(vxs, dx.squaredNorm(), h, cbar, rhobar, a, b, eta2_);
-        const Vec<Dim> g = dx * pair.dwdr_r();
-        dv -= ps.m[j] * pi_ij * g;
-        // The particles' own v_ij, not v_ij*: with it, sum_i m_i (v_i . dv_i + du_i) = 0 exactly.
-        du += 0.5 * ps.m[j] * pi_ij * vij.dot(g);
-      }
-      out.dv.col(i) += dv;
-      out.du[i] += du;
-    });
+          return vx - rec;  // v_ij* . x_ij
+        });
   }
 
   double alpha_, beta_, eta2_;
