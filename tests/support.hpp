@@ -35,6 +35,31 @@ std::unique_ptr<Iface<Dim>> make(const std::string& name, const std::string& par
   return reg.create<Iface, Dim>(e, deck.params("p", e.params));
 }
 
+/// A random gas in [0, 1]^Dim: positions, velocities, densities, masses, energies, pressures,
+/// sound speeds and smoothing lengths all independent (no EOS ties them): the conservation
+/// properties below are algebraic, so they must hold on any state.
+template <int Dim>
+Particles<Dim> random_gas(Index n, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  Particles<Dim> ps;
+  ps.resize(n);
+  const double spacing = std::pow(1.0 / double(n), 1.0 / Dim);
+  for (Index i = 0; i < n; ++i) {
+    for (int d = 0; d < Dim; ++d) {
+      ps.x(d, i) = u(gen);
+      ps.v(d, i) = u(gen) - 0.5;
+    }
+    ps.rho[i] = 0.5 + u(gen);
+    ps.m[i] = ps.rho[i] * std::pow(spacing, Dim) * (0.8 + 0.4 * u(gen));
+    ps.u[i] = 1 + 2 * u(gen);
+    ps.p[i] = 0.2 + u(gen);
+    ps.c[i] = 0.5 + u(gen);
+    ps.h[i] = 1.5 * spacing * (1.0 + 0.5 * u(gen));
+  }
+  return ps;
+}
+
 /// Gives wall w the "constant" motion law: velocity v from time `start` (infinite: never).
 template <int Dim>
 void move_at(Wall<Dim>& w, const Vec<Dim>& v, double start) {

@@ -41,33 +41,13 @@ struct Scene {
 };
 
 template <int Dim>
-Particles<Dim> random_gas(Index n, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<double> u(0, 1);
-  Particles<Dim> ps;
-  ps.resize(n);
-  const double spacing = std::pow(1.0 / double(n), 1.0 / Dim);
-  for (Index i = 0; i < n; ++i) {
-    for (int d = 0; d < Dim; ++d) {
-      ps.x(d, i) = u(gen);
-      ps.v(d, i) = u(gen) - 0.5;
-    }
-    ps.rho[i] = 0.5 + u(gen);
-    ps.m[i] = ps.rho[i] * std::pow(spacing, Dim) * (0.8 + 0.4 * u(gen));
-    ps.p[i] = 0.2 + u(gen);
-    ps.h[i] = 1.5 * spacing * (1.0 + 0.5 * u(gen));
-  }
-  return ps;
-}
-
-template <int Dim>
 void check_conserves(const std::string& params) {
   SCOPED_TRACE(std::to_string(Dim) + "D " + params);
   // G_ij = -G_ji for every pair, so sum_i m_i Dv_i/Dt = -sum_ij V_i V_j (p_i + p_j) G_ij = 0 and
   // sum_i m_i (v_i . Dv_i/Dt + Du_i/Dt) = 0 (METHOD.md section 8.4), on any state: 1e-13 of the
   // sum of the terms' magnitudes (each a few ulps, ~50 per row, and a Dim x Dim inverse). CSPM
   // itself leaves both at O(1) of that scale, which is checked too: the test can fail.
-  Scene<Dim> s(random_gas<Dim>(Dim == 1 ? 200 : Dim == 2 ? 400 : 700, 17));
+  Scene<Dim> s(test::random_gas<Dim>(Dim == 1 ? 200 : Dim == 2 ? 400 : 700, 17));
   auto balance = [&] {
     Vec<Dim> momentum = Vec<Dim>::Zero();
     double momentum_scale = 0, energy = 0, energy_scale = 0;

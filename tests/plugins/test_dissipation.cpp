@@ -18,31 +18,6 @@
 namespace cspm {
 namespace {
 
-/// A random gas in [0, 1]^Dim: positions, velocities, densities, masses, energies, pressures,
-/// sound speeds and smoothing lengths all independent (no EOS ties them): the conservation
-/// properties below are algebraic, so they must hold on any state.
-template <int Dim>
-Particles<Dim> random_gas(Index n, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<double> u(0, 1);
-  Particles<Dim> ps;
-  ps.resize(n);
-  const double spacing = std::pow(1.0 / double(n), 1.0 / Dim);
-  for (Index i = 0; i < n; ++i) {
-    for (int d = 0; d < Dim; ++d) {
-      ps.x(d, i) = u(gen);
-      ps.v(d, i) = u(gen) - 0.5;
-    }
-    ps.rho[i] = 0.5 + u(gen);
-    ps.m[i] = ps.rho[i] * std::pow(spacing, Dim) * (0.8 + 0.4 * u(gen));
-    ps.u[i] = 1 + 2 * u(gen);
-    ps.p[i] = 0.2 + u(gen);
-    ps.c[i] = 0.5 + u(gen);
-    ps.h[i] = 1.5 * spacing * (1.0 + 0.5 * u(gen));
-  }
-  return ps;
-}
-
 /// The neighbour rows of every particle of ps with kernel gradients, and the stabilizer's rates
 /// added to zero rates whose grad_v the caller may have set.
 template <int Dim>
@@ -90,7 +65,7 @@ void check_conductivity_conserves(const std::string& signal) {
   // sign (K_ij symmetric: alpha_u, v_sig, F_ij at h_ij, rhobar_ij), so sum_i m_i du_i = 0 up to
   // round-off: 1e-14 of the sum of the magnitudes (a few ulps per term, ~50 terms per row).
   // And it is a diffusion: sum_i m_i u_i du_i = 1/2 sum_ij m_i m_j K_ij (u_i - u_j)^2 <= 0.
-  RateCase<Dim> c(random_gas<Dim>(Dim == 1 ? 200 : Dim == 2 ? 400 : 600, 5));
+  RateCase<Dim> c(test::random_gas<Dim>(Dim == 1 ? 200 : Dim == 2 ? 400 : 600, 5));
   const Rates<Dim> r = c.with("artificial_conductivity", "signal = " + signal);
   double total = 0, scale = 0, variance_rate = 0;
   for (Index i = 0; i < c.ps.size(); ++i) {
@@ -116,7 +91,7 @@ TEST(StabilizerArtificialConductivity, ConservesEnergyOnAnyState) {
 
 TEST(StabilizerArtificialConductivity, ZeroForUniformEnergy) {
   // u_i = u_j in every pair: no term at all (bitwise 0), whatever p, rho, v do.
-  RateCase<2> c(random_gas<2>(300, 8));
+  RateCase<2> c(test::random_gas<2>(300, 8));
   c.ps.u.setConstant(2.5);
   for (const char* signal : {"pressure", "velocity"}) {
     const Rates<2> r = c.with("artificial_conductivity", std::string("signal = ") + signal);
@@ -174,7 +149,7 @@ TEST(StabilizerArtificialConductivity, TwoParticlesByHand) {
 
 TEST(StabilizerArtificialConductivity, IndependentOfThreadCount) {
   // Each particle's sum is formed by one thread in row order: bitwise the same on 1 and 3.
-  RateCase<2> c(random_gas<2>(500, 13));
+  RateCase<2> c(test::random_gas<2>(500, 13));
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
   const Scalars one = c.with("artificial_conductivity").du;
@@ -299,7 +274,7 @@ TEST(StabilizerReconstructedViscosity, ConservesMomentumAndEnergyHeatsEveryParti
   // are reversed by the reconstruction too): L is symmetric in (i, j), so Pi_ij = Pi_ji and
   // sum_i m_i dv_i = 0, sum_i m_i (v_i . dv_i + du_i) = 0 to round-off (1e-14 of the terms'
   // magnitudes); each pair's heating is >= 0 (both jumps approaching), so du_i >= 0 for all i.
-  RateCase<2> c(random_gas<2>(400, 21));
+  RateCase<2> c(test::random_gas<2>(400, 21));
   std::mt19937 gen(4);
   std::uniform_real_distribution<double> u(-30, 30);
   for (auto& g : c.out.grad_v) g << u(gen), u(gen), u(gen), u(gen);
@@ -409,7 +384,7 @@ TEST(ViscositySwitch, ScalesTheViscosityLikeSmallerCoefficients) {
 TEST(ViscositySwitch, ConservesWithParticleAlphas) {
   // Random alpha_i: alpha_ij = (alpha_i + alpha_j) / 2 is symmetric, so momentum and energy are
   // conserved as without the switch (1e-14 of the magnitudes).
-  RateCase<2> c(random_gas<2>(400, 33));
+  RateCase<2> c(test::random_gas<2>(400, 33));
   std::mt19937 gen(9);
   std::uniform_real_distribution<double> u(0.1, 1.0);
   for (const char* name : {"artificial_viscosity", "reconstructed_viscosity"}) {
