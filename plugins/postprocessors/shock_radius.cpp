@@ -33,11 +33,22 @@ constexpr const char* kRayKeys[] = {"shock_radius_x", "shock_radius_y", "shock_r
 /// half-jump crossing below the post-shock peak). The pressure error is the mean of
 /// |p - p_ref(r)| / p_ref(r) over the x-axis particles more than three smoothing lengths from the
 /// reference shock (outside its smeared width). The reference is solved once, at the output
-/// times (4000 cells, second order).
+/// times (second order), on cells_per_spacing cells per particle spacing and at least 1000:
+/// its own error then stays a fixed small fraction of the particles' (both are first order at
+/// the shock), about 2 % of it at the decks' spacings (docs/validation/explosion_2d_free.md).
 template <int Dim>
 class ShockRadius : public Postprocessor<Dim> {
  public:
-  explicit ShockRadius(const Params&) {}
+  static ParamList params() {
+    ParamList p;
+    p.integer("cells_per_spacing", 32,
+              "Cells of the radial reference per particle spacing (at least 1000 cells in all)")
+        .min(1)
+        .max(256);
+    return p;
+  }
+
+  explicit ShockRadius(const Params& p) : cells_per_spacing_(p.integer("cells_per_spacing")) {}
 
   static std::vector<StudyColumn> study_columns() {
     return {
@@ -73,7 +84,9 @@ class ShockRadius : public Postprocessor<Dim> {
     pb.outer = setup_.outer;
     pb.gamma = *gamma;
     pb.geometry = Dim - 1;
-    pb.cells = 4000;
+    const double cells = std::ceil(double(cells_per_spacing_) * pb.r_max / setup_.spacing);
+    pb.cells = int(std::max(cells, 1000.0));  // below 2^31: the particle count is bounded
+    cells_ = pb.cells;
     reference_ = exact::solve_radial(pb, ctx.output_times);
     active_ = true;
   }
@@ -87,9 +100,10 @@ class ShockRadius : public Postprocessor<Dim> {
     if (!active_) return;
     Json j = Json::object();
     j.set("method",
-          "reference: 1D radial MUSCL-Hancock/HLLC, 4000 cells; shock radius: half-jump crossing "
-          "below the post-shock peak, along rays (a strip one spacing wide beside each); errors: "
-          "mean |f - f_ref|/f_ref along the x axis outside 3 h of the shock");
+          "reference: 1D radial MUSCL-Hancock/HLLC, " + std::to_string(cells_) +
+              " cells; shock radius: half-jump crossing below the post-shock peak, along rays (a "
+              "strip one spacing wide beside each); errors: mean |f - f_ref|/f_ref along the x "
+              "axis outside 3 h of the shock");
     j.set("spacing", setup_.spacing);
     Json& times = j["times"] = Json::array();
     for (const auto& s : samples_) {
@@ -168,6 +182,8 @@ class ShockRadius : public Postprocessor<Dim> {
     samples_.push_back(s);
   }
 
+  long cells_per_spacing_;
+  int cells_ = 0;
   bool active_ = false;  // the scene is radially symmetric and the gas ideal
   RadialSetup setup_;
   std::vector<exact::RadialProfile> reference_;

@@ -208,6 +208,39 @@ TEST(RadialEuler, CylindricalExplosionShockRadius) {
   EXPECT_NEAR(shock_radius(prof2, kPAmbient), rs05, 2.0 * coarse.r_max / coarse.cells);
 }
 
+// The shock_radius postprocessor solves the reference on 32 cells per particle spacing: 1549
+// cells for the 2D decks (spacing 0.031 m). Its own error there must be small beside the
+// particles' (mean relative p error along x 2-6.4 % at 0.1-0.5 s, shock radius 0.7-1 spacing
+// behind): at most 1/20 of them, against 4 times the cells (the error is first order at the
+// shock, so the finer grid is a fair stand-in for the converged one; measured against 16 000
+// cells: 7.9e-4 and 1.4e-4 m).
+TEST(RadialEuler, CylindricalReferenceAtTheProbesResolution) {
+  const std::vector<double> times = {0.1, 0.2, 0.3, 0.4, 0.5};
+  const double spacing = 0.031;
+  RadialProblem pb;
+  pb.cells = int(std::ceil(32 * pb.r_max / spacing));
+  ASSERT_EQ(pb.cells, 1549);
+  const std::vector<RadialProfile> probe = solve_radial(pb, times);
+  pb.cells *= 4;
+  const std::vector<RadialProfile> fine = solve_radial(pb, times);
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    const double rs = shock_radius(fine[k], kPAmbient);
+    double sum = 0;
+    int n = 0;
+    for (double r = 0.005; r < pb.r_max; r += 0.005) {
+      if (std::abs(r - rs) < 0.12) continue;  // the probe skips 3 h = 0.12 m about the shock
+      const double pf = sample(fine[k], r).p;
+      sum += std::abs(sample(probe[k], r).p - pf) / pf;
+      ++n;
+    }
+    const double dr = std::abs(shock_radius(probe[k], kPAmbient) - rs);
+    std::printf("t = %.1f s: 1549 against 6196 cells: mean rel p diff %.2e, shock radius %.2e m\n",
+                times[k], sum / n, dr);
+    EXPECT_LT(sum / n, 0.02 / 20) << "t = " << times[k];
+    EXPECT_LT(dr, 0.7 * spacing / 20) << "t = " << times[k];
+  }
+}
+
 // The spherical explosion (the 3D deck, share/decks/explosion_3d_free.ini) has no independent
 // reference: the solver is checked against its own convergence (grids of 1000 to 8000 cells) and
 // against the bounds that the planar and cylindrical problems put on it.
@@ -231,9 +264,9 @@ TEST(RadialEuler, SphericalExplosionConverges) {
     std::vector<double> rs;
     for (const auto& profs : sph) rs.push_back(shock_radius(profs[k], kPAmbient));
     // The shock radius converges: the later doublings of the grid move it less than the first
-    // (measured 6e-5, 2e-5, 2e-5 m at 0.2 s), and the 4000-cell radius (the shock_radius
-    // postprocessor's) is within one of its cells (3.75e-4 m) of the 8000-cell one, far below
-    // the one spacing (0.075-0.1 m) of the particle runs it is compared with.
+    // (measured 6e-5, 2e-5, 2e-5 m at 0.2 s), and the 4000-cell radius is within one of its
+    // cells (3.75e-4 m) of the 8000-cell one. The 3D decks' probe uses 1000 cells (32 per
+    // spacing of 0.075-0.1 m, at least 1000): within 1/100 of that spacing of the 8000-cell one.
     const double d1 = std::abs(rs[0] - rs[1]), d2 = std::abs(rs[1] - rs[2]);
     const double d3 = std::abs(rs[2] - rs[3]);
     std::printf(
@@ -241,6 +274,7 @@ TEST(RadialEuler, SphericalExplosionConverges) {
         "(1000 ... 8000 cells)\n",
         t, rs[0], rs[1], rs[2], rs[3]);
     EXPECT_LT(d3, 1.5 / 4000) << "t = " << t;
+    EXPECT_LT(std::abs(rs[0] - rs[3]), 0.075 / 100) << "t = " << t;
     EXPECT_LT(d3, d1) << "t = " << t;
     EXPECT_LE(d2, d1) << "t = " << t;
     // Mean |rho_N - rho_8000| over the domain (the coarse grid's centres): first order or better
