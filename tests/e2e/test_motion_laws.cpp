@@ -192,8 +192,8 @@ TEST(MotionLaws, FreePistonFollowsLagrangesBallisticSolution) {
 // for 10.5 periods (ending at its deepest): the run stays stable, and the energy it put in (minus
 // the gas's work on it, from the live wall state) matches the gas's energy change within 1 %
 // (the tolerance). Measured: 0.3 % at cfl = 0.25, 1.35 % at cfl = 0.5 (the step's
-// error), 0.75 % with 800 particles at cfl = 0.5. At f >= 0.5 Hz this closed 1 m tube (its
-// lowest mode 0.59 Hz) rings into shocks and goes unstable after 8 to 16 s.
+// error), 0.75 % with 800 particles at cfl = 0.5. At f = 0.5 to 1 Hz this closed 1 m tube (its
+// lowest mode 0.59 Hz) rings into shocks and stays stable (runs of 30 s, 400 and 800 particles).
 TEST(MotionLaws, HarmonicPistonsWorkIsTheGasEnergyChange) {
   const Outcome r =
       run(column(400, 42, "[wall.right]\nmotion = harmonic\namplitude = -0.025\nfrequency = 0.25\n",
