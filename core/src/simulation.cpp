@@ -315,9 +315,11 @@ class Simulation {
           break;
         }
         timer_.add("integrate", t0);
-        // Stabilizers first, so the wall conditions have the last word.
+        // Stabilizers first, so the wall conditions have the last word. One may have changed
+        // rho or u (density_summation): the state is closed again (the same bits if none did).
         t0 = Clock::now();
         for (auto& st : model_.stabilizers) after_step(*st);
+        if (!model_.stabilizers.empty()) close(ps_);
         timer_.add("smoothing", t0);
         t0 = Clock::now();
         for (std::size_t k = 0; k < model_.boundaries.size(); ++k) after_step(k);

@@ -24,15 +24,23 @@ namespace pt = boost::property_tree;
 constexpr double kGamma = 1.4;
 const double kC0 = std::sqrt(kGamma);  // sound speed of the gas at rest
 
+/// The method: `piston_1d.ini`'s (CSPM, viscosity, modified equations with the guard), or for
+/// strong shocks `piston_1d_strong.ini`'s (the conservative approximation, mirror ghosts, the
+/// density from the positions).
+enum class Method { deck, strong };
+
 /// Gas at rest on [0, 1] between two walls, `n` particles; `walls` gives their sections.
-std::string column(int n, double t_end, const std::string& walls, double cfl = 0.5) {
+std::string column(int n, double t_end, const std::string& walls, double cfl = 0.5,
+                   Method method = Method::deck) {
+  const bool strong = method == Method::strong;
   return "[simulation]\ndimension = 1\nt_end = " + std::to_string(t_end) +
-         "\ncfl = " + std::to_string(cfl) +
-         "\nh_factor = 1.3\n"
+         "\ncfl = " + std::to_string(cfl) + "\nh_factor = 1.3\n" +
+         (strong ? "mirror_ghosts = on\n[approximation]\ntype = conservative_cspm\n" : "") +
          "[scene]\ntype = shock_tube\nedges = 0 1\nrho = 1\np = 1\nparticles = " +
          std::to_string(n) + "\ncentred = true\nends = closed\n" +
-         "[integrator]\ntype = ssp_rk3\n[stabilizers]\nlist = artificial_viscosity\n"
-         "[boundaries]\nlist = "
+         "[integrator]\ntype = ssp_rk3\n[stabilizers]\nlist = artificial_viscosity" +
+         (strong ? " density_summation" : "") +
+         "\n[boundaries]\nlist = "
          "modified_equations\n[boundary.modified_equations]\nzero_normal_velocity = true\n"
          "[output]\nframes = false\n" +
          walls;
@@ -97,12 +105,12 @@ class PistonPushed : public testing::TestWithParam<std::tuple<double, std::strin
 
 // The plateau's mean pressure over its middle half, and the shock speed from the shock's
 // positions at two times (the front's width cancels in the difference). Tolerance 1 % (the
-// issue's) at 0.5 m/s (measured: 0.03 %). At 2 m/s (a Mach 2.43 shock, p2 = 6.77) CSPM's
-// plateau is clean but off: p2 3.7 % low and the shock 3.4 % fast at 400, 800 and 1600
-// particles alike. Mass and momentum across the front disagree (rho2 3.13 gives a speed of
-// 2.94 by mass, 2.76 by momentum): the non-conservative gradients at a strong shock (METHOD.md
-// section 8), not the wall's motion (constant and table give the same bits). So 5 % there,
-// until an approximation conserves across the front (issue 29).
+// issue's). At 0.5 m/s the deck's CSPM (measured: 0.03 %). At 2 m/s (a Mach 2.43 shock,
+// p2 = 6.77) CSPM's plateau is clean but off, p2 3.7 % low and the shock 3.4 % fast at 400 to
+// 1600 particles alike: its gradients do not conserve across a strong front. There the
+// conservative approximation with the density from the positions (measured: speed and p2
+// within 0.01 %; cfl 0.3, as at 0.5 it goes unstable at the impulsive start). Constant and table
+// give the same bits.
 TEST_P(PistonPushed, ShockSpeedAndPressureAreRankineHugoniots) {
   const auto& [u, law] = GetParam();
   const std::string walls =
@@ -113,17 +121,19 @@ TEST_P(PistonPushed, ShockSpeedAndPressureAreRankineHugoniots) {
   const Pushed exact = rankine_hugoniot(u);
   const double t1 = 0.1, t2 = 0.6 / exact.speed;  // the shock at 0.6 m by t2
   const std::string name = "piston_" + law + "_" + std::to_string(int(u * 10));
-  const Outcome early = run(column(800, t1, walls), name + "_early");
-  const Outcome late = run(column(800, t2, walls), name);
+  const bool strong = u > 1;
+  const double cfl = strong ? 0.3 : 0.5;
+  const Method method = strong ? Method::strong : Method::deck;
+  const Outcome early = run(column(800, t1, walls, cfl, method), name + "_early");
+  const Outcome late = run(column(800, t2, walls, cfl, method), name);
   const double x1 = shock_position(early, 1, exact.p2), x2 = shock_position(late, 1, exact.p2);
   const double speed = (x2 - x1) / (t2 - t1);
   const double piston = u * t2;
   const double p2 = mean_p(late, piston + 0.25 * (x2 - piston), x2 - 0.25 * (x2 - piston));
   std::printf("piston %s at %g m/s: shock speed %.5f (exact %.5f), p2 %.5f (exact %.5f)\n",
               law.c_str(), u, speed, exact.speed, p2, exact.p2);
-  const double tolerance = u < 1 ? 0.01 : 0.05;
-  EXPECT_NEAR(speed / exact.speed, 1, tolerance);
-  EXPECT_NEAR(p2 / exact.p2, 1, tolerance);
+  EXPECT_NEAR(speed / exact.speed, 1, 0.01);
+  EXPECT_NEAR(p2 / exact.p2, 1, 0.01);
 }
 
 INSTANTIATE_TEST_SUITE_P(MotionLaws, PistonPushed,

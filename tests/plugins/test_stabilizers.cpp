@@ -1,5 +1,6 @@
 // Unit tests of the stabilizers: velocity field smoothing (METHOD.md Eq. 31), initial smoothing
-// (Eq. 32, Monaghan 1997) and the Monaghan-Gingold artificial viscosity (Eq. 28-29).
+// (Eq. 32, Monaghan 1997), the Monaghan-Gingold artificial viscosity (Eq. 28-29) and the density
+// summation (Eq. D1).
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -10,6 +11,7 @@
 #include <cspm/neighbours.hpp>
 #include <cspm/stabilizer.hpp>
 #include <cspm_internal/neighbour_store.hpp>
+#include <cstdio>
 #include <numeric>
 #include <random>
 #include <sstream>
@@ -517,6 +519,130 @@ TEST(StabilizerArtificialViscosity, ConservesMomentumAndEnergy2D) {
   EXPECT_GT(momentum_scale, 0.0);
   EXPECT_LT(momentum.norm(), 1e-14 * momentum_scale);
   EXPECT_LT(std::abs(energy), 1e-14 * energy_scale);
+}
+
+// ---------------------------------------------------------------------------------------------
+// density_summation (METHOD.md section 8.6, Eq. D1-D2)
+
+/// The kernel sum S_i of Eq. D1 over every pair within the support, formed here with the kernel
+/// itself (h_ij = (h_i + h_j) / 2, the self term with h_i).
+template <int Dim>
+std::vector<double> kernel_sums(const Particles<Dim>& ps, const Kernel<Dim>& kernel) {
+  std::vector<double> s(std::size_t(ps.size()));
+  for (Index i = 0; i < ps.size(); ++i) {
+    double sum = ps.m[i] * kernel.w(0.0, ps.h[i]);
+    for (Index j = 0; j < ps.size(); ++j) {
+      const double r = (ps.x.col(i) - ps.x.col(j)).norm();
+      const double hij = 0.5 * (ps.h[i] + ps.h[j]);
+      if (j != i && r < kernel.support() * hij) sum += ps.m[j] * kernel.w(r, hij);
+    }
+    s[std::size_t(i)] = sum;
+  }
+  return s;
+}
+
+/// Moves every particle by `f(x)` (the same smoothing lengths).
+template <int Dim, class F>
+void displace(Particles<Dim>& ps, F f) {
+  for (Index i = 0; i < ps.size(); ++i) ps.x.col(i) = f(Vec<Dim>(ps.x.col(i)));
+}
+
+// Eq. D1-D2 on a random gas: the first call calibrates k_i = rho_i / S_i and leaves rho; after
+// the particles move, rho_i = k_i S_i, against the sums formed here by brute force. Only the
+// summation order differs: round-off, 1e-13 of the density. u and v are kept.
+template <int Dim>
+void check_direct_sum() {
+  auto ps = test::random_gas<Dim>(Dim == 1 ? 60 : 200, 3);
+  const Tools<Dim> t;
+  auto st = test::make<Stabilizer, Dim>("density_summation");
+  st->initialize(ps, t.ctx);
+  const Particles<Dim> start = ps;
+  const std::vector<double> s0 = kernel_sums(ps, *t.kernel);
+  test::after_step(*st, ps, *t.search, t.ctx);
+  for (Index i = 0; i < ps.size(); ++i) {
+    EXPECT_NEAR(ps.rho[i], start.rho[i], 1e-15 * start.rho[i]) << i;
+    EXPECT_NEAR(ps.fields.at("density_summation_k")[i], start.rho[i] / s0[std::size_t(i)],
+                1e-13 * start.rho[i] / s0[std::size_t(i)])
+        << i;
+  }
+  displace(ps, [](const Vec<Dim>& x) {  // a smooth, non-uniform squeeze
+    Vec<Dim> y = x;
+    y[0] = x[0] + 0.05 * std::sin(3 * x[0]);
+    return y;
+  });
+  const Particles<Dim> moved = ps;
+  const std::vector<double> s1 = kernel_sums(ps, *t.kernel);
+  test::after_step(*st, ps, *t.search, t.ctx);
+  for (Index i = 0; i < ps.size(); ++i) {
+    const double expected = start.rho[i] / s0[std::size_t(i)] * s1[std::size_t(i)];
+    EXPECT_NEAR(ps.rho[i], expected, 1e-13 * expected) << i;
+    EXPECT_EQ(ps.u[i], moved.u[i]) << i;  // u is kept: the internal energy m u does not change
+    EXPECT_EQ(ps.v.col(i), moved.v.col(i)) << i;
+  }
+}
+TEST(StabilizerDensitySummation, IsTheCalibratedKernelSum1D) {
+  check_direct_sum<1>();
+}
+TEST(StabilizerDensitySummation, IsTheCalibratedKernelSum2D) {
+  check_direct_sum<2>();
+}
+
+// A uniform compression by s (positions and smoothing lengths scaled, as h follows the density
+// in a run) multiplies every kernel sum by s^-Dim exactly, the particles at the free edges too:
+// the density is then rho / s^Dim whatever the density field said (set wrong here, as the
+// continuity equation leaves it behind a strong shock), to round-off (1e-13).
+template <int Dim>
+void check_compression() {
+  const int per_axis = Dim == 1 ? 41 : 15;
+  auto ps = test::lattice<Dim>(per_axis, 0.1, 1.3, 0.2, true);
+  const Tools<Dim> t;
+  auto st = test::make<Stabilizer, Dim>("density_summation");
+  st->initialize(ps, t.ctx);
+  test::after_step(*st, ps, *t.search, t.ctx);  // calibrates
+  const Particles<Dim> start = ps;
+  const double s = 0.8, scale = std::pow(s, -Dim);
+  displace(ps, [s](const Vec<Dim>& x) { return Vec<Dim>(s * x); });
+  ps.h *= s;
+  for (Index i = 0; i < ps.size(); ++i) ps.rho[i] = 2.5;
+  test::after_step(*st, ps, *t.search, t.ctx);
+  for (Index i = 0; i < ps.size(); ++i)
+    EXPECT_NEAR(ps.rho[i], start.rho[i] * scale, 1e-13 * start.rho[i] * scale) << i;
+}
+TEST(StabilizerDensitySummation, FollowsAUniformCompression1D) {
+  check_compression<1>();
+}
+TEST(StabilizerDensitySummation, FollowsAUniformCompression2D) {
+  check_compression<2>();
+}
+
+// every = 3: the first summation (the calibration) is at the third call, the next at the sixth,
+// which alone changes the density; the statistics count both.
+TEST(StabilizerDensitySummation, EveryNthStep) {
+  auto ps = test::lattice<1>(21, 0.1, 1.3, 0.0, false);
+  Tools<1> t;
+  auto st = test::make<Stabilizer, 1>("density_summation", "every = 3");
+  st->initialize(ps, t.ctx);
+  const Particles<1> before = ps;
+  for (int k = 0; k < 5; ++k) {
+    for (Index i = 0; i < ps.size(); ++i) ps.rho[i] = 2.5;
+    test::after_step(*st, ps, *t.search, t.ctx);
+    if (k == 2) {  // the calibration: k_i = 2.5 / S_i, rho kept
+      for (Index i = 0; i < ps.size(); ++i) EXPECT_NEAR(ps.rho[i], 2.5, 1e-15) << i;
+    } else {
+      for (Index i = 0; i < ps.size(); ++i) EXPECT_EQ(ps.rho[i], 2.5) << i;
+    }
+  }
+  for (Index i = 0; i < ps.size(); ++i) ps.rho[i] = 1.0;  // the field drifted; the layout did not
+  test::after_step(*st, ps, *t.search, t.ctx);
+  double largest = 0;
+  for (Index i = 0; i < ps.size(); ++i) {
+    EXPECT_NEAR(ps.rho[i], 2.5, 1e-14) << i;
+    largest = std::max(largest, std::abs(ps.rho[i] - 1));
+  }
+  const auto stats = st->statistics();
+  EXPECT_EQ(stats.at("density_summation_calls"), 2.0);
+  EXPECT_EQ(stats.at("density_summation_max_relative_change"), largest);
+  EXPECT_EQ(ps.x, before.x);
 }
 
 }  // namespace

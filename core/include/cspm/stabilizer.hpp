@@ -31,7 +31,8 @@ class Stabilizer {
   /// in ps behind n_owned, no pair through a plate.
   virtual std::optional<NeighbourRequest> step_neighbours() const { return std::nullopt; }
   /// Corrects the state of the owned particles after a completed step; nb is the set
-  /// step_neighbours asked for (else empty).
+  /// step_neighbours asked for (else empty). It may change v, rho and u: after the
+  /// stabilizers the core computes p, c and h again from rho and u (EOS, h law).
   virtual void after_step(Particles<Dim>& /*ps*/, const Neighbours<Dim>& /*nb*/,
                           const StepContext<Dim>& /*ctx*/) {}
   /// Corrects the initial state (before the first step).
