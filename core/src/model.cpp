@@ -30,7 +30,7 @@ ParamList simulation_params() {
   p.string("smoothing_length", "variable",
            "variable: h = h0 (rho0/rho)^(1/D) (METHOD.md section 6); constant: h = h0")
       .choices({"variable", "constant"});
-  p.integer("max_steps", 100000000, "Stop (as failed) after this many steps").min(1);
+  p.integer("max_steps", 100000000, "Stop after this many steps (status max_steps, exit 6)").min(1);
   p.string(
        "mirror_ghosts", "auto",
        "Mirror ghost particles behind walls, seen as neighbours (docs/user/models.md): on, off, "
