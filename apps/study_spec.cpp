@@ -44,8 +44,7 @@ std::vector<std::string> split_bar(const std::string& text) {
 
 std::string fail_choice(const std::string& what, const std::string& word,
                         const std::vector<std::string>& valid) {
-  std::string msg =
-      "unknown " + what + " '" + word + "'. Valid " + what + "s are: (" + join(valid) + ")";
+  std::string msg = "unknown " + what + " '" + word + "'. Valid choices: (" + join(valid) + ")";
   const auto near = closest_match(word, valid);
   if (!near.empty()) msg += ". Did you mean '" + near + "'?";
   return msg;
@@ -64,9 +63,16 @@ void check_set(const Deck& f, const std::string& sec, const std::string& key,
 
 Axis read_axis(const Deck& f, const std::string& name) {
   const std::string sec = "axis." + name;
-  if (!f.has_section(sec))
-    throw InputError(f.where("study", "axes") + ": axis '" + name + "' has no [" + sec +
-                     "] section");
+  if (!f.has_section(sec)) {
+    std::vector<std::string> axes;  // the [axis.NAME] sections the file has
+    for (const auto& s : f.sections())
+      if (s.rfind("axis.", 0) == 0) axes.push_back(s.substr(5));
+    std::string msg = f.where("study", "axes") + ": axis '" + name + "' has no [" + sec +
+                      "] section. The file's axes: (" + join(axes) + ")";
+    const auto near = closest_match(name, axes);
+    if (!near.empty()) msg += ". Did you mean '" + near + "'?";
+    throw InputError(msg);
+  }
   Axis a{name, {}, {}};
   const auto keys = f.keys(sec);
   const bool plain = std::find(keys.begin(), keys.end(), "key") != keys.end() ||

@@ -194,10 +194,13 @@ Settings read_settings(const Deck& deck, internal::OrderedJson* resolved) {
   const Params sim = read("simulation", simulation_params());
   s.dimension = int(sim.integer("dimension"));
   s.t_end = sim.real("t_end");
-  if (sim.given("dt") == sim.given("cfl"))
+  if (sim.given("dt") && sim.given("cfl"))  // both places named: one may be a --set
+    throw InputError(deck.where("simulation", "dt") + " and " + deck.where("simulation", "cfl") +
+                     ": give exactly one of 'dt' (fixed step) or 'cfl' (adaptive step); "
+                     "--set simulation.dt= (or simulation.cfl=) removes the deck's");
+  if (!sim.given("dt") && !sim.given("cfl"))
     throw InputError(deck.where("simulation") +
-                     ": give exactly one of 'dt' (fixed step) or "
-                     "'cfl' (adaptive step)");
+                     ": give one of 'dt' (fixed step) or 'cfl' (adaptive step)");
   s.max_steps = sim.integer("max_steps");
   if (sim.given("dt")) {
     s.dt = sim.real("dt");
@@ -244,8 +247,9 @@ Settings read_settings(const Deck& deck, internal::OrderedJson* resolved) {
   const auto late = std::remove_if(s.output_times.begin(), s.output_times.end(),
                                    [&](double t) { return t > s.t_end * (1 - 1e-12); });
   if (late != s.output_times.end())
-    spdlog::warn("{}: {} output time(s) at or after t_end = {} ignored",
-                 deck.where("output", "times"), s.output_times.end() - late, s.t_end);
+    s.warnings.push_back(fmt::format("{}: {} output time(s) at or after t_end = {:g} ignored",
+                                     deck.where("output", "times"), s.output_times.end() - late,
+                                     s.t_end));
   s.output_times.erase(late, s.output_times.end());
   s.output_times.push_back(s.t_end);
   std::sort(s.output_times.begin(), s.output_times.end());
@@ -270,6 +274,7 @@ template <int Dim>
 Model<Dim> Model<Dim>::build(const Deck& deck) {
   Model m;
   m.settings = read_settings(deck, &m.resolved);
+  for (const auto& w : m.settings.warnings) spdlog::warn("{}", w);  // once, here
   std::set<std::string> known{"simulation", "output",      "verify",     "monitor",
                               "plugins",    "stabilizers", "boundaries", "postprocessors"};
   for (const auto& f : kFamilies) known.insert(f.section);

@@ -27,6 +27,7 @@ struct UsedPlugin {
 };
 
 struct Settings {
+  std::vector<std::string> warnings;  // about the deck, logged by Model::build (read twice)
   int dimension = 1;
   double t_end = 0;
   std::optional<double> dt, cfl;

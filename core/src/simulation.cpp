@@ -66,6 +66,7 @@ class Simulation {
     // before the symmetry cut, so that a kept particle has the id it has in a full run.
     ps_.id = Ids::LinSpaced(ps_.size(), 0, std::int64_t(ps_.size()) - 1);
     symmetry_ = cut_to_symmetry(deck_, ps_, setup_.walls, wall_treatments_);
+    check_gas_in_front(deck_, ps_, setup_.walls);
     if (!symmetry_.planes.empty()) {
       // A symmetry plane is its ghosts: they are made even where the walls have none.
       if (!s_.mirror_ghosts)
@@ -711,8 +712,9 @@ std::string check_deck(const Deck& deck) {
     Simulation<decltype(dim)::value> sim(deck, RunOptions{});
     const double steps = sim.estimated_steps();
     return std::to_string(sim.particles()) + " particles in " + std::to_string(dim()) +
-           "D, t_end = " + std::to_string(s.t_end) + ", " + (s.dt ? "" : "about ") +
-           fmt::format("{:.3g}", steps) + " steps\n" + sim.walls_text();
+           "D, t_end = " + fmt::format("{:g}", s.t_end) + ", " + (s.dt ? "" : "about ") +
+           (steps < 1e7 ? fmt::format("{:.0f}", steps) : fmt::format("{:.3g}", steps)) +
+           " steps\n" + sim.walls_text();
   });
 }
 

@@ -218,6 +218,30 @@ std::vector<std::vector<std::string>> apply_wall_sections(
 }
 
 template <int Dim>
+void check_gas_in_front(const Deck& deck, const Particles<Dim>& ps,
+                        const std::vector<Wall<Dim>>& walls) {
+  for (const Wall<Dim>& w : walls) {
+    if (w.two_sided) continue;
+    Index behind = 0, first = -1;
+    for (Index i = 0; i < ps.n_owned; ++i)
+      if (w.distance(ps.x.col(i), 0) < 0 && w.covers(ps.x.col(i), 0)) {
+        if (behind++ == 0) first = i;
+      }
+    if (behind == 0) continue;
+    const std::string section = kPrefix + w.name;
+    std::ostringstream msg;
+    msg.precision(6);
+    msg << (deck.has_section(section) ? deck.where(section) : deck.where("scene", "type")) << ": "
+        << behind << " of the scene's " << ps.n_owned << " particles start behind wall '" << w.name
+        << "' (the first at (";
+    for (int d = 0; d < Dim; ++d) msg << (d ? ", " : "") << ps.x(d, first);
+    msg << ")): the gas must be on the side its normal points to; move the wall, turn its "
+           "normal round, or make it two_sided = true";
+    throw InputError(msg.str());
+  }
+}
+
+template <int Dim>
 std::string describe_walls(const std::vector<Wall<Dim>>& walls,
                            const std::vector<std::vector<std::string>>& treatments, bool ghosts) {
   std::ostringstream s;
@@ -265,6 +289,9 @@ template std::vector<std::vector<std::string>> apply_wall_sections(const Deck&,
 template std::vector<std::vector<std::string>> apply_wall_sections(const Deck&,
                                                                    std::vector<Wall<3>>&,
                                                                    const std::vector<std::string>&);
+template void check_gas_in_front(const Deck&, const Particles<1>&, const std::vector<Wall<1>>&);
+template void check_gas_in_front(const Deck&, const Particles<2>&, const std::vector<Wall<2>>&);
+template void check_gas_in_front(const Deck&, const Particles<3>&, const std::vector<Wall<3>>&);
 template std::string describe_walls(const std::vector<Wall<1>>&,
                                     const std::vector<std::vector<std::string>>&, bool);
 template std::string describe_walls(const std::vector<Wall<2>>&,

@@ -49,7 +49,7 @@ class Constant : public WallMotion<Dim> {
   std::string describe() const override {
     if (velocity_.isZero() || (std::isinf(start_) && !on_shock_)) return "constant: at rest";
     return "constant: moves at " + motion::text<Dim>(velocity_) + " m/s from " +
-           (std::isfinite(start_) ? "t = " + std::to_string(start_) + " s"
+           (std::isfinite(start_) ? "t = " + motion::text(start_) + " s"
                                   : std::string("the shock's arrival"));
   }
   double shock_trigger() const override { return on_shock_ && std::isinf(start_) ? ratio_ : 0; }

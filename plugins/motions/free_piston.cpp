@@ -38,9 +38,9 @@ class FreePiston : public WallMotion<Dim> {
     return g.v0 + (t - g.t0) * g.a;
   }
   std::string describe() const override {
-    return "free_piston: mass " + std::to_string(mass_) + " kg/m^2 per unit area, pushed by the " +
-           "gas from t = " + std::to_string(release_) + " s, back pressure " +
-           std::to_string(back_) + " Pa";
+    return "free_piston: mass " + motion::text(mass_) + " kg/m^2 per unit area, pushed by the " +
+           "gas from t = " + motion::text(release_) + " s, back pressure " + motion::text(back_) +
+           " Pa";
   }
   bool coupled() const override { return true; }
 

@@ -33,9 +33,9 @@ class Harmonic : public WallMotion<Dim> {
     return t > t0_ ? Vec<Dim>(a_ * omega_ * std::sin(omega_ * (t - t0_))) : Vec<Dim>::Zero();
   }
   std::string describe() const override {
-    return "harmonic: a (1 - cos(2 pi f (t - " + std::to_string(t0_) +
+    return "harmonic: a (1 - cos(2 pi f (t - " + motion::text(t0_) +
            "))), a = " + motion::text<Dim>(a_) +
-           " m, f = " + std::to_string(omega_ / (2 * std::numbers::pi)) + " Hz";
+           " m, f = " + motion::text(omega_ / (2 * std::numbers::pi)) + " Hz";
   }
 
  private:

@@ -39,7 +39,7 @@ class Table : public WallMotion<Dim> {
     for (std::size_t k = 1; k < times_.size(); ++k)
       if (!(times_[k] >= times_[k - 1]))
         throw InputError("times: row " + std::to_string(k + 1) + "'s time " +
-                         std::to_string(times_[k]) + " is before the row above's");
+                         motion::text(times_[k]) + " is before the row above's");
     // The shift at each row: the integral of the linear velocity, segment by segment.
     s_.assign(times_.size(), Vec<Dim>::Zero());
     for (std::size_t k = 1; k < times_.size(); ++k)
@@ -63,8 +63,8 @@ class Table : public WallMotion<Dim> {
   }
   std::string describe() const override {
     return "table: " + std::to_string(times_.size()) +
-           " rows from t = " + std::to_string(times_.front()) + " s to " +
-           std::to_string(times_.back()) + " s, then " + motion::text<Dim>(v_.back()) + " m/s";
+           " rows from t = " + motion::text(times_.front()) + " s to " +
+           motion::text(times_.back()) + " s, then " + motion::text<Dim>(v_.back()) + " m/s";
   }
   std::optional<UniformMotion<Dim>> uniform() const override {
     for (const auto& v : v_)

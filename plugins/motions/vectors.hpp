@@ -31,6 +31,14 @@ Vec<Dim> vector(const Params& p, const std::string& key) {
   return vectors<Dim>(p.reals(key), key, 1)[0];
 }
 
+/// A number as text, 6 significant digits (`0.25`, not std::to_string's `0.250000`).
+inline std::string text(double x) {
+  std::ostringstream o;
+  o.precision(6);
+  o << x;
+  return o.str();
+}
+
 template <int Dim>
 std::string text(const Vec<Dim>& v) {
   std::ostringstream o;

@@ -134,7 +134,8 @@ TEST(Study, BadStudyFilesAreClearErrors) {
   };
   fails(tiny_study("jobs = 2"), "tiny.ini:5: [study] jobs: unknown key of [study] 'jobs'");
   fails(tiny_study("exclude = methd=none"), "Did you mean 'method'?");
-  fails(tiny_study("exclude = method=nne"), "Valid value of axis methods are: (cspm-av, none)");
+  fails(tiny_study("exclude = method=nne"),
+        "unknown value of axis method 'nne'. Valid choices: (cspm-av, none)");
   fails(tiny_study() + "[charts]\nkinds = paretto\n", "Did you mean 'pareto'?");
   // The error columns are the postprocessors' study columns, from the registry.
   fails(tiny_study() + "[charts]\nerror = l1_rh\n", "Did you mean 'l1_rho'?");

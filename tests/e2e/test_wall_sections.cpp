@@ -85,7 +85,7 @@ TEST(WallSections, BadValuesAreErrorsNamingTheKey) {
 TEST(WallSections, CheckListsEveryWallWithItsTreatments) {
   const std::string text = tube(
       "[wall.right]\ntreatments = none\nstart = 0.1\nvelocity = 0.5\n"
-      "[wall.stop]\npoint = 0.5\nnormal = -1\n");
+      "[wall.stop]\npoint = 0.5\nnormal = -1\ntwo_sided = true\n");
   const std::string out = check_deck(Deck::from_ini_text(text, "walls.ini"));
   EXPECT_NE(
       out.find(
@@ -96,10 +96,26 @@ TEST(WallSections, CheckListsEveryWallWithItsTreatments) {
   EXPECT_NE(
       out.find(
           "wall right: point (0.6), normal (-1), infinite, one-sided; constant: moves at (0.5) "
-          "m/s from t = 0.100000 s; mirror ghosts on; probed; treatments none"),
+          "m/s from t = 0.1 s; mirror ghosts on; probed; treatments none"),
       std::string::npos)
       << out;
-  EXPECT_NE(out.find("wall stop: point (0.5), normal (-1)"), std::string::npos) << out;
+  EXPECT_NE(out.find("wall stop: point (0.5), normal (-1), infinite, two-sided"), std::string::npos)
+      << out;
+}
+
+// A one-sided wall with gas behind it is an error of the deck, found by cspm check (before, the
+// run's first check found it as a particle that "went through" the wall).
+TEST(WallSections, GasBehindAOneSidedWallIsAnError) {
+  const std::string text = tube("[wall.stop]\npoint = 0.5\nnormal = -1\n");
+  try {
+    (void)check_deck(Deck::from_ini_text(text, "walls.ini"));
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("walls.ini:"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("[wall.stop]: "), std::string::npos) << msg;
+    EXPECT_NE(msg.find("particles start behind wall 'stop'"), std::string::npos) << msg;
+  }
 }
 
 TEST(WallSections, ATreatmentActsOnlyOnTheWallsThatNameIt) {
