@@ -128,6 +128,31 @@ std::unique_ptr<Iface<Dim>> make(const Deck& deck, const std::string& section,
   }
 }
 
+/// An unknown section named like a plugin's or a wall's ([family.NAME]): the closest of the
+/// registered names of that family, or the closest family (`[wal.right]`: [wall.right]).
+void check_named_sections(const Deck& deck, const std::set<std::string>& known) {
+  const std::vector<std::string> families{"wall", "stabilizer", "boundary", "postprocessor"};
+  for (const auto& s : deck.sections()) {
+    const auto dot = s.find('.');
+    if (known.count(s) || dot == std::string::npos) continue;
+    const std::string family = s.substr(0, dot), name = s.substr(dot + 1);
+    if (std::find(families.begin(), families.end(), family) == families.end()) {
+      const std::string near = closest_match(family, families);
+      if (!near.empty())
+        throw InputError(deck.where(s) + ": unknown section [" + s + "]. Did you mean [" + near +
+                         "." + name + "]?");
+      continue;
+    }
+    if (family == "wall") continue;  // wall names are checked with the scene's walls
+    const auto valid = Registry::instance().names(family);
+    std::string msg = deck.where(s) + ": unknown section [" + s + "]: no " + family + " '" + name +
+                      "'. Valid " + family + " names: (" + join(valid) + ")";
+    const std::string near = closest_match(name, valid);
+    if (!near.empty()) msg += ". Did you mean [" + family + "." + near + "]?";
+    throw InputError(msg);
+  }
+}
+
 std::string type_of(const Deck& deck, const Family& f) {
   if (const auto t = deck.raw(f.section, "type")) return *t;
   if (!f.default_name && !deck.has_section(f.section)) {
@@ -331,6 +356,7 @@ Model<Dim> Model<Dim>::build(const Deck& deck) {
         known.insert(section);
       }
     }
+  check_named_sections(deck, known);
   deck.check_sections(known);
   return m;
 }
