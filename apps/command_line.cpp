@@ -70,12 +70,25 @@ std::vector<Command> commands(Values& v) {
     return c.back().own;
   };
   {
-    auto& d =
-        add("run", "DECK [--set section.key=value ...] [-o DIR] [--threads N] [--no-progress]",
-            "run a deck and write its output folder (docs/user/outputs.md)", "DECK", 1, 1);
+    auto& d = add("run",
+                  "DECK [--set section.key=value ...] [-o DIR | --restart DIR] [--threads N] "
+                  "[--no-progress]",
+                  "run a deck and write its output folder (docs/user/outputs.md)", "DECK", 1, 1);
     add_set(d, v);
     d.add_options()("output,o", po::value(&v.output_dir)->value_name("DIR"),
-                    "output folder (overrides [output] dir; default <deck name>_output)");
+                    "output folder (overrides [output] dir; default <deck name>_output)")(
+        "restart", po::value(&v.restart)->value_name("DIR"),
+        "continue the run of folder DIR from its checkpoint (DIR/checkpoint.cspm), writing on "
+        "into DIR; the deck must resolve to the same values");
+    add_threads(d, v);
+    d.add_options()("no-progress", po::bool_switch(&v.no_progress), "no progress lines");
+  }
+  {
+    auto& d = add("resume", "DIR [--set ...] [--threads N] [--no-progress]",
+                  "continue an interrupted or killed run from its folder's checkpoint, with\n"
+                  "  the deck it names (cspm run DECK --restart DIR; the same --set as then)",
+                  "run folder", 1, 1);
+    add_set(d, v);
     add_threads(d, v);
     d.add_options()("no-progress", po::bool_switch(&v.no_progress), "no progress lines");
   }

@@ -361,7 +361,8 @@ int main(int argc, char** argv) {
                               !v.no_charts};
       return cspm::study::run_study(spec, so);
     }
-    const cspm::Deck deck = cspm::Deck::load(file, v.sets);
+    const bool resume = cmd == "resume";  // its operand is the run folder
+    const cspm::Deck deck = cspm::Deck::load(resume ? cspm::checkpoint_deck(file) : file, v.sets);
     if (cmd == "check") {
       const std::string what = cspm::check_deck(deck);  // a summary line, then the walls
       const std::size_t eol = what.find('\n');
@@ -372,6 +373,7 @@ int main(int argc, char** argv) {
     if (cmd == "bench") return bench(deck, v.repeat, v.threads);
     cspm::RunOptions ro;
     ro.output_dir = v.output_dir;
+    ro.restart = resume ? file : v.restart;
     ro.progress = !v.no_progress;
     ro.threads = v.threads;
     ro.command.assign(argv, argv + argc);

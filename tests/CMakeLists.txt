@@ -86,6 +86,13 @@ add_test(NAME Install.OutOfTreePluginExample
           ${CMAKE_CURRENT_BINARY_DIR}/scratch/install)
 set_tests_properties(Install.OutOfTreePluginExample PROPERTIES TIMEOUT 300)
 
+# Checkpoint and restart: runs killed with SIGKILL at random moments and resumed end with the
+# files of an uninterrupted run, byte for byte; SIGTERM; bad checkpoints (docs/user/outputs.md).
+add_test(NAME Scripts.RestartAfterKill
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_restart.sh $<TARGET_FILE:cspm>
+          ${CMAKE_CURRENT_BINARY_DIR}/scratch/restart)
+set_tests_properties(Scripts.RestartAfterKill PROPERTIES TIMEOUT 120)
+
 # Plot script test: short runs plotted by share/scripts/plot_run.py (/usr/bin/python3 with numpy,
 # matplotlib, vtk); skipped (77) when those are missing.
 add_test(NAME Scripts.PlotRun

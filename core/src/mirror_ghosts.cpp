@@ -364,6 +364,16 @@ void MirrorGhosts<Dim>::PlateFilter::keep(Index i, const NeighbourIndex* js, Ind
 }
 
 template <int Dim>
+void MirrorGhosts<Dim>::state(StateArchive& a) {
+  a.value("ghosts.layout", layout_);
+  a.value("ghosts.rows_for", rows_for_);
+  a.value("ghosts.chosen_shifts", chosen_shifts_);
+  a.value("ghosts.source", source_);
+  a.value("ghosts.wall", wall_);
+  a.value("ghosts.mask", mask_);
+}
+
+template <int Dim>
 void WallNeighbours<Dim>::candidates(Particles<Dim>& ps, double t, double scale) {
   using Rows = typename MirrorGhosts<Dim>::Rows;
   const double support = kernel_.support();

@@ -66,6 +66,9 @@ class MirrorGhosts {
   bool renewed() const { return renewed_; }
   /// Changes whenever the rows (sources and walls) do: the point set's identity.
   long layout() const { return layout_; }
+  /// The rows and what they were chosen for, to or from a checkpoint (the rest is the last
+  /// append's, made again by the next).
+  void state(StateArchive& a);
 
   /// A two-sided (finite) wall is a solid plate inside the gas: particles on opposite faces do
   /// not interact. Without this the support (2h = 2.6 spacings) reaches through the plate and the
@@ -171,6 +174,11 @@ class WallNeighbours {
   /// pair data.
   void pairs(PairData what, NeighbourStore<Dim>& out);
   const VerletList<Dim>& verlet() const { return verlet_; }
+  /// The ghost rows and the Verlet list, to or from a checkpoint.
+  void state(StateArchive& a) {
+    ghosts_.state(a);
+    verlet_.state(a);
+  }
 
  private:
   MirrorGhosts<Dim> ghosts_;

@@ -50,6 +50,13 @@ ParamList output_params() {
   p.reals("times", "", "Output times [s] (t_end is always written)").min(0);
   p.optional_real("interval", "Write a frame every interval seconds").positive();
   p.boolean("frames", true, "Write particles.pvd and .vtu frames");
+  p.optional_real("checkpoint_interval",
+                  "Write a checkpoint (DIR/checkpoint.cspm, replacing the last) every interval "
+                  "seconds of simulated time; `cspm resume DIR` continues from it")
+      .positive();
+  p.optional_real("checkpoint_wall_minutes",
+                  "Write a checkpoint every this many minutes of wall-clock time (as well)")
+      .positive();
   p.string("encoding", "appended", "VTK encoding: appended (raw binary), binary (base64), ascii")
       .choices({"appended", "binary", "ascii"});
   std::vector<std::string> fields = frame_field_names();
@@ -257,6 +264,9 @@ Settings read_settings(const Deck& deck, internal::OrderedJson* resolved) {
   s.fields = out.strings("fields");
   if (std::find(s.fields.begin(), s.fields.end(), "all") != s.fields.end()) s.fields.clear();
   s.mirror_symmetry = out.boolean("mirror_symmetry");
+  if (out.given("checkpoint_interval")) s.checkpoint_interval = out.real("checkpoint_interval");
+  if (out.given("checkpoint_wall_minutes"))
+    s.checkpoint_wall_minutes = out.real("checkpoint_wall_minutes");
 
   s.window = read("verify", verify_params()).reals("window");
   if (!s.window.empty() && (s.window.size() != 2 || !(s.window[0] < s.window[1])))

@@ -42,6 +42,8 @@ struct Settings {
   std::string encoding;
   std::vector<std::string> fields;  // the frames' point data (frame_field_names())
   bool mirror_symmetry = false;     // frames and final.csv as the full field (symmetry planes)
+  std::optional<double> checkpoint_interval;      // simulated seconds between checkpoints
+  std::optional<double> checkpoint_wall_minutes;  // wall-clock minutes between checkpoints
   // [verify]
   std::vector<double> window;  // empty: automatic
   // [monitor]

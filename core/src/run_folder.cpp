@@ -19,20 +19,59 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// An earlier run's file: its summary, final state, frames, their collection, the walls, and
-/// the temporaries of a killed run (".NAME.tmp.*" of write_atomically, ".NAME.tmpPID" before).
-bool earlier_runs(const std::string& name) {
-  if (name == "summary.json" || name == "final.csv" || name == "particles.pvd" ||
-      name == "walls.vtu" || name == "walls.pvd")
-    return true;
-  if (name.rfind("particles_", 0) == 0 && fs::path(name).extension() == ".vtu") return true;
-  if (name.rfind("walls_", 0) == 0 && fs::path(name).extension() == ".vtu") return true;
-  return name.size() > 1 && name[0] == '.' && name.find(".tmp") != std::string::npos;
+/// The number NNNNN of a frame particles_NNNNN.vtu or walls_NNNNN.vtu, else -1.
+long frame_number(const std::string& name) {
+  const std::size_t stem = name.rfind("particles_", 0) == 0 ? 10
+                           : name.rfind("walls_", 0) == 0   ? 6
+                                                            : 0;
+  if (!stem || fs::path(name).extension() != ".vtu") return -1;
+  const std::string digits = name.substr(stem, name.size() - 4 - stem);
+  if (digits.empty() || digits.size() > 9 ||
+      digits.find_first_not_of("0123456789") != std::string::npos)
+    return -1;
+  return std::stol(digits);
+}
+
+/// An earlier run's file: its summary, final state, frames, their collection, the walls, its
+/// checkpoint, and the temporaries of a killed run (".NAME.tmp.*" of write_atomically,
+/// ".NAME.tmpPID" before). For a restart (frames_from >= 0), only the summary, the final state,
+/// the temporaries and the frames numbered frames_from or later.
+bool earlier_runs(const std::string& name, long frames_from) {
+  if (name == "summary.json" || name == "final.csv") return true;
+  if (name.size() > 1 && name[0] == '.' && name.find(".tmp") != std::string::npos) return true;
+  const long frame = frame_number(name);
+  if (frames_from >= 0) return frame >= frames_from;
+  return frame >= 0 || name == "particles.pvd" || name == "walls.vtu" || name == "walls.pvd" ||
+         name == "checkpoint.cspm";
+}
+
+/// Removes what earlier_runs names; says what, for the log ("" if nothing).
+std::string clear(const std::string& dir, long frames_from) {
+  int removed = 0, temps = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (!earlier_runs(name, frames_from) || e.is_directory(ec)) continue;
+    if (!fs::remove(e.path(), ec) || ec)
+      throw OutputError("cannot remove '" + e.path().string() +
+                        "' of an earlier run: " + ec.message());
+    ++(name[0] == '.' ? temps : removed);
+  }
+  std::string cleared;
+  if (removed)
+    cleared =
+        std::to_string(removed) +
+        (frames_from >= 0 ? " file(s) written after the checkpoint (summary, final state, frames)"
+                          : " file(s) of an earlier run (summary, final state, frames)");
+  if (temps)
+    cleared += (cleared.empty() ? "" : " and ") + std::to_string(temps) +
+               " temporary file(s) of a killed run";
+  return cleared;
 }
 
 }  // namespace
 
-RunFolder::RunFolder(const std::string& dir) {
+RunFolder::RunFolder(const std::string& dir, bool restart) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))
@@ -57,25 +96,15 @@ RunFolder::RunFolder(const std::string& dir) {
   }
   const std::string pid = std::to_string(::getpid()) + "\n";
   if (::ftruncate(fd_, 0) == 0) (void)!::write(fd_, pid.data(), pid.size());
-  int removed = 0, temps = 0;
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    const std::string name = e.path().filename().string();
-    if (!earlier_runs(name) || e.is_directory(ec)) continue;
-    if (!fs::remove(e.path(), ec) || ec)
-      throw OutputError("cannot remove '" + e.path().string() +
-                        "' of an earlier run: " + ec.message());
-    ++(name[0] == '.' ? temps : removed);
-  }
-  if (removed)
-    cleared_ =
-        std::to_string(removed) + " file(s) of an earlier run (summary, final state, frames)";
-  if (temps)
-    cleared_ += (cleared_.empty() ? "" : " and ") + std::to_string(temps) +
-                " temporary file(s) of a killed run";
+  if (!restart) cleared_ = clear(dir, -1);
 }
 
 RunFolder::~RunFolder() {
   if (fd_ >= 0) ::close(fd_);  // releases the lock; the file stays (removing it would race)
+}
+
+std::string clear_for_restart(const std::string& dir, std::size_t first_frame) {
+  return clear(dir, long(first_frame));
 }
 
 }  // namespace cspm

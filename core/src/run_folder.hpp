@@ -2,6 +2,7 @@
 // and cleared of an earlier run's summary, final state, frames and a killed run's temp files.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 namespace cspm {
@@ -10,7 +11,9 @@ class RunFolder {
  public:
   /// Creates `dir`, takes its lock (InputError if another run holds it: a folder holds one run)
   /// and removes what an earlier run left there, so nothing of it can pass for this run's.
-  explicit RunFolder(const std::string& dir);
+  /// `restart`: the run continues the one whose checkpoint is there: nothing is removed until
+  /// the checkpoint is checked (clear_for_restart).
+  explicit RunFolder(const std::string& dir, bool restart = false);
   ~RunFolder();
   RunFolder(const RunFolder&) = delete;
   RunFolder& operator=(const RunFolder&) = delete;
@@ -22,5 +25,11 @@ class RunFolder {
   int fd_ = -1;  // the lock file, held (flock) until the run ends
   std::string cleared_;
 };
+
+/// What a restart removes once its checkpoint is checked: the summary and final state of the
+/// run it continues, the temporaries of a killed run, and the frames (particles_NNNNN.vtu,
+/// walls_NNNNN.vtu) numbered first_frame or later, which a run killed after its checkpoint wrote
+/// and the restart writes again. Says what, for the log ("" if nothing).
+std::string clear_for_restart(const std::string& dir, std::size_t first_frame);
 
 }  // namespace cspm

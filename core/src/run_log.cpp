@@ -9,12 +9,13 @@
 
 namespace cspm {
 
-RunLog::RunLog(const std::string& path)
+RunLog::RunLog(const std::string& path, bool append)
     : logger_(spdlog::default_logger()),
       level_(logger_->level()),
       flush_level_(logger_->flush_level()) {
-  // Truncated: a run folder used again holds this run's log only, as its frames are this run's.
-  sink_ = std::make_shared<spdlog::sinks::basic_file_sink_mt>(path, true);
+  // Truncated: a run folder used again holds this run's log only, as its frames are this run's
+  // (a restart continues the log of the run it continues).
+  sink_ = std::make_shared<spdlog::sinks::basic_file_sink_mt>(path, !append);
   sink_->set_level(spdlog::level::info);
   sink_->set_formatter(std::make_unique<spdlog::pattern_formatter>("%Y-%m-%dT%H:%M:%S.%eZ %l %v",
                                                                    spdlog::pattern_time_type::utc));

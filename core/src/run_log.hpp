@@ -15,7 +15,8 @@ namespace cspm {
 /// (truncated first), time-stamped in UTC; the terminal shows what it showed before.
 class RunLog {
  public:
-  explicit RunLog(const std::string& path);
+  /// append: continue the file (a restarted run), else start it empty.
+  explicit RunLog(const std::string& path, bool append = false);
   ~RunLog();
   RunLog(const RunLog&) = delete;
   RunLog& operator=(const RunLog&) = delete;

@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "checkpoint.hpp"
 #include "crash_report.hpp"
 #include "interrupt.hpp"
 #include "mirror_ghosts.hpp"
@@ -216,7 +217,9 @@ class Simulation {
   RunResult run() {
     const auto start = Clock::now();
     RunResult res;
-    res.output_dir = opts_.output_dir.empty() ? s_.output_dir : opts_.output_dir;
+    res.output_dir = !opts_.restart.empty()     ? opts_.restart
+                     : opts_.output_dir.empty() ? s_.output_dir
+                                                : opts_.output_dir;
     std::unique_ptr<VtkOutput<Dim>> vtk;
     if (opts_.write_output && s_.frames)
       vtk = std::make_unique<VtkOutput<Dim>>(res.output_dir, parse_vtk_encoding(s_.encoding),
@@ -241,6 +244,7 @@ class Simulation {
     if (auto bad = monitor.check(ps_, ps_.x, setup_.walls, 0.0, 0.0))
       throw InputError(deck_.path() + ": the initial state is invalid: " + bad->reason +
                        " at particle " + std::to_string(bad->particle));
+    const bool restarted = !opts_.restart.empty();
     auto write_frame = [&](double t) {
       const auto t0 = Clock::now();
       if (vtk) {
@@ -265,17 +269,69 @@ class Simulation {
     };
     std::optional<Stop> stop;  // interrupted, or max_steps reached: a result, not an error
     double dt = 0;
+    // Checkpoints: every checkpoint_interval of simulated time, every checkpoint_wall_minutes,
+    // and on an interrupt; each holds the state at the end of a step (the top of the loop).
+    double next_checkpoint = s_.checkpoint_interval ? *s_.checkpoint_interval : INFINITY;
+    const double wall_every =
+        s_.checkpoint_wall_minutes ? 60 * *s_.checkpoint_wall_minutes : INFINITY;
+    auto last_checkpoint = Clock::now();
+    const auto state = [&](StateArchive& a) {
+      a.value("t", t);
+      a.value("step", step);
+      a.value("next_out", next_out);
+      a.value("next_checkpoint", next_checkpoint);
+      this->state(a);
+      if (vtk) vtk->state(a);
+    };
+    const auto checkpoint = [&] {
+      if (!opts_.write_output) return;
+      const auto t0 = Clock::now();
+      StateArchive a;
+      CheckpointHeader h{CSPM_VERSION,
+                         fs::absolute(deck_.path()).string(),
+                         model_.resolved.dump(),
+                         deck_hash(model_.resolved.dump()),
+                         Dim,
+                         step,
+                         t};
+      h.state(a);
+      state(a);
+      write_checkpoint(res.output_dir, a);
+      last_checkpoint = Clock::now();
+      spdlog::info("checkpoint at step {} (t = {:.6g}): {}, {:.3g} MB in {:.3f} s", step, t,
+                   (fs::path(res.output_dir) / kCheckpointFile).string(), a.bytes().size() / 1e6,
+                   seconds_since(t0));
+      timer_.add("checkpoint", t0);
+    };
+    if (restarted) {
+      CheckpointHeader h;
+      StateArchive a = read_checkpoint(opts_.restart, h);
+      check_checkpoint(a, h, model_.resolved.dump(), Dim);
+      state(a);
+      if (!a.at_end())
+        throw InputError(a.where() + ": more state than this run has (another build wrote it)");
+      if (!s_.checkpoint_interval) next_checkpoint = INFINITY;
+      const std::string cleared = clear_for_restart(res.output_dir, vtk ? vtk->frames() : 0);
+      if (!cleared.empty()) spdlog::info("{}: removed {}", res.output_dir, cleared);
+      spdlog::info("restarted from {} at step {} (t = {:.6g})", a.where(), step, t);
+    }
     spdlog::info("running {} particles in {}D to t = {} ({} threads)", ps_.n_owned, Dim, s_.t_end,
                  omp_get_max_threads());
     try {
-      write_frame(0.0);
-      advance_walls(0.0);  // the gas's push from the start
+      if (!restarted) {
+        write_frame(0.0);
+        advance_walls(0.0);  // the gas's push from the start
+      }
       while (next_out < s_.output_times.size()) {
         CrashReport::at_step(step);
         if (const int sig = interrupt_signal()) {
+          checkpoint();  // before the closing frame and the postprocessors' finish
           stop = Stop{"interrupted", kExitInterrupted,
                       std::string(sig == SIGINT ? "SIGINT" : "SIGTERM") + " received after step " +
-                          std::to_string(step) + " (t = " + fmt::format("{:.6g}", t) + ")"};
+                          std::to_string(step) + " (t = " + fmt::format("{:.6g}", t) + ")" +
+                          (opts_.write_output ? "; checkpoint written, `cspm resume " +
+                                                    res.output_dir + "` continues the run"
+                                              : "")};
           break;
         }
         if (step >= s_.max_steps) {
@@ -344,6 +400,14 @@ class Simulation {
         }
         advance_walls(t);
         progress.update(step, t, dt);
+        if (next_out < s_.output_times.size() &&
+            (t >= next_checkpoint || seconds_since(last_checkpoint) >= wall_every)) {
+          if (t >= next_checkpoint) {
+            next_checkpoint += *s_.checkpoint_interval;
+            if (next_checkpoint <= t) next_checkpoint = t + *s_.checkpoint_interval;
+          }
+          checkpoint();
+        }
       }
     } catch (...) {
       // Whatever failed (a plugin may throw anything, an int too) is the run's error: the
@@ -386,6 +450,61 @@ class Simulation {
   }
 
  private:
+  /// The state between steps besides the time and the frames, to or from a checkpoint (state.hpp):
+  /// the particles, what the rates and the summary carry over, the neighbour lists (filtered in
+  /// the same order after a restart), each plugin's and each wall's motion law's state.
+  void state(StateArchive& a) {
+    a.value("particles.n_owned", ps_.n_owned);
+    a.matrix("particles.x", ps_.x);
+    a.matrix("particles.v", ps_.v);
+    for (auto [name, s] : {std::pair{"m", &ps_.m},
+                           {"rho", &ps_.rho},
+                           {"u", &ps_.u},
+                           {"p", &ps_.p},
+                           {"c", &ps_.c},
+                           {"h", &ps_.h}})
+      a.matrix(std::string("particles.") + name, *s);
+    a.matrix("particles.flags", ps_.flags);
+    a.matrix("particles.id", ps_.id);
+    std::size_t fields = ps_.fields.size();
+    a.value("particles.fields", fields);
+    auto field = ps_.fields.begin();
+    for (std::size_t k = 0; k < fields; ++k) {
+      std::string name = a.loading() ? "" : field->first;
+      a.value("field.name", name);
+      a.matrix("field." + name, a.loading() ? ps_.fields[name] : (field++)->second);
+    }
+    a.matrix("h0", h0_);
+    a.matrix("rho0", rho0_);
+    a.value("rate_evaluations", rate_evaluations_);
+    a.value("pair_entries", pair_entries_);
+    a.value("dt_min", dt_min_);
+    a.value("dt_max", dt_max_);
+    a.value("last_frame_time", last_frame_time_);
+    rate_search_->state(a);
+    for (auto& o : own_sets_) o.search->state(a);
+    const auto part = [&](const std::string& label, auto& plugin) {
+      std::string found = label;
+      a.value("plugin", found);
+      if (found != label)
+        throw InputError(a.where() + ": the state of " + found + " where this run has " + label);
+      plugin.state(a);
+    };
+    part("approximation", *model_.approximation);
+    part("integrator", *model_.integrator);
+    for (std::size_t k = 0; k < model_.stabilizers.size(); ++k)
+      part("stabilizer " + std::to_string(k), *model_.stabilizers[k]);
+    for (std::size_t k = 0; k < model_.boundaries.size(); ++k) {
+      part("boundary " + model_.boundary_names[k], *model_.boundaries[k]);
+      for (std::size_t e = 0; e < BoundaryTreatment<Dim>::kContactEvents; ++e)
+        a.value("contact_events", contact_counts_[k].n[e]);
+    }
+    for (std::size_t k = 0; k < model_.postprocessors.size(); ++k)
+      part("postprocessor " + std::to_string(k), *model_.postprocessors[k]);
+    for (auto& w : setup_.walls)
+      if (w.motion) part("motion of wall " + w.name, *w.motion);
+  }
+
   /// Walls waiting for the incident shock start moving at the end of the step in which a
   /// particle within 2h of them first exceeds their law's trigger ratio x its initial pressure.
   void start_walls(const Scalars& p_initial, double t) {
@@ -714,6 +833,12 @@ std::string check_deck(const Deck& deck) {
   });
 }
 
+std::string checkpoint_deck(const std::string& dir) {
+  CheckpointHeader h;
+  (void)read_checkpoint(dir, h);
+  return h.deck;
+}
+
 RunResult run_deck(const Deck& deck, const RunOptions& options) {
   load_plugins(deck);
   const Settings s = read_settings(deck);
@@ -727,10 +852,19 @@ RunResult run_deck(const Deck& deck, const RunOptions& options) {
   std::optional<RunLog> log;
   std::optional<CrashReport> crash;
   const InterruptGuard interrupts;  // SIGINT, SIGTERM: the loop ends the run as "interrupted"
+  const bool restart = !options.restart.empty();
+  if (restart && (!options.write_output ||
+                  (!options.output_dir.empty() && fs::path(options.output_dir) != options.restart)))
+    throw InputError("a restarted run writes into the folder it continues (" + options.restart +
+                     "), not into " + (options.write_output ? options.output_dir : "nothing"));
   if (options.write_output) {
-    const std::string dir = options.output_dir.empty() ? s.output_dir : options.output_dir;
-    folder.emplace(dir);  // locked and cleared before anything of this run is written
-    log.emplace((fs::path(dir) / "run.log").string());
+    const std::string dir = restart                      ? options.restart
+                            : options.output_dir.empty() ? s.output_dir
+                                                         : options.output_dir;
+    // Locked, and cleared before anything of this run is written (a restart clears only once
+    // its checkpoint is checked, and keeps the frames and the run.log it continues).
+    folder.emplace(dir, restart);
+    log.emplace((fs::path(dir) / "run.log").string(), restart);
     crash.emplace(dir, deck.path());  // a crash still leaves a summary.json saying so
     log->note("cspm " CSPM_VERSION " (plugin ABI " + std::to_string(CSPM_PLUGIN_ABI_VERSION) +
               ", " CSPM_BUILD_FLAVOUR ") on " + (info.host.empty() ? "?" : info.host) + ", " +

@@ -76,6 +76,17 @@ void VerletList<Dim>::prepare(NeighbourSearch<Dim>& search, const Points<Dim>& x
 }
 
 template <int Dim>
+void VerletList<Dim>::state(StateArchive& a) {
+  a.value("verlet.offset", candidates_.offset);
+  a.value("verlet.j", candidates_.j);
+  a.matrix("verlet.x0", x0_);
+  a.matrix("verlet.h0", h0_);
+  a.value("verlet.layout", layout_);
+  a.value("verlet.builds", builds_);
+  a.value("verlet.updates", updates_);
+}
+
+template <int Dim>
 void VerletList<Dim>::filter(const Points<Dim>& x, const Scalars& h, double support,
                              NeighbourStore<Dim>& out, const PairFilter* filter,
                              const Kernel<Dim>* kernel, PairData what) {

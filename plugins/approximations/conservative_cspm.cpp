@@ -96,6 +96,10 @@ class ConservativeCspm : public Approximation<Dim> {
     return {{"conservative_cspm_fallbacks_total", double(fallbacks_)},
             {"conservative_cspm_evaluations", double(calls_)}};
   }
+  void state(StateArchive& a) override {
+    a.value("fallbacks", fallbacks_);
+    a.value("calls", calls_);
+  }
 
  private:
   /// Inverse of M if its reciprocal condition number (infinity norm) is at least min_rcond.

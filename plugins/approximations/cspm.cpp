@@ -175,6 +175,11 @@ class Cspm : public Approximation<Dim> {
             {"cspm_fallbacks_max_per_evaluation", double(max_fallbacks_)},
             {"cspm_evaluations", double(calls_)}};
   }
+  void state(StateArchive& a) override {
+    a.value("fallbacks", fallbacks_);
+    a.value("max_fallbacks", max_fallbacks_);
+    a.value("calls", calls_);
+  }
 
  private:
   /// Inverse of M if its reciprocal condition number (infinity norm) is at least min_rcond:

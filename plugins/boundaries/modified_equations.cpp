@@ -68,6 +68,11 @@ class ModifiedEquations : public BoundaryTreatment<Dim> {
     impose_zero_normal_velocity(ps, contacts_, stats_);
   }
 
+  void state(StateArchive& a) override {
+    a.value("gradients_replaced", modified_);
+    a.value("corrected", stats_.corrected);
+    a.value("put_back", stats_.put_back);
+  }
   std::map<std::string, double> statistics() const override {
     auto s = stats_.as_map("modified_equations");
     s["modified_equations_gradients_replaced"] = modified_;

@@ -54,6 +54,7 @@ class Constant : public WallMotion<Dim> {
   }
   double shock_trigger() const override { return on_shock_ && std::isinf(start_) ? ratio_ : 0; }
   void start(double t) override { start_ = t; }
+  void state(StateArchive& a) override { a.value("start", start_); }  // set by the shock
   std::optional<UniformMotion<Dim>> uniform() const override {
     return UniformMotion<Dim>{velocity_, start_};
   }

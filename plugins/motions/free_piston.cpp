@@ -56,6 +56,25 @@ class FreePiston : public WallMotion<Dim> {
     rows_.push_back({load.t, next.s0, next.v0, front, back});
   }
 
+  void state(StateArchive& a) override {
+    for (Segment* g : {&previous_, &current_}) {
+      a.value("segment.t0", g->t0);
+      a.value("segment.s0", g->s0);
+      a.value("segment.v0", g->v0);
+      a.value("segment.a", g->a);
+    }
+    std::size_t n = rows_.size();
+    a.value("rows", n);
+    rows_.resize(n);
+    for (Row& r : rows_) {
+      a.value("row.t", r.t);
+      a.value("row.s", r.s);
+      a.value("row.v", r.v);
+      a.value("row.p_front", r.p_front);
+      a.value("row.p_back", r.p_back);
+    }
+  }
+
   void write(Json& wall, const std::string& output_dir) const override {
     const std::string file = "free_piston_" + wall["name"].string() + ".csv";
     std::string csv = "t";

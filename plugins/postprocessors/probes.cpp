@@ -248,6 +248,12 @@ class Probes : public Postprocessor<Dim> {
     last_t_ = t;
   }
 
+  void state(StateArchive& a) override {
+    a.value("times", times_);
+    a.value("values", values_);
+    a.value("last_t", last_t_);
+  }
+
   /// probes.csv: t, then per point k (in the order of `points`, then each line's) and field f
   /// the column f_k; "nan" where the point had no value.
   std::string csv() const {

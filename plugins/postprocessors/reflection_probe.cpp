@@ -125,6 +125,24 @@ class ReflectionProbe : public Postprocessor<Dim> {
     if (std::isnan(t2_)) t2_ = t;
   }
 
+  void state(StateArchive& a) override {
+    for (auto [name, v] : {std::pair{"p1", &p1_},
+                           {"p2", &p2_},
+                           {"t1", &t1_},
+                           {"t2", &t2_},
+                           {"p_wall_max", &p_wall_max_},
+                           {"p2_sum", &p2_sum_},
+                           {"p2_exact", &p2_exact_},
+                           {"reflected_speed", &reflected_speed_},
+                           {"wall_velocity", &wall_velocity_},
+                           {"wall_start", &wall_start_}})
+      a.value(name, *v);
+    for (auto [name, v] : {std::pair{"n1", &n1_}, {"n2", &n2_}, {"samples2", &samples2_}})
+      a.value(name, *v);
+    a.value("reflected", reflected_);
+    a.value("not_uniform", not_uniform_);
+  }
+
   void finish(const Particles<Dim>&, const std::vector<Wall<Dim>>&, double t_final) override {
     t_final_ = t_final;
   }

@@ -87,6 +87,14 @@ class WallPressure : public Postprocessor<Dim> {
     times_.push_back(t);
   }
 
+  void state(StateArchive& a) override {
+    a.value("times", times_);
+    a.value("p", p_);
+    a.value("peak", peak_);
+    a.value("peak_t", peak_t_);
+    a.value("peak_x", peak_x_);
+  }
+
   void write(Json& summary, const std::string& output_dir) const override {
     if (walls_.empty()) return;
     write_text_atomically((std::filesystem::path(output_dir) / "wall_pressure.csv").string(),

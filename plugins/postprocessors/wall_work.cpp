@@ -44,6 +44,11 @@ class WallWork : public Postprocessor<Dim> {
     }
   }
 
+  void state(StateArchive& a) override {
+    a.value("work", work_);
+    a.value("moved", moved_);
+  }
+
   void write(Json& summary, const std::string&) const override {
     Json* energy = summary.find("conservation") ? summary["conservation"].find("energy") : nullptr;
     if (!moved_ || !energy) return;

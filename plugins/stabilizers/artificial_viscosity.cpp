@@ -42,6 +42,7 @@ class ArtificialViscosity : public Stabilizer<Dim> {
     if (switch_.on()) switch_.advance(ps, ctx.dt);
   }
 
+  void state(StateArchive& a) override { switch_.state(a); }
   std::map<std::string, double> statistics() const override {
     std::map<std::string, double> s;
     switch_.statistics("artificial_viscosity", s);

@@ -71,6 +71,7 @@ class InitialSmoothing : public Stabilizer<Dim> {
     }
   }
 
+  void state(StateArchive& a) override { a.value("changed", changed_); }
   std::map<std::string, double> statistics() const override {
     return {{"initial_smoothing_particles", double(changed_)}};
   }

@@ -71,6 +71,7 @@ class ReconstructedViscosity : public Stabilizer<Dim> {
     if (switch_.on()) switch_.advance(ps, ctx.dt);
   }
 
+  void state(StateArchive& a) override { switch_.state(a); }
   std::map<std::string, double> statistics() const override {
     std::map<std::string, double> s;
     switch_.statistics("reconstructed_viscosity", s);

@@ -82,6 +82,12 @@ class VelocitySmoothing : public Stabilizer<Dim> {
     max_change_ = std::max(max_change_, max_change);
   }
 
+  void state(StateArchive& a) override {
+    a.value("calls", calls_);
+    a.value("particle_updates", particle_updates_);
+    a.value("neighbours", neighbours_);
+    a.value("max_change", max_change_);
+  }
   std::map<std::string, double> statistics() const override {
     return {{"velocity_smoothing_calls", double(calls_)},
             {"velocity_smoothing_mean_neighbours",

@@ -7,6 +7,7 @@
 #include <cspm/params.hpp>
 #include <cspm/particles.hpp>
 #include <cspm/rates.hpp>
+#include <cspm/state.hpp>
 #include <map>
 #include <string>
 #include <utility>
@@ -115,6 +116,14 @@ class ViscositySwitch {
     if (!on_) return;
     out[prefix + "_switch_mean_alpha"] = mean_;
     out[prefix + "_switch_max_alpha"] = max_;
+  }
+
+  /// What advance carries to the next step and to statistics (alpha itself is a particle field).
+  void state(StateArchive& a) {
+    a.matrix("switch.div_v", div_v_);
+    a.value("switch.recorded", recorded_);
+    a.value("switch.mean", mean_);
+    a.value("switch.max", max_);
   }
 
  private:

@@ -5,6 +5,7 @@
 #include <cspm/neighbours.hpp>
 #include <cspm/particles.hpp>
 #include <cspm/rates.hpp>
+#include <cspm/state.hpp>
 #include <map>
 #include <string>
 
@@ -18,6 +19,10 @@ class Approximation {
   virtual void gradients(const Particles<Dim>& ps, const Neighbours<Dim>& nb, Rates<Dim>& out) = 0;
   /// Counters reported in summary.json (e.g. singular-matrix fallbacks).
   virtual std::map<std::string, double> statistics() const { return {}; }
+  /// Its state between steps, for a checkpoint: reads or writes (a.loading()) every member a
+  /// later step, statistics() or the end of the run depends on, in one order both ways (state.hpp).
+  /// What the deck sets need not be: a restarted run builds the plugin from the same deck first.
+  virtual void state(StateArchive& /*a*/) {}
 };
 
 }  // namespace cspm

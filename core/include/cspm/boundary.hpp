@@ -6,6 +6,7 @@
 #include <cspm/neighbours.hpp>
 #include <cspm/particles.hpp>
 #include <cspm/rates.hpp>
+#include <cspm/state.hpp>
 #include <cspm/step_context.hpp>
 #include <cspm/wall_contact.hpp>
 #include <map>
@@ -40,6 +41,10 @@ class BoundaryTreatment {
   virtual std::vector<std::string> contact_events() const { return {}; }
   static constexpr std::size_t kContactEvents = 8;
   virtual std::map<std::string, double> statistics() const { return {}; }
+  /// Its state between steps, for a checkpoint: reads or writes (a.loading()) every member a
+  /// later step, statistics() or the end of the run depends on, in one order both ways (state.hpp).
+  /// What the deck sets need not be: a restarted run builds the plugin from the same deck first.
+  virtual void state(StateArchive& /*a*/) {}
 };
 
 }  // namespace cspm

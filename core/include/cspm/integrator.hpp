@@ -5,6 +5,7 @@
 #include <cspm/execution.hpp>
 #include <cspm/particles.hpp>
 #include <cspm/rates.hpp>
+#include <cspm/state.hpp>
 
 namespace cspm {
 
@@ -26,6 +27,10 @@ class Integrator {
   /// only particles [b, e) and entries [b, e) of your own buffers.
   virtual void stage(int k, double dt, const Rates<Dim>& rates, Particles<Dim>& ps, Index b,
                      Index e) = 0;
+  /// Its state between steps, for a checkpoint: reads or writes (a.loading()) every member a
+  /// later step, statistics() or the end of the run depends on, in one order both ways (state.hpp).
+  /// What the deck sets need not be: a restarted run builds the plugin from the same deck first.
+  virtual void state(StateArchive& /*a*/) {}
 };
 
 /// One step of `integrator` from the state ps, as the run takes it: for each stage, rates(ps,

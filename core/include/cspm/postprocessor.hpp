@@ -8,6 +8,7 @@
 #include <cspm/kernel.hpp>
 #include <cspm/particles.hpp>
 #include <cspm/scene.hpp>
+#include <cspm/state.hpp>
 #include <cspm/study_column.hpp>
 #include <cspm/wall.hpp>
 #include <map>
@@ -51,6 +52,10 @@ class Postprocessor {
   virtual void write(Json& /*summary*/, const std::string& /*output_dir*/) const {}
   /// Errors against an exact solution, printed by `cspm run` on its last line.
   virtual std::map<std::string, double> errors() const { return {}; }
+  /// Its state between steps, for a checkpoint: reads or writes (a.loading()) every member a
+  /// later step, finish, write or errors depends on, in one order both ways (state.hpp).
+  /// What the deck sets need not be: a restarted run builds the plugin from the same deck first.
+  virtual void state(StateArchive& /*a*/) {}
   // A plugin declares the columns it adds to study.csv with an optional
   //   static std::vector<StudyColumn> study_columns();
   // (like params()): every study has them, empty where a case has no such result.

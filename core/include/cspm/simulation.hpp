@@ -20,10 +20,13 @@ struct RunOptions {
   /// The command line that asked for the run, the program first (summary.json's run.command and
   /// run.log); empty for a run started otherwise.
   std::vector<std::string> command;
+  /// A run folder to continue from its checkpoint (DIR/checkpoint.cspm): the run then writes
+  /// into it (output_dir must be empty or the same), its frames and run.log continued.
+  std::string restart;
 };
 
 struct RunResult {
-  std::string status;  // completed | unstable | failed
+  std::string status;  // completed | unstable | failed | interrupted | max_steps
   int exit_code = 0;   // see errors.hpp
   std::string output_dir;
   std::string message;  // why it stopped, for unstable / failed
@@ -42,6 +45,9 @@ void load_plugins(const Deck& deck);
 /// Validates the whole deck (plugins, parameters, scene, walls) without running; returns a
 /// summary line, then one line per wall (geometry, motion, treatments). Throws InputError.
 std::string check_deck(const Deck& deck);
+/// The deck a run folder's checkpoint was written by (its path, for `cspm resume DIR`). Throws
+/// InputError if DIR has no readable checkpoint.
+std::string checkpoint_deck(const std::string& dir);
 /// Runs the deck. Throws InputError for bad input; an unstable run returns status "unstable".
 /// With write_output, the output folder gets run.log (the log at info level, from the moment
 /// the plugins are loaded and the core's settings read) besides the files of

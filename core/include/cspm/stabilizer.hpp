@@ -5,6 +5,7 @@
 #include <cspm/neighbours.hpp>
 #include <cspm/particles.hpp>
 #include <cspm/rates.hpp>
+#include <cspm/state.hpp>
 #include <cspm/step_context.hpp>
 #include <map>
 #include <optional>
@@ -37,6 +38,10 @@ class Stabilizer {
   /// Corrects the initial state (before the first step).
   virtual void initialize(Particles<Dim>& /*ps*/, const StepContext<Dim>& /*ctx*/) {}
   virtual std::map<std::string, double> statistics() const { return {}; }
+  /// Its state between steps, for a checkpoint: reads or writes (a.loading()) every member a
+  /// later step, statistics() or the end of the run depends on, in one order both ways (state.hpp).
+  /// What the deck sets need not be: a restarted run builds the plugin from the same deck first.
+  virtual void state(StateArchive& /*a*/) {}
 };
 
 }  // namespace cspm

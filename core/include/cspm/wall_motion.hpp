@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cspm/json.hpp>
+#include <cspm/state.hpp>
 #include <cspm/types.hpp>
 #include <limits>
 #include <optional>
@@ -64,6 +65,11 @@ class WallMotion {
   /// Adds its part to the wall's entry in summary.json's walls (`wall`, with its name) and
   /// writes its own files into output_dir, at the end of a run that writes files.
   virtual void write(Json& /*wall*/, const std::string& /*output_dir*/) const {}
+  /// Its state between steps, for a checkpoint: reads or writes (a.loading()) every member (a start
+  /// time, a coupled law's trajectory) a later step, shift, velocity or write depends on, in one
+  /// order both ways (state.hpp). What the deck sets need not be: a restarted run builds the plugin
+  /// from the same deck first.
+  virtual void state(StateArchive& /*a*/) {}
 };
 
 }  // namespace cspm

@@ -2,6 +2,7 @@
 // reused while no point has moved (or h grown) enough to bring a new pair within support * h_ij.
 #pragma once
 
+#include <cspm/state.hpp>
 #include <cspm_internal/neighbour_store.hpp>
 #include <memory>
 #include <vector>
@@ -53,6 +54,10 @@ class VerletList {
 
   long builds() const { return builds_; }
   long updates() const { return updates_; }
+  /// The candidates and what they were built at, and the counts, to or from a checkpoint: a
+  /// restarted run then filters the same candidates in the same order (a search again would
+  /// order them by the cells of other positions, and sums in another order round otherwise).
+  void state(StateArchive& a);
 
  private:
   NeighbourStore<Dim> candidates_;  // rows within support (1 + skin) h_ij at the last build

@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <cspm/particles.hpp>
+#include <cspm/state.hpp>
 #include <cspm/wall.hpp>
 #include <cstddef>
 #include <memory>
@@ -72,6 +73,13 @@ class VtkOutput {
   std::size_t frames() const { return times_.size(); }
 
   const std::string& dir() const { return dir_; }
+
+  /// The frames written so far, to or from a checkpoint: a restarted run numbers its frames on
+  /// and lists the earlier ones in its .pvd files (continued, not overwritten).
+  void state(StateArchive& a) {
+    a.value("frames.times", times_);
+    a.value("frames.walls", wall_frames_);
+  }
 
  private:
   void ensure_dir() const;

@@ -1,0 +1,136 @@
+// The checkpoint file (checkpoint.hpp): "CSPMCKPT", u32 format, u64 file size, the records of
+// state.hpp (header, then the run's state), u64 FNV-1a of everything before it; little-endian.
+#include "checkpoint.hpp"
+
+#include <fmt/format.h>
+
+#include <cspm/atomic_file.hpp>
+#include <cspm/errors.hpp>
+#include <cspm/version.hpp>
+#include <cspm_internal/json_text.hpp>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace cspm {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr char kMagic[8] = {'C', 'S', 'P', 'M', 'C', 'K', 'P', 'T'};
+constexpr std::uint32_t kFormat = 1;
+constexpr std::size_t kHead = sizeof kMagic + 4 + 8, kTail = 8;
+// The [output] keys that say when to write checkpoints, not what the run computes.
+constexpr const char* kCheckpointKeys[] = {"checkpoint_interval", "checkpoint_wall_minutes"};
+
+std::uint64_t fnv1a(const char* p, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t k = 0; k < n; ++k) h = (h ^ std::uint8_t(p[k])) * 1099511628211ull;
+  return h;
+}
+
+internal::OrderedJson without_checkpoint_keys(const std::string& resolved) {
+  internal::OrderedJson j = internal::OrderedJson::parse(resolved);
+  if (j.contains("output") && j["output"].is_object())
+    for (const char* k : kCheckpointKeys) j["output"].erase(k);
+  return j;
+}
+
+/// The first key whose value differs between two resolved decks: "[section] key: A here, B now".
+std::string first_difference(const std::string& then, const std::string& now) {
+  const internal::OrderedJson a = without_checkpoint_keys(then), b = without_checkpoint_keys(now);
+  const auto text = [](const internal::OrderedJson* v) { return v ? v->dump() : "(absent)"; };
+  for (const auto* x : {&a, &b})
+    for (const auto& [section, keys] : x->items()) {
+      const auto* other = x == &a ? &b : &a;
+      if (!other->contains(section))
+        return "[" + section + "] is " + (x == &a ? "in the checkpoint's deck only" : "new");
+      for (const auto& [key, value] : keys.items()) {
+        const auto& o = (*other)[section];
+        const internal::OrderedJson* ov = o.contains(key) ? &o[key] : nullptr;
+        if (ov && *ov == value) continue;
+        const internal::OrderedJson *was = x == &a ? &value : ov, *is = x == &a ? ov : &value;
+        return "[" + section + "] " + key + " = " + text(was) + " in the checkpoint, " + text(is) +
+               " now";
+      }
+    }
+  return "the resolved values differ";
+}
+
+}  // namespace
+
+void CheckpointHeader::state(StateArchive& a) {
+  a.value("cspm_version", version);
+  a.value("dimension", dimension);
+  a.value("deck", deck);
+  a.value("deck_resolved", resolved);
+  a.value("deck_hash", deck_hash);
+  a.value("step", step);
+  a.value("t", t);
+}
+
+std::string deck_hash(const std::string& resolved) {
+  const std::string text = without_checkpoint_keys(resolved).dump();
+  return fmt::format("{:016x}", fnv1a(text.data(), text.size()));
+}
+
+void write_checkpoint(const std::string& dir, const StateArchive& state) {
+  std::string out(kMagic, sizeof kMagic);
+  const std::uint64_t size = kHead + state.bytes().size() + kTail;
+  out.append(reinterpret_cast<const char*>(&kFormat), 4);
+  out.append(reinterpret_cast<const char*>(&size), 8);
+  out += state.bytes();
+  const std::uint64_t sum = fnv1a(out.data(), out.size());
+  out.append(reinterpret_cast<const char*>(&sum), 8);
+  write_text_atomically((fs::path(dir) / kCheckpointFile).string(), out);
+}
+
+StateArchive read_checkpoint(const std::string& dir, CheckpointHeader& h) {
+  const std::string file = (fs::path(dir) / kCheckpointFile).string();
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec))
+    throw InputError(file + ": no checkpoint (expected a folder of a run that wrote one: " +
+                     "[output] checkpoint_interval or checkpoint_wall_minutes, or an interrupt)");
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const std::string bytes = ss.str();
+  if (!in || bytes.size() < kHead + kTail || std::memcmp(bytes.data(), kMagic, sizeof kMagic))
+    throw InputError(file + ": not a cspm checkpoint (" + std::to_string(bytes.size()) +
+                     " bytes, expected the header CSPMCKPT)");
+  std::uint32_t format = 0;
+  std::uint64_t size = 0, sum = 0;
+  std::memcpy(&format, bytes.data() + sizeof kMagic, 4);
+  std::memcpy(&size, bytes.data() + sizeof kMagic + 4, 8);
+  if (format != kFormat)
+    throw InputError(file + ": checkpoint format " + std::to_string(format) +
+                     ", this cspm reads format " + std::to_string(kFormat));
+  if (size != bytes.size())
+    throw InputError(file + ": the checkpoint is " + std::to_string(bytes.size()) +
+                     " bytes, its header says " + std::to_string(size) + " (truncated or damaged)");
+  std::memcpy(&sum, bytes.data() + bytes.size() - kTail, 8);
+  if (sum != fnv1a(bytes.data(), bytes.size() - kTail))
+    throw InputError(file + ": the checkpoint's checksum does not match its content (damaged)");
+  StateArchive a(bytes.substr(kHead, bytes.size() - kHead - kTail), file);
+  h.state(a);
+  return a;
+}
+
+void check_checkpoint(const StateArchive& a, const CheckpointHeader& h, const std::string& resolved,
+                      long dimension) {
+  if (h.version != CSPM_VERSION)
+    throw InputError(a.where() + ": written by cspm " + h.version + ", this is cspm " CSPM_VERSION +
+                     "; a checkpoint is read by the version that wrote it");
+  if (h.dimension != dimension)
+    throw InputError(a.where() + ": a " + std::to_string(h.dimension) +
+                     "D run's checkpoint, the deck is " + std::to_string(dimension) + "D");
+  if (h.deck_hash != deck_hash(resolved))
+    throw InputError(a.where() +
+                     ": the deck differs from the one the checkpoint was written with ('" + h.deck +
+                     "', hash " + h.deck_hash + ", now " + deck_hash(resolved) +
+                     "): " + first_difference(h.resolved, resolved));
+}
+
+}  // namespace cspm
