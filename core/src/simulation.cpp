@@ -853,8 +853,11 @@ RunResult run_deck(const Deck& deck, const RunOptions& options) {
   std::optional<CrashReport> crash;
   const InterruptGuard interrupts;  // SIGINT, SIGTERM: the loop ends the run as "interrupted"
   const bool restart = !options.restart.empty();
+  const auto same = [](const std::string& a, const std::string& b) {
+    return fs::weakly_canonical(fs::absolute(a)) == fs::weakly_canonical(fs::absolute(b));
+  };
   if (restart && (!options.write_output ||
-                  (!options.output_dir.empty() && fs::path(options.output_dir) != options.restart)))
+                  (!options.output_dir.empty() && !same(options.output_dir, options.restart))))
     throw InputError("a restarted run writes into the folder it continues (" + options.restart +
                      "), not into " + (options.write_output ? options.output_dir : "nothing"));
   if (options.write_output) {

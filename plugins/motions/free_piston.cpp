@@ -63,16 +63,13 @@ class FreePiston : public WallMotion<Dim> {
       a.value("segment.v0", g->v0);
       a.value("segment.a", g->a);
     }
-    std::size_t n = rows_.size();
-    a.value("rows", n);
-    rows_.resize(n);
-    for (Row& r : rows_) {
+    a.each("rows", rows_, [&](Row& r) {
       a.value("row.t", r.t);
       a.value("row.s", r.s);
       a.value("row.v", r.v);
       a.value("row.p_front", r.p_front);
       a.value("row.p_back", r.p_back);
-    }
+    });
   }
 
   void write(Json& wall, const std::string& output_dir) const override {

@@ -84,10 +84,7 @@ class ShockRadius : public Postprocessor<Dim> {
   }
 
   void state(StateArchive& a) override {
-    std::size_t n = samples_.size();
-    a.value("samples", n);
-    samples_.resize(n);
-    for (Sample& s : samples_) {
+    a.each("samples", samples_, [&](Sample& s) {
       a.value("sample.t", s.t);
       a.value("sample.r_ref", s.r_ref);
       a.value("sample.p_ambient", s.p_ambient);
@@ -95,7 +92,7 @@ class ShockRadius : public Postprocessor<Dim> {
       a.value("sample.p_rel_error", s.p_rel_error);
       a.value("sample.rho_rel_error", s.rho_rel_error);
       a.value("sample.particles_x", s.particles_x);
-    }
+    });
   }
 
   void write(Json& summary, const std::string&) const override {

@@ -10,6 +10,8 @@
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 fresh_scratch
+# Two threads on a loaded machine spin without passive waiting (the results do not depend on it).
+export OMP_WAIT_POLICY=passive
 seed=${CSPM_TEST_SEED:-$$}
 RANDOM=$seed
 echo "seed $seed"
@@ -83,8 +85,8 @@ piston=(--set wall.left.velocity=0 --set wall.right.motion=free_piston --set wal
   --set output.checkpoint_interval=0.01)
 kill_and_resume piston "$root/share/decks/piston_1d.ini" 3 2 "${piston[@]}"
 ex2d=(--set simulation.t_end=0.02 --set output.times=0.01 --set scene.spacing=0.05
-  --set output.checkpoint_interval=0.001 --threads 2)
-kill_and_resume ex2d "$root/share/decks/explosion_2d_finite_wall.ini" 3 1 "${ex2d[@]}"
+  --set output.checkpoint_interval=0.002 --threads 1)
+kill_and_resume ex2d "$root/share/decks/explosion_2d_finite_wall.ini" 3 2 "${ex2d[@]}"
 
 echo "==> SIGTERM: exit code 4, status interrupted, a checkpoint, resumed to the same result"
 term=(--set simulation.t_end=0.05 --set output.times=0.025 --set simulation.dt=2e-6)

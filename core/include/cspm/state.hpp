@@ -22,7 +22,8 @@ namespace cspm {
 ///
 /// Supported: arithmetic values, std::string, fixed-size Eigen matrices of double (Vec, Mat),
 /// contiguous containers of arithmetic values or of those matrices (std::vector), dynamic Eigen
-/// vectors and matrices with fixed rows (Scalars, Points), and std::map<std::string, double>.
+/// vectors and matrices with fixed rows (Scalars, Points), std::map<std::string, double>, and
+/// (each) std::vectors of structs.
 class StateArchive {
  public:
   /// An empty archive to write into.
@@ -59,6 +60,14 @@ class StateArchive {
     if (n % per) mismatch(name, "a multiple of " + std::to_string(per) + " values");
     if (loading_) c.resize(n / per);
     data(c.data(), n * sizeof(E));
+  }
+  /// A std::vector of structs: its size, then describe(element) for each (resized on load).
+  template <class T, class A, class F>
+  void each(const std::string& name, std::vector<T, A>& c, F&& describe) {
+    std::size_t n = c.size();
+    value(name, n);
+    if (loading_) c.resize(n);
+    for (T& e : c) describe(e);
   }
   /// A dynamic Eigen vector or a matrix with fixed rows (Scalars, Points, Ids), resized on load.
   template <class M>
