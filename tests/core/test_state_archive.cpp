@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cspm/errors.hpp>
+#include <cspm/particles.hpp>
 #include <cspm/state.hpp>
 #include <cspm/types.hpp>
 #include <cstring>

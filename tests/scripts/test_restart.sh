@@ -2,9 +2,9 @@
 # Checkpoint and restart (docs/user/outputs.md "Checkpoints"): runs killed with SIGKILL at a random
 # moment, then resumed (several kills per run), end with the files of an uninterrupted run, byte
 # for byte: final.csv, summary.json without its timings and run facts, the .pvd files, the
-# frames and the CSV series; for a 1D tube, a free piston (a motion law with state) and a 2D
-# explosion against a finite wall. Also: SIGTERM (exit 4, status interrupted, a checkpoint),
-# a changed deck, a truncated checkpoint, no checkpoint.
+# frames and the CSV series; for a 1D tube, a free piston (a motion law with state), a wall set
+# moving by the shock and a 2D explosion against a finite wall. Also: SIGTERM (exit 4, status
+# interrupted, a checkpoint), a changed deck, a truncated checkpoint, no checkpoint.
 # Usage: test_restart.sh <cspm program> <scratch folder>. The delays come from $RANDOM, seeded
 # by $CSPM_TEST_SEED if set (printed, to replay a failure).
 set -euo pipefail
@@ -42,8 +42,9 @@ if a != b:
 EOF
 }
 
-# kill_and_resume NAME DECK KILLS THREADS ARGS...: the uninterrupted run, then one killed KILLS
-# times (at a random moment after a checkpoint exists) and resumed (on THREADS threads) each time.
+# kill_and_resume NAME DECK KILLS THREADS ARGS...: the uninterrupted run, then one killed up to
+# KILLS times (each at a random moment after a checkpoint exists) and resumed (on THREADS
+# threads) each time; again with shorter delays while no kill came before the run's end.
 kill_and_resume() {
   local name=$1 deck=$2 kills=$3 threads=$4
   shift 4
@@ -52,50 +53,60 @@ kill_and_resume() {
   "$cspm" run "$deck" -o "$ref" --no-progress "$@" >"$scratch/$name.ref.log" 2>&1 ||
     fail "$name: the uninterrupted run failed: $(tail -3 "$scratch/$name.ref.log")"
   end=$(date +%s%N)
-  local ms=$(((end - start) / 1000000)) k=0 rc pid
-  local cmd=("$cspm" run "$deck" -o "$dir" --no-progress "$@")
-  while true; do
-    "${cmd[@]}" >>"$scratch/$name.log" 2>&1 &
-    pid=$!
-    if ((k < kills)); then
-      # A random moment of the run's remaining part, once its folder has a checkpoint.
-      while kill -0 $pid 2>/dev/null && [[ ! -f $dir/checkpoint.cspm ]]; do sleep 0.02; done
-      sleep "$(printf '0.%03d' $((RANDOM % (ms / (kills + 1) + 1))))"
-      kill -9 $pid 2>/dev/null || true
-    fi
-    rc=0
-    wait $pid || rc=$?
-    if ((rc == 0)); then break; fi
-    ((rc == 137)) || fail "$name: run ended with exit code $rc: $(tail -3 "$scratch/$name.log")"
-    k=$((k + 1))
-    echo "$name: killed (kill $k)"
-    cmd=("$cspm" resume "$dir" --no-progress --threads "$threads")
-    for a in "$@"; do [[ $a == --set || $a == *=* ]] && cmd+=("$a"); done
+  local bound=$(((end - start) / 1000000 / (kills + 1) + 1)) k=0 rc pid delay attempt
+  for attempt in 1 2 3 4 5 6; do
+    rm -rf "$dir"
+    local cmd=("$cspm" run "$deck" -o "$dir" --no-progress "$@")
+    k=0
+    while true; do
+      "${cmd[@]}" >>"$scratch/$name.log" 2>&1 &
+      pid=$!
+      if ((k < kills)); then
+        # A random moment of the run's remaining part, once its folder has a checkpoint.
+        while kill -0 $pid 2>/dev/null && [[ ! -f $dir/checkpoint.cspm ]]; do sleep 0.01; done
+        delay=$((RANDOM % bound))
+        sleep "$(printf '%d.%03d' $((delay / 1000)) $((delay % 1000)))"
+        kill -9 $pid 2>/dev/null || true
+      fi
+      rc=0
+      wait $pid || rc=$?
+      ((rc == 0)) && break
+      ((rc == 137)) || fail "$name: run ended with exit code $rc: $(tail -3 "$scratch/$name.log")"
+      k=$((k + 1))
+      cmd=("$cspm" resume "$dir" --no-progress --threads "$threads")
+      for a in "$@"; do [[ $a == --set || $a == *=* ]] && cmd+=("$a"); done
+    done
+    ((k > 0)) && break
+    bound=$((bound / 2 + 1))  # the run ended before its kill: kill sooner
   done
-  ((k > 0)) || echo "$name: every run finished before its kill (the test compared whole runs)"
+  ((k > 0)) || fail "$name: no kill came before the run's end in 6 attempts"
   compare_runs "$ref" "$dir"
-  echo "$name: $k kill(s), resumed, identical"
+  echo "$name: killed $k time(s) and resumed, identical to the uninterrupted run (at ${SECONDS} s)"
 }
 
 tube=(--set simulation.t_end=0.1 --set output.times="0.03 0.06" --set scene.particles=400
-  --set output.checkpoint_interval=0.004)
+  --set output.checkpoint_interval=0.01)
 kill_and_resume tube "$root/share/decks/shock_tube_1d.ini" 3 1 "${tube[@]}"
 piston=(--set wall.left.velocity=0 --set wall.right.motion=free_piston --set wall.right.mass=1
   --set simulation.t_end=0.3 --set output.times="0.1 0.2" --set scene.particles=400
-  --set output.checkpoint_interval=0.01)
+  --set output.checkpoint_interval=0.03)
 kill_and_resume piston "$root/share/decks/piston_1d.ini" 3 2 "${piston[@]}"
+# A wall that starts moving when the shock arrives (the constant law's start, reflection_probe).
+moving=(--set output.checkpoint_interval=0.06)
+kill_and_resume moving "$root/share/decks/shock_tube_1d_moving_wall_0p2.ini" 2 1 "${moving[@]}"
+grep -q "starts moving" "$scratch/moving.ref.log" || fail "moving: the wall never started moving"
 ex2d=(--set simulation.t_end=0.02 --set output.times=0.01 --set scene.spacing=0.05
-  --set output.checkpoint_interval=0.002 --threads 1)
+  --set output.checkpoint_interval=0.004 --threads 1)
 kill_and_resume ex2d "$root/share/decks/explosion_2d_finite_wall.ini" 3 2 "${ex2d[@]}"
 
 echo "==> SIGTERM: exit code 4, status interrupted, a checkpoint, resumed to the same result"
-term=(--set simulation.t_end=0.05 --set output.times=0.025 --set simulation.dt=2e-6)
+term=(--set simulation.t_end=0.05 --set output.times=0.025 --set simulation.dt=1e-5)
 dir=$scratch/term
 "$cspm" run "$root/share/decks/shock_tube_1d.ini" -o "$dir" --no-progress "${term[@]}" \
   >"$scratch/term.log" 2>&1 &
 pid=$!
 while kill -0 $pid 2>/dev/null && [[ ! -f $dir/particles_00000.vtu ]]; do sleep 0.01; done
-sleep 0.$((RANDOM % 5 + 1))
+sleep "$(printf "0.%02d" $((RANDOM % 20 + 5)))"
 kill -TERM $pid 2>/dev/null || true
 rc=0
 wait $pid || rc=$?
@@ -109,7 +120,7 @@ grep -q "checkpoint written, .cspm resume $dir. continues the run" "$scratch/ter
 "$cspm" run "$root/share/decks/shock_tube_1d.ini" -o "$scratch/term.ref" --no-progress \
   "${term[@]}" >/dev/null 2>&1 || fail "SIGTERM: the uninterrupted run failed"
 compare_runs "$scratch/term.ref" "$dir"
-echo "SIGTERM: exit 4, interrupted, resumed, identical"
+echo "SIGTERM: exit 4, interrupted, resumed, identical (at ${SECONDS} s)"
 
 echo "==> a changed deck, a truncated checkpoint, no checkpoint: clear errors (exit 2)"
 expect_error() {  # expect_error PATTERN COMMAND...
@@ -121,10 +132,10 @@ expect_error() {  # expect_error PATTERN COMMAND...
 }
 cp -r "$scratch/tube" "$scratch/bad"
 "$cspm" run "$root/share/decks/shock_tube_1d.ini" -o "$scratch/ck" --no-progress "${tube[@]}" \
-  --set simulation.t_end=0.01 >/dev/null 2>&1 || fail "a short run with a checkpoint failed"
+  --set simulation.t_end=0.03 >/dev/null 2>&1 || fail "a short run with a checkpoint failed"
 cp "$scratch/ck/checkpoint.cspm" "$scratch/bad/"
 expect_error "\[scene\] particles = \[400.0\] in the checkpoint, \[300.0\] now" \
-  "$cspm" resume "$scratch/bad" --no-progress "${tube[@]}" --set simulation.t_end=0.01 \
+  "$cspm" resume "$scratch/bad" --no-progress "${tube[@]}" --set simulation.t_end=0.03 \
   --set scene.particles=300
 [[ -f $scratch/bad/summary.json ]] || fail "a restart that failed its checks removed files"
 size=$(stat -c %s "$scratch/bad/checkpoint.cspm")
