@@ -47,8 +47,12 @@ std::string first_difference(const std::string& then, const std::string& now) {
       const auto* other = x == &a ? &b : &a;
       if (!other->contains(section))
         return "[" + section + "] is " + (x == &a ? "in the checkpoint's deck only" : "new");
+      const auto& o = (*other)[section];
+      if (o == keys) continue;
+      if (!o.is_object() || !keys.is_object())
+        return "[" + section + "] = " + (x == &a ? keys : o).dump() + " in the checkpoint, " +
+               (x == &a ? o : keys).dump() + " now";
       for (const auto& [key, value] : keys.items()) {
-        const auto& o = (*other)[section];
         const internal::OrderedJson* ov = o.contains(key) ? &o[key] : nullptr;
         if (ov && *ov == value) continue;
         const internal::OrderedJson *was = x == &a ? &value : ov, *is = x == &a ? ov : &value;

@@ -19,13 +19,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// The length of a frame's stem ("particles_", "walls_") if `name` is a frame's (.vtu), else 0.
+std::size_t frame_stem(const std::string& name) {
+  if (fs::path(name).extension() != ".vtu") return 0;
+  return name.rfind("particles_", 0) == 0 ? 10 : name.rfind("walls_", 0) == 0 ? 6 : 0;
+}
+
 /// The number NNNNN of a frame particles_NNNNN.vtu or walls_NNNNN.vtu, else -1.
 long frame_number(const std::string& name) {
-  const std::size_t stem = name.rfind("particles_", 0) == 0 ? 10
-                           : name.rfind("walls_", 0) == 0   ? 6
-                                                            : 0;
-  if (!stem || fs::path(name).extension() != ".vtu") return -1;
-  const std::string digits = name.substr(stem, name.size() - 4 - stem);
+  const std::size_t stem = frame_stem(name);
+  const std::string digits = stem ? name.substr(stem, name.size() - 4 - stem) : "";
   if (digits.empty() || digits.size() > 9 ||
       digits.find_first_not_of("0123456789") != std::string::npos)
     return -1;
@@ -39,10 +42,9 @@ long frame_number(const std::string& name) {
 bool earlier_runs(const std::string& name, long frames_from) {
   if (name == "summary.json" || name == "final.csv") return true;
   if (name.size() > 1 && name[0] == '.' && name.find(".tmp") != std::string::npos) return true;
-  const long frame = frame_number(name);
-  if (frames_from >= 0) return frame >= frames_from;
-  return frame >= 0 || name == "particles.pvd" || name == "walls.vtu" || name == "walls.pvd" ||
-         name == "checkpoint.cspm";
+  if (frames_from >= 0) return frame_number(name) >= frames_from;
+  return frame_stem(name) || name == "particles.pvd" || name == "walls.vtu" ||
+         name == "walls.pvd" || name == "checkpoint.cspm";
 }
 
 /// Removes what earlier_runs names; says what, for the log ("" if nothing).

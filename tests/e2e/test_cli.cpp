@@ -174,7 +174,7 @@ TEST(Cli, EachSubcommandRejectsTheOptionsItDoesNotTake) {
   EXPECT_EQ(cspm("run " + kDeck + " --jobs 2 -o " + dir + "/run", &out), 2) << out;
   EXPECT_TRUE(has(out,
                   "cspm run: unknown option '--jobs'. The options of cspm run are: (--set, "
-                  "-o/--output, --threads, --no-progress, -h/--help, --log-level, "
+                  "-o/--output, --restart, --threads, --no-progress, -h/--help, --log-level, "
                   "-q/--quiet, -v/--verbose). --jobs is an option of study"))
       << out;
   EXPECT_FALSE(std::filesystem::exists(dir + "/run")) << "the run ran";
@@ -199,7 +199,9 @@ TEST(Cli, EachSubcommandRejectsTheOptionsItDoesNotTake) {
                                     {study, "--repeat 2"},
                                     {"plugins", "--threads 2"},
                                     {"plugins", "--set kernel.type=wendland_c2"},
-                                    {"plugins", "--dry-run"}};
+                                    {"plugins", "--dry-run"},
+                                    {"resume " + dir, "-o " + dir},
+                                    {"resume " + dir, "--restart " + dir}};
   for (const auto& [command, option] : wrong) {
     const std::string name = command.substr(0, command.find(' '));
     const std::string flag = option.substr(0, option.find(' '));
@@ -211,9 +213,9 @@ TEST(Cli, EachSubcommandRejectsTheOptionsItDoesNotTake) {
   }
   // An option of other subcommands: the message names them.
   EXPECT_EQ(cspm("check " + kDeck + " --threads 2", &out), 2);
-  EXPECT_TRUE(has(out, "--threads is an option of run and bench")) << out;
+  EXPECT_TRUE(has(out, "--threads is an option of run, resume and bench")) << out;
   EXPECT_EQ(cspm(study + " --set a.b=c", &out), 2);
-  EXPECT_TRUE(has(out, "--set is an option of run, check and bench")) << out;
+  EXPECT_TRUE(has(out, "--set is an option of run, resume, check and bench")) << out;
   // `run --dry-run` is no dry run: it points to `cspm check`.
   EXPECT_EQ(cspm("run " + kDeck + " --dry-run -o " + dir + "/dry", &out), 2) << out;
   EXPECT_TRUE(has(out, "use `cspm check DECK`")) << out;

@@ -28,8 +28,8 @@ class Integrator {
   virtual void stage(int k, double dt, const Rates<Dim>& rates, Particles<Dim>& ps, Index b,
                      Index e) = 0;
   /// Its state between steps, for a checkpoint: reads or writes (a.loading()) every member a
-  /// later step, statistics() or the end of the run depends on, in one order both ways (state.hpp).
-  /// What the deck sets need not be: a restarted run builds the plugin from the same deck first.
+  /// later step depends on (a multistep scheme's earlier rates), in one order both ways
+  /// (state.hpp). What the deck sets need not be: a restarted run builds it from the same deck.
   virtual void state(StateArchive& /*a*/) {}
 };
 
