@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Checkpoint and restart (docs/user/outputs.md "Checkpoints"): runs killed with SIGKILL at a random
-# moment, then resumed (several kills per run), end with the files of an uninterrupted run, byte
-# for byte: final.csv, summary.json without its timings and run facts, the .pvd files, the
+# Checkpoint and restart (docs/user/outputs.md, "Checkpoints and restarts"): runs killed with
+# SIGKILL at random moments, then resumed (several kills per run), end with the files of an
+# uninterrupted run, byte for byte: final.csv, summary.json without its timings and run facts, the .pvd files, the
 # frames and the CSV series; for a 1D tube, a free piston (a motion law with state), a wall set
 # moving by the shock and a 2D explosion against a finite wall. Also: SIGTERM (exit 4, status
 # interrupted, a checkpoint), a changed deck, a truncated checkpoint, no checkpoint.
