@@ -74,6 +74,12 @@ class DensitySummation : public Stabilizer<Dim> {
     max_change_ = std::max(max_change_, change);
   }
 
+  void state(StateArchive& a) override {
+    a.value("steps", steps_);
+    a.value("calls", calls_);
+    a.value("max_change", max_change_);
+  }
+
   std::map<std::string, double> statistics() const override {
     return {{"density_summation_calls", double(calls_)},
             {"density_summation_max_relative_change", max_change_}};
