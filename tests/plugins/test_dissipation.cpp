@@ -1,11 +1,13 @@
 // Unit tests of the dissipation plugins of issue 29: artificial conductivity (METHOD.md Eq. C1-C3),
-// the reconstructed viscosity (Eq. R1-R4) and the Morris-Monaghan switch (Eq. S1-S3).
+// the reconstructed viscosity (Eq. R1-R4), the Morris-Monaghan switch (Eq. S1-S3) and the
+// Riemann-solver pair pressure (Eq. G1-G5, with its HLLC solver).
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cspm/approximation.hpp>
+#include <cspm/exact/riemann.hpp>
 #include <cspm/kernel.hpp>
 #include <cspm/neighbours.hpp>
 #include <cspm/stabilizer.hpp>
@@ -13,6 +15,7 @@
 #include <random>
 #include <string>
 
+#include "../../plugins/stabilizers/hllc.hpp"
 #include "support.hpp"
 
 namespace cspm {
@@ -406,6 +409,234 @@ TEST(ViscositySwitch, ConservesWithParticleAlphas) {
     EXPECT_LT(momentum.norm(), 1e-14 * momentum_scale);
     EXPECT_LT(std::abs(energy), 1e-14 * energy_scale);
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// riemann_solver (Eq. G1-G5) and its HLLC star state
+
+TEST(HllcStar, AgainstTheExactSolverOnToroTests) {
+  // Toro's five tests (Table 4.1, gamma = 1.4) and two weak jumps against the exact solver
+  // (cspm::exact, Toro ch. 4). HLLC's star state is an estimate, exact only for an isolated
+  // contact and (with exact wave speeds) an isolated shock: measured relative errors (p*, u*)
+  // Sod-like 1: -8.3 %, -34 %; 3 and 4 (pressure ratio 1e5): -14.2 %, -17.6 %; 5 (colliding
+  // shocks): -26.6 %, +11.3 %; 123 (two strong rarefactions, exact p* = 0.0019): 0, u* = 0 by
+  // symmetry. A pair of particles sees a jump of one spacing, where the estimate is second order:
+  // a 2 % jump in every variable gives 6e-9 and 4e-8 (compression: the shock estimate), 1.0e-4
+  // and 8.8e-4 (expansion: a rarefaction taken as a discontinuity, an error of the jump squared).
+  // The bounds are 1.2 x the measured, so a sign or factor error in a wave speed fails; 123's p*
+  // within 0.002 absolute. Exchanging the sides and negating u gives the same p* and -u* to
+  // round-off (the pair force's antisymmetry rests on it).
+  struct Case {
+    exact::GasState l, r;
+    double p_tol, u_tol;
+  };
+  const Case cases[] = {{{1.0, 0.0, 1.0}, {0.125, 0.0, 0.1}, 0.10, 0.41},
+                        {{1.0, -2.0, 0.4}, {1.0, 2.0, 0.4}, 0.002, 0.0},
+                        {{1.0, 0.0, 1000.0}, {1.0, 0.0, 0.01}, 0.17, 0.21},
+                        {{1.0, 0.0, 0.01}, {1.0, 0.0, 100.0}, 0.17, 0.21},
+                        {{5.99924, 19.5975, 460.894}, {5.99242, -6.19633, 46.0950}, 0.32, 0.14},
+                        {{1.0, 0.1, 1.0}, {0.98, 0.08, 0.98}, 1e-8, 5e-8},
+                        {{1.0, 0.08, 1.0}, {0.98, 0.1, 0.98}, 1.2e-4, 1.1e-3}};
+  const double gamma = 1.4;
+  for (const Case& k : cases) {
+    const exact::RiemannSolver ex(k.l, k.r, gamma);
+    const auto side = [gamma](const exact::GasState& g) {
+      return RiemannSide{g.rho, g.v, g.p, std::sqrt(gamma * g.p / g.rho), gamma};
+    };
+    const RiemannStar s = hllc_star(side(k.l), side(k.r));
+    SCOPED_TRACE("left p " + std::to_string(k.l.p) + ", right p " + std::to_string(k.r.p));
+    std::printf("HLLC p* %.6g (exact %.6g, %.2g), u* %.6g (exact %.6g, %.2g)\n", s.p, ex.star().p,
+                s.p / ex.star().p - 1, s.u, ex.star().v,
+                ex.star().v != 0 ? s.u / ex.star().v - 1 : 0.0);
+    if (k.u_tol > 0) {
+      EXPECT_NEAR(s.p, ex.star().p, k.p_tol * ex.star().p);
+      EXPECT_NEAR(s.u, ex.star().v, k.u_tol * std::abs(ex.star().v));
+    } else {  // the symmetric 123 problem: u* = 0 exactly, p* near vacuum
+      EXPECT_NEAR(s.p, ex.star().p, k.p_tol);
+      EXPECT_EQ(s.u, 0.0);
+    }
+    RiemannSide l = side(k.r), r = side(k.l);
+    l.u = -l.u;
+    r.u = -r.u;
+    const RiemannStar m = hllc_star(l, r);
+    EXPECT_NEAR(m.p, s.p, 1e-14 * s.p + 1e-300);
+    EXPECT_NEAR(m.u, -s.u, 1e-14 * (std::abs(s.u) + std::abs(k.l.v) + std::abs(k.r.v)));
+  }
+}
+
+/// |sum_i m_i dv_i| and |sum_i m_i (v_i . dv_i + du_i)|, each over the sum of its terms' sizes.
+template <int Dim>
+std::pair<double, double> imbalance(const Particles<Dim>& ps, const Rates<Dim>& r) {
+  Vec<Dim> momentum = Vec<Dim>::Zero();
+  double momentum_scale = 0, energy = 0, energy_scale = 0;
+  for (Index i = 0; i < ps.n_owned; ++i) {
+    momentum += ps.m[i] * r.dv.col(i);
+    momentum_scale += ps.m[i] * r.dv.col(i).norm();
+    const double work = ps.m[i] * ps.v.col(i).dot(r.dv.col(i));
+    energy += work + ps.m[i] * r.du[i];
+    energy_scale += std::abs(work) + std::abs(ps.m[i] * r.du[i]);
+  }
+  EXPECT_GT(momentum_scale, 0.0);
+  return {momentum.norm() / momentum_scale, std::abs(energy) / energy_scale};
+}
+
+/// A random gas with random gradients (large, so the limiter takes every branch: slopes of
+/// either sign, smaller and larger than the pair's differences).
+template <int Dim>
+RateCase<Dim> random_riemann_case(unsigned seed) {
+  RateCase<Dim> c(test::random_gas<Dim>(Dim == 1 ? 200 : Dim == 2 ? 400 : 600, seed));
+  std::mt19937 gen(seed + 1);
+  std::uniform_real_distribution<double> u(-30, 30);
+  for (auto& g : c.out.grad_v)
+    for (int k = 0; k < Dim * Dim; ++k) g.data()[k] = u(gen);
+  for (Index i = 0; i < c.ps.size(); ++i)
+    for (int d = 0; d < Dim; ++d) c.out.grad_p(d, i) = u(gen);
+  return c;
+}
+
+template <int Dim>
+void check_riemann_conserves() {
+  SCOPED_TRACE(std::to_string(Dim) + "D");
+  // p*_ij = p*_ji (the same problem seen from the other side), so the pair forces are
+  // antisymmetric and the heating balances their work (METHOD.md Eq. G5): momentum and energy
+  // to round-off, 1e-13 of the terms' magnitudes (a few ulps per term through HLLC, ~50 terms
+  // per row). First order, the default and every pair reconstructed.
+  RateCase<Dim> c = random_riemann_case<Dim>(31);
+  for (const char* params : {"", "slope_ratio = 0", "slope_ratio = 2\nreconstruct = all"}) {
+    SCOPED_TRACE(params);
+    const auto [momentum, energy] = imbalance(c.ps, c.with("riemann_solver", params));
+    EXPECT_LT(momentum, 1e-13);
+    EXPECT_LT(energy, 1e-13);
+  }
+}
+
+TEST(StabilizerRiemannSolver, ConservesMomentumAndEnergyOnAnyState) {
+  check_riemann_conserves<1>();
+  check_riemann_conserves<2>();
+  check_riemann_conserves<3>();
+}
+
+TEST(StabilizerRiemannSolver, GalileanInvariant) {
+  // A uniform velocity added to every particle changes no pair's differences, so p* and
+  // u* - v.e shift with it and dv, du stay: to round-off relative to the boost (1e-12 of the
+  // rates' scale, the velocities being ~10 x larger).
+  RateCase<2> c = random_riemann_case<2>(8);
+  const Rates<2> at_rest = c.with("riemann_solver");
+  const Vec<2> boost(7.0, -4.0);
+  for (Index i = 0; i < c.ps.size(); ++i) c.ps.v.col(i) += boost;
+  const Rates<2> moving = c.with("riemann_solver");
+  const double dv_scale = at_rest.dv.cwiseAbs().maxCoeff(),
+               du_scale = at_rest.du.cwiseAbs().maxCoeff();
+  ASSERT_GT(du_scale, 0.0);
+  EXPECT_LT((moving.dv - at_rest.dv).cwiseAbs().maxCoeff(), 1e-12 * dv_scale);
+  EXPECT_LT((moving.du - at_rest.du).cwiseAbs().maxCoeff(), 1e-12 * du_scale);
+}
+
+TEST(StabilizerRiemannSolver, UniformStateIsSteady) {
+  // Uniform rho, p, c and a uniform velocity on a jittered lattice (gradients from CSPM: all
+  // differences 0): every pair's problem has equal sides, and HLLC gives p* = p and u* = v.e
+  // exactly for them, so no force and no heating, bitwise.
+  auto ps = test::lattice<2>(16, 0.1, 1.3, 0.2, false, 9);
+  for (Index i = 0; i < ps.size(); ++i) {
+    ps.v.col(i) = Vec<2>(1.5, -0.5);
+    ps.p[i] = 2.0;
+    ps.c[i] = std::sqrt(1.4 * 2.0);
+  }
+  RateCase<2> c(ps);
+  c.gradients();
+  const Rates<2> r = c.with("riemann_solver");
+  EXPECT_EQ(r.dv.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(r.du.cwiseAbs().maxCoeff(), 0.0);
+}
+
+template <int Dim>
+void check_linear_field_is_not_dissipated(double jitter) {
+  SCOPED_TRACE(std::to_string(Dim) + "D, jitter " + std::to_string(jitter));
+  // A linear v (compression plus shear) and p with CSPM's exact gradients: each side's
+  // reconstruction reaches the midpoint value of the pair (the slope equals the difference,
+  // within the limiter's bound), so both sides are equal, p* = (p_i + p_j)/2, and the plugin
+  // adds nothing: to round-off, 1e-10 of the first-order (slope_ratio = 0) rates, which are
+  // O(1) (checked: the test can fail). Every pair approaches, so the default (separating pairs
+  // reconstructed) is the first-order solver itself there, bitwise; the same field reversed
+  // (an expansion) has every pair separating, and the default adds nothing to it.
+  RateCase<Dim> c = linear_compression<Dim>(jitter);
+  for (Index i = 0; i < c.ps.size(); ++i) {
+    c.ps.p[i] = 2.0 + 0.5 * c.ps.x(0, i);
+    c.ps.c[i] = std::sqrt(1.4 * c.ps.p[i] / c.ps.rho[i]);
+  }
+  c.gradients();
+  const Rates<Dim> first = c.with("riemann_solver", "slope_ratio = 0");
+  const Rates<Dim> second = c.with("riemann_solver", "reconstruct = all");
+  const double dv = first.dv.cwiseAbs().maxCoeff(), du = first.du.cwiseAbs().maxCoeff();
+  EXPECT_GT(du, 1e-2);
+  EXPECT_LT(second.dv.cwiseAbs().maxCoeff(), 1e-10 * dv);
+  EXPECT_LT(second.du.cwiseAbs().maxCoeff(), 1e-10 * du);
+  const Rates<Dim> by_default = c.with("riemann_solver");
+  EXPECT_EQ((by_default.dv - first.dv).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((by_default.du - first.du).cwiseAbs().maxCoeff(), 0.0);
+  c.ps.v = -c.ps.v;
+  c.gradients();
+  const Rates<Dim> expansion = c.with("riemann_solver");
+  EXPECT_LT(expansion.dv.cwiseAbs().maxCoeff(), 1e-10 * dv);
+  EXPECT_LT(expansion.du.cwiseAbs().maxCoeff(), 1e-10 * du);
+}
+
+TEST(StabilizerRiemannSolver, NoDissipationForLinearFields) {
+  check_linear_field_is_not_dissipated<1>(0.0);
+  check_linear_field_is_not_dissipated<1>(0.3);
+  check_linear_field_is_not_dissipated<2>(0.3);
+  check_linear_field_is_not_dissipated<3>(0.2);
+}
+
+TEST(StabilizerRiemannSolver, LimitedStatesByHand) {
+  // Two particles at x = 0 and 0.1 approaching (v = 1, -1), p = 1 and 0.5, rho = 1, c =
+  // sqrt(1.4 p): the pair's differences are du = -2, dp = -0.5 over r = 0.1. Particle 0's
+  // force is -2 w (p* - pbar) e / rho with w = V_1 e . grad_0 W_01 and e = +x, p* from HLLC
+  // between the reconstructed sides u_0 + L(s_0, du)/2, u_1 - L(s_1, du)/2 (p alike), s_k =
+  // 0.1 x the slope.
+  Particles<1> two;
+  two.resize(2);
+  two.x << 0.0, 0.1;
+  two.v << 1.0, -1.0;
+  two.m.setConstant(0.1);
+  two.rho.setConstant(1.0);
+  two.p << 1.0, 0.5;
+  for (Index i = 0; i < 2; ++i) two.c[i] = std::sqrt(1.4 * two.p[i]);
+  two.h.setConstant(0.1);
+  RateCase<1> c(two);
+  const double w = 0.1 * -c.kernel->dwdr(0.1, 0.1);  // V_1 |dW/dr|
+  auto force = [&](double s_u0, double s_u1, double s_p0, double s_p1) {
+    const RiemannStar st = hllc_star({1.0, 1.0 + s_u0 / 2, 1.0 + s_p0 / 2, two.c[0], 1.4},
+                                     {1.0, -1.0 - s_u1 / 2, 0.5 - s_p1 / 2, two.c[1], 1.4});
+    return -2 * w * (st.p - 0.75);
+  };
+  auto set = [&](double gu0, double gu1, double gp0, double gp1) {
+    c.out.grad_v[0](0, 0) = gu0;
+    c.out.grad_v[1](0, 0) = gu1;
+    c.out.grad_p(0, 0) = gp0;
+    c.out.grad_p(0, 1) = gp1;
+  };
+  const double first = c.with("riemann_solver", "slope_ratio = 0").dv(0, 0);
+  EXPECT_NEAR(first, force(0, 0, 0, 0), 1e-14 * std::abs(first));
+  EXPECT_LT(first, 0.0);  // the compression pushes particle 0 back
+  // Slopes of the differences' sign and smaller (|s| < |d|): taken as they are, for an
+  // approaching pair only with reconstruct = all (the default keeps it first order).
+  set(-5, -15, -2, -4);
+  EXPECT_EQ(c.with("riemann_solver").dv(0, 0), first);
+  const std::string all = "reconstruct = all";
+  EXPECT_NEAR(c.with("riemann_solver", all).dv(0, 0), force(-0.5, -1.5, -0.2, -0.4), 1e-13);
+  // Larger than theta |d|: cut to theta d, both sides at the pair's mean with theta = 1 (no
+  // force: the sides are equal), a quarter of the difference apart with theta = 0.5.
+  set(-50, -30, -20, -9);
+  EXPECT_NEAR(c.with("riemann_solver", all).dv(0, 0), 0.0, 1e-13);
+  EXPECT_NEAR(c.with("riemann_solver", all + "\nslope_ratio = 0.5").dv(0, 0),
+              force(-1.0, -1.0, -0.25, -0.25), 1e-13);
+  // An extremum at either particle (its slope against the pair's difference): that side stays
+  // first order; at both, the first-order force exactly.
+  set(5, -15, 2, -4);
+  EXPECT_NEAR(c.with("riemann_solver", all).dv(0, 0), force(0, -1.5, 0, -0.4), 1e-13);
+  set(5, 15, 2, 4);
+  EXPECT_EQ(c.with("riemann_solver", all).dv(0, 0), first);
 }
 
 }  // namespace
