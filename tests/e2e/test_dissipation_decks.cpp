@@ -1,5 +1,6 @@
 // End to end with issue 29's plugins (METHOD.md section 8) on the 1D tube: the shipped conductivity
-// and conservative decks' accuracy and energy balance, thread independence of the dissipation.
+// and conservative decks' accuracy and energy balance (the latter with the Riemann-solver pair
+// pressure too), thread independence of the dissipation.
 #include <gtest/gtest.h>
 
 #include <boost/property_tree/json_parser.hpp>
@@ -72,6 +73,27 @@ TEST(DissipationDecks, ConservativeDeckConservesEnergy) {
   EXPECT_LT(std::abs(drift), 1e-6);
   EXPECT_LE(e, 5.9e-3);
   EXPECT_EQ(s.get<double>("statistics.conservative_cspm_fallbacks_total"), 0.0);
+}
+
+TEST(DissipationDecks, RiemannSolverOnTheConservativeTubeMatchesItsValidation) {
+  // The conservative deck with the Riemann-solver pair pressure in place of the viscosity
+  // (METHOD.md section 8.5): 5.449e-3 measured at 400 particles (docs/validation/
+  // accuracy_tube.md; every pair reconstructed: 5.94e-3, first order: 9.65e-3). Bound 5.7e-3,
+  // 4.6 % above, below both of those; the energy drift is the integrator's (4.4e-8; the pair
+  // terms conserve, Eq. G5): bound 1e-6 as for the viscosity.
+  const std::string dir = test::scratch_dir("tube_riemann");
+  ASSERT_EQ(run("shock_tube_1d_conservative.ini", dir,
+                "--set 'stabilizers.list=initial_smoothing riemann_solver' --set output.times="),
+            0);
+  const auto s = summary(dir);
+  EXPECT_EQ(s.get<std::string>("status"), "completed");
+  const double drift = s.get<double>("conservation.energy.relative_drift");
+  const double e = s.get<double>("exact_riemann.mean_abs_error.rho");
+  std::printf(
+      "conservative_cspm + riemann_solver: energy drift %.3g, mean |rho - rho_exact| %.4g\n", drift,
+      e);
+  EXPECT_LE(e, 5.7e-3);
+  EXPECT_LT(std::abs(drift), 1e-6);
 }
 
 TEST(DissipationDecks, OneAndTwoThreadsGiveTheSameFile) {
