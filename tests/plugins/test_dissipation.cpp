@@ -517,9 +517,10 @@ TEST(StabilizerRiemannSolver, ConservesMomentumAndEnergyOnAnyState) {
 }
 
 TEST(StabilizerRiemannSolver, GalileanInvariant) {
-  // A uniform velocity added to every particle changes no pair's differences, so p* and
-  // u* - v.e shift with it and dv, du stay: to round-off relative to the boost (1e-12 of the
-  // rates' scale, the velocities being ~10 x larger).
+  // A uniform velocity added to every particle changes no pair's differences, so p* and the
+  // pair terms stay (HLLC's u* moves with the boost, and only differences of velocities enter
+  // p*): dv, du to round-off relative to the boost (1e-12 of the rates' scale, the velocities
+  // being ~10 x larger).
   RateCase<2> c = random_riemann_case<2>(8);
   const Rates<2> at_rest = c.with("riemann_solver");
   const Vec<2> boost(7.0, -4.0);
