@@ -589,6 +589,36 @@ TEST(StabilizerRiemannSolver, NoDissipationForLinearFields) {
   check_linear_field_is_not_dissipated<3>(0.2);
 }
 
+TEST(StabilizerRiemannSolver, GhostPairsAreFirstOrder) {
+  // A linear expansion (every pair separating, so reconstructed) in 1D whose last 5 rows are
+  // ghosts: their gradients are not read (garbage there changes no rate, bitwise) and their
+  // pairs keep the first-order solver's dissipation, at least a tenth of the first-order rate
+  // of the last owned particle (it has two ghost neighbours of its four), while a particle two
+  // supports away has none (1e-10 of the first-order rate, as for the linear fields).
+  RateCase<1> c = linear_compression<1>(0.0);
+  for (Index i = 0; i < c.ps.size(); ++i) {
+    c.ps.v.col(i) = -c.ps.v.col(i);
+    c.ps.p[i] = 2.0;
+    c.ps.c[i] = std::sqrt(1.4 * 2.0 / c.ps.rho[i]);
+  }
+  c.gradients();
+  c.ps.n_owned = c.ps.size() - 5;
+  const Index last = c.ps.n_owned - 1;
+  const Rates<1> first = c.with("riemann_solver", "slope_ratio = 0");
+  const Rates<1> rec = c.with("riemann_solver");
+  EXPECT_GT(rec.du[last], 0.1 * first.du[last]);
+  EXPECT_LT(std::abs(rec.du[last - 10]), 1e-10 * first.du[last - 10]);
+  for (Index g = c.ps.n_owned; g < c.ps.size(); ++g) {
+    c.out.grad_v[std::size_t(g)](0, 0) = 1e3;
+    c.out.grad_p(0, g) = -1e3;
+  }
+  const Rates<1> garbage = c.with("riemann_solver");
+  for (Index i = 0; i < c.ps.n_owned; ++i) {
+    EXPECT_EQ(garbage.dv(0, i), rec.dv(0, i));
+    EXPECT_EQ(garbage.du[i], rec.du[i]);
+  }
+}
+
 TEST(StabilizerRiemannSolver, LimitedStatesByHand) {
   // Two particles at x = 0 and 0.1 approaching (v = 1, -1), p = 1 and 0.5, rho = 1, c =
   // sqrt(1.4 p): the pair's differences are du = -2, dp = -0.5 over r = 0.1. Particle 0's
