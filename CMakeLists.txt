@@ -18,6 +18,19 @@ endif()
 set(CSPM_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address;undefined' or 'thread'")
 option(CSPM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CSPM_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks (cspm_microbench)" ON)
+# The libFuzzer target of the deck readers and validation (tests/fuzz, docs/developer/fuzzing.md):
+# clang only; builds the core, the plugins and the fuzzer, nothing else.
+option(CSPM_FUZZ "Build only the libFuzzer deck target (clang, with ASan and UBSan)" OFF)
+if(CSPM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CSPM_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  set(CSPM_SANITIZE "address;undefined" CACHE STRING "" FORCE)
+  set(CSPM_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+  set(CSPM_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
+  # Coverage for the fuzzer in the core and the plugins; the runtime is linked into the target.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 include(GNUInstallDirs)
 # The build tree mirrors the install tree, so the core finds its plugins the same way in both:
@@ -50,10 +63,16 @@ target_compile_options(cspm_warnings INTERFACE -Wall -Wextra $<$<BOOL:${CSPM_WER
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>
   # ... and -Wmaybe-uninitialized ones inside its own AVX-512 intrinsics, which Eigen's
   # reductions use under -march=native (GCC bug 105593, fixed in GCC 13).
-  $<$<AND:$<BOOL:${CSPM_NATIVE}>,$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-maybe-uninitialized>)
+  $<$<AND:$<BOOL:${CSPM_NATIVE}>,$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-maybe-uninitialized>
+  # Clang (the fuzzer's build): the monitor's '&' of booleans is deliberate (no branches), and
+  # the sanitizers' instrumentation keeps some '#pragma omp simd' loops scalar.
+  $<$<CXX_COMPILER_ID:Clang>:-Wno-bitwise-instead-of-logical -Wno-pass-failed>)
 if(CSPM_SANITIZE)
   string(REPLACE ";" "," _san "${CSPM_SANITIZE}")
   add_compile_options(-fsanitize=${_san} -fno-omit-frame-pointer -g)
+  if("undefined" IN_LIST CSPM_SANITIZE)  # a finding ends the process: the test or fuzzer fails
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
   add_link_options(-fsanitize=${_san})
   set(CSPM_BUILD_FLAVOUR "sanitize:${_san}")
 else()
@@ -62,7 +81,11 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(plugins)
-add_subdirectory(apps)
+if(CSPM_FUZZ)
+  add_subdirectory(tests/fuzz)
+else()
+  add_subdirectory(apps)
+endif()
 if(CSPM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -20,7 +20,9 @@ target_link_libraries(cspm_core
   PUBLIC Eigen3::Eigen Boost::headers spdlog::spdlog OpenMP::OpenMP_CXX
   PRIVATE cspm_warnings nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS}
           VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
-target_link_options(cspm_core PRIVATE -Wl,--no-undefined)
+if(NOT CSPM_FUZZ)  # the fuzzer's sanitizer and coverage runtimes are in its executable
+  target_link_options(cspm_core PRIVATE -Wl,--no-undefined)
+endif()
 # PUBLIC: plugins (in-tree and built against an installed cspm) get the same instruction set,
 # hence the same Eigen alignment, as the core they are loaded into. No contraction into FMA:
 # a loop's vector body and its scalar remainder would round differently, and results would

@@ -1,22 +1,31 @@
-# The GoogleTest suite (unit tests per plugin and core unit, end-to-end tests on the decks).
-# One executable; ctest sees every test case separately through gtest_discover_tests.
+# The GoogleTest suite: the unit tests (per plugin and core unit), labelled `unit`, and the
+# end-to-end tests on the decks, labelled `e2e`, in two executables, so that a sanitizer build
+# builds and runs only the first (with the corpus: ctest -L 'unit|hostile'). ctest sees every
+# test case separately through gtest_discover_tests.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
 file(GLOB_RECURSE CSPM_TEST_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/plugins/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.cpp)
-add_executable(cspm_tests ${CSPM_TEST_SOURCES} support.cpp)
-# The core's internal headers too (core/internal): the tests of its machinery need them.
-target_include_directories(cspm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-  ${PROJECT_SOURCE_DIR}/core/internal)
-target_link_libraries(cspm_tests PRIVATE cspm_core cspm_warnings GTest::gtest_main
-  VTK::CommonCore VTK::CommonDataModel VTK::IOXML nlohmann_json::nlohmann_json)
-target_compile_definitions(cspm_tests PRIVATE
-  CSPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CSPM_BINARY_DIR="${PROJECT_BINARY_DIR}"
-  CSPM_PROGRAM="$<TARGET_FILE:cspm>" CSPM_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures"
-  BOOST_BIND_GLOBAL_PLACEHOLDERS)  # property_tree includes the deprecated boost/bind.hpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/plugins/*.cpp)
+file(GLOB CSPM_E2E_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.cpp)
+add_library(cspm_test_support STATIC support.cpp)
+add_executable(cspm_tests ${CSPM_TEST_SOURCES})
+add_executable(cspm_e2e_tests ${CSPM_E2E_TEST_SOURCES})
+foreach(target cspm_test_support cspm_tests cspm_e2e_tests)
+  # The core's internal headers too (core/internal): the tests of its machinery need them.
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+    ${PROJECT_SOURCE_DIR}/core/internal)
+  target_link_libraries(${target} PRIVATE cspm_core cspm_warnings GTest::gtest_main
+    VTK::CommonCore VTK::CommonDataModel VTK::IOXML nlohmann_json::nlohmann_json)
+  target_compile_definitions(${target} PRIVATE
+    CSPM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CSPM_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    CSPM_PROGRAM="$<TARGET_FILE:cspm>" CSPM_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures"
+    BOOST_BIND_GLOBAL_PLACEHOLDERS)  # property_tree includes the deprecated boost/bind.hpp
+endforeach()
+target_link_libraries(cspm_tests PRIVATE cspm_test_support)
+target_link_libraries(cspm_e2e_tests PRIVATE cspm_test_support)
 add_dependencies(cspm_tests cspm)
+add_dependencies(cspm_e2e_tests cspm_tests)  # and so everything the unit tests need
 
 # Plugin libraries the tests need: a wrong ABI version, a valid library outside the default
 # folders, a stabilizer that checks the set-up's thread count. They are not in the plugin
@@ -77,7 +86,8 @@ endforeach()
 # No OMP_NUM_THREADS: runs pick their thread count from their size (ctest -j2 already fills the
 # cores); the thread-independence tests pass --threads explicitly.
 # A time limit per test: a thread that never wakes fails its test instead of holding the suite.
-gtest_discover_tests(cspm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(cspm_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS unit)
+gtest_discover_tests(cspm_e2e_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS e2e)
 
 # Install test: cmake --install to a scratch prefix, build the out-of-tree plugin example from
 # the installed share/cspm/examples/custom_motion against it, run its deck (tests/install/).

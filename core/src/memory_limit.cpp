@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cspm/errors.hpp>
 #include <cspm/memory_limit.hpp>
+#include <cspm_internal/memory_budget.hpp>
 
 namespace cspm {
 
@@ -21,9 +22,12 @@ double bytes_per_particle(int dim) {
   return dim == 1 ? 400 : dim == 2 ? 1000 : 1800;
 }
 
+double budget = 0;  // set_memory_budget's cap, 0: none
+
 double physical_memory() {
   const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
-  return pages > 0 && page > 0 ? double(pages) * double(page) : 0;
+  const double have = pages > 0 && page > 0 ? double(pages) * double(page) : 0;
+  return budget > 0 && (have <= 0 || budget < have) ? budget : have;
 }
 
 std::string gigabytes(double bytes) {
@@ -31,6 +35,10 @@ std::string gigabytes(double bytes) {
 }
 
 }  // namespace
+
+void internal::set_memory_budget(double bytes) {
+  budget = bytes;
+}
 
 void check_particle_count(double count, int dim, const std::string& where) {
   if (!std::isfinite(count) || count < 0)

@@ -31,6 +31,11 @@ if [[ $want != 1 ]] && grep -q "internal error:" out.txt; then
   echo "FAIL: an internal error for the user's input"
   fail=1
 fi
+# A sanitizer build's report (ASan, LSan, UBSan) fails the case whatever the exit code.
+if grep -qE "ERROR: (Address|Leak)Sanitizer|runtime error:" out.txt; then
+  echo "FAIL: a sanitizer finding"
+  fail=1
+fi
 output=$(<out.txt)
 fragments="$fragments ;; "
 while [[ $fragments == *" ;; "* ]]; do
