@@ -35,12 +35,22 @@ long frame_number(const std::string& name) {
   return std::stol(digits);
 }
 
-/// An earlier run's file: its summary, final state, frames, their collection, the walls, its
-/// checkpoint, and the temporaries of a killed run (".NAME.tmp.*" of write_atomically,
-/// ".NAME.tmpPID" before). For a restart (frames_from >= 0), only the summary, the final state,
-/// the temporaries and the frames numbered frames_from or later.
+/// Whether `name` is a file the shipped postprocessors and motion laws write at a run's end
+/// (docs/user/outputs.md); a third-party plugin's own files are not known here.
+bool plugin_output(const std::string& name) {
+  if (name == "exact.csv" || name == "probes.csv" || name == "wall_pressure.csv") return true;
+  const std::string stem = "free_piston_", ext = ".csv";
+  return name.size() > stem.size() + ext.size() && name.rfind(stem, 0) == 0 &&
+         name.compare(name.size() - ext.size(), ext.size(), ext) == 0;
+}
+
+/// An earlier run's file: its summary, final state, the shipped plugins' files, frames, their
+/// collection, the walls, its checkpoint, and the temporaries of a killed run (".NAME.tmp.*" of
+/// write_atomically, ".NAME.tmpPID" before). For a restart (frames_from >= 0), only the summary,
+/// the final state, the plugins' files (written again at the end), the temporaries and the
+/// frames numbered frames_from or later.
 bool earlier_runs(const std::string& name, long frames_from) {
-  if (name == "summary.json" || name == "final.csv") return true;
+  if (name == "summary.json" || name == "final.csv" || plugin_output(name)) return true;
   if (name.size() > 1 && name[0] == '.' && name.find(".tmp") != std::string::npos) return true;
   if (frames_from >= 0) return frame_number(name) >= frames_from;
   return frame_stem(name) || name == "particles.pvd" || name == "walls.vtu" ||

@@ -100,7 +100,7 @@ ex2d=(--set simulation.t_end=0.02 --set output.times=0.01 --set scene.spacing=0.
 kill_and_resume ex2d "$root/share/decks/explosion_2d_finite_wall.ini" 3 2 "${ex2d[@]}"
 
 echo "==> SIGTERM: exit code 4, status interrupted, a checkpoint, resumed to the same result"
-term=(--set simulation.t_end=0.05 --set output.times=0.025 --set simulation.dt=1e-5)
+term=(--set simulation.t_end=0.2 --set output.times=0.025 --set simulation.dt=1e-5)  # ~1 s: the signal comes within 0.25 s of the first frame
 dir=$scratch/term
 "$cspm" run "$root/share/decks/shock_tube_1d.ini" -o "$dir" --no-progress "${term[@]}" \
   >"$scratch/term.log" 2>&1 &
