@@ -21,6 +21,16 @@ bool valid_name(const std::string& s) {
   });
 }
 
+/// A point or vector as text, "(x, y)", 6 significant digits.
+template <int Dim>
+std::string vec(const Vec<Dim>& v) {
+  std::ostringstream o;
+  o.precision(6);
+  o << "(";
+  for (int d = 0; d < Dim; ++d) o << (d ? ", " : "") << v[d];
+  return o.str() + ")";
+}
+
 std::string list_text(const std::vector<std::string>& names) {
   std::string s;
   for (const auto& n : names) s += (s.empty() ? "" : " ") + n;
@@ -230,12 +240,10 @@ void check_gas_in_front(const Deck& deck, const Particles<Dim>& ps,
     if (behind == 0) continue;
     const std::string section = kPrefix + w.name;
     std::ostringstream msg;
-    msg.precision(6);
     msg << (deck.has_section(section) ? deck.where(section) : deck.where("scene", "type")) << ": "
         << behind << " of the scene's " << ps.n_owned << " particles start behind wall '" << w.name
-        << "' (the first at (";
-    for (int d = 0; d < Dim; ++d) msg << (d ? ", " : "") << ps.x(d, first);
-    msg << ")): the gas must be on the side its normal points to; move the wall, turn its "
+        << "' (the first at " << vec<Dim>(ps.x.col(first))
+        << "): the gas must be on the side its normal points to; move the wall, turn its "
            "normal round, or make it two_sided = true";
     throw InputError(msg.str());
   }
@@ -246,25 +254,18 @@ std::string describe_walls(const std::vector<Wall<Dim>>& walls,
                            const std::vector<std::vector<std::string>>& treatments, bool ghosts) {
   std::ostringstream s;
   s.precision(6);
-  const auto vec = [&](const Vec<Dim>& v) {
-    std::ostringstream o;
-    o.precision(6);
-    o << "(";
-    for (int d = 0; d < Dim; ++d) o << (d ? ", " : "") << v[d];
-    return o.str() + ")";
-  };
   for (std::size_t k = 0; k < walls.size(); ++k) {
     const Wall<Dim>& w = walls[k];
     if (w.symmetry) {
-      s << "wall " << w.name << ": symmetry plane through " << vec(w.point) << ", normal "
-        << vec(w.normal) << " (the gas in front kept, its mirror image behind); treatments "
+      s << "wall " << w.name << ": symmetry plane through " << vec<Dim>(w.point) << ", normal "
+        << vec<Dim>(w.normal) << " (the gas in front kept, its mirror image behind); treatments "
         << (treatments[k].empty() ? std::string("none") : "");
       for (std::size_t t = 0; t < treatments[k].size(); ++t)
         s << (t ? " " : "") << treatments[k][t];
       s << "\n";
       continue;
     }
-    s << "wall " << w.name << ": point " << vec(w.point) << ", normal " << vec(w.normal);
+    s << "wall " << w.name << ": point " << vec<Dim>(w.point) << ", normal " << vec<Dim>(w.normal);
     if (std::isinf(w.half_extent))
       s << ", infinite";
     else
