@@ -86,7 +86,8 @@ std::vector<Command> commands(Values& v) {
   {
     auto& d = add("resume", "DIR [--set ...] [--threads N] [--no-progress]",
                   "continue an interrupted or killed run from its folder's checkpoint, with\n"
-                  "  the deck it names (cspm run DECK --restart DIR; the same --set as then)",
+                  "  the deck and the --set it was run with (cspm run DECK --restart DIR); a\n"
+                  "  further --set may change the [output] checkpoint keys",
                   "run folder", 1, 1);
     add_set(d, v);
     add_threads(d, v);

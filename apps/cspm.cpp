@@ -362,7 +362,12 @@ int main(int argc, char** argv) {
       return cspm::study::run_study(spec, so);
     }
     const bool resume = cmd == "resume";  // its operand is the run folder
-    const cspm::Deck deck = cspm::Deck::load(resume ? cspm::checkpoint_deck(file) : file, v.sets);
+    const cspm::Deck deck = [&] {
+      if (!resume) return cspm::Deck::load(file, v.sets);
+      auto [path, sets] = cspm::checkpoint_deck(file);  // the run's --set, then today's
+      sets.insert(sets.end(), v.sets.begin(), v.sets.end());
+      return cspm::Deck::load(path, sets);
+    }();
     if (cmd == "check") {
       const std::string what = cspm::check_deck(deck);  // a summary line, then the walls
       const std::size_t eol = what.find('\n');

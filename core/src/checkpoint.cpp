@@ -73,6 +73,10 @@ void CheckpointHeader::state(StateArchive& a) {
   a.value("deck_hash", deck_hash);
   a.value("step", step);
   a.value("t", t);
+  std::size_t n = sets.size();
+  a.value("sets", n);
+  sets.resize(n);
+  for (auto& s : sets) a.value("set", s);
 }
 
 std::string deck_hash(const std::string& resolved) {

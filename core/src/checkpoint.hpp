@@ -5,6 +5,7 @@
 
 #include <cspm/state.hpp>
 #include <string>
+#include <vector>
 
 namespace cspm {
 
@@ -20,6 +21,7 @@ struct CheckpointHeader {
   long dimension = 0;
   long step = 0;
   double t = 0;
+  std::vector<std::string> sets;  // the deck's --set overrides, in order
   /// To or from the archive's first records.
   void state(StateArchive& a);
 };

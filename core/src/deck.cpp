@@ -305,6 +305,7 @@ Deck Deck::load(const std::string& path, const std::vector<std::string>& overrid
 }
 
 void Deck::apply_overrides(const std::vector<std::string>& overrides) {
+  overrides_.insert(overrides_.end(), overrides.begin(), overrides.end());
   for (const auto& o : overrides) {
     const auto eq = o.find('=');
     const std::string lhs = trim(o.substr(0, eq));

@@ -294,7 +294,8 @@ class Simulation {
                          deck_hash(model_.resolved.dump()),
                          Dim,
                          step,
-                         t};
+                         t,
+                         deck_.overrides()};
       h.state(a);
       state(a);
       write_checkpoint(res.output_dir, a);
@@ -837,10 +838,10 @@ std::string check_deck(const Deck& deck) {
   });
 }
 
-std::string checkpoint_deck(const std::string& dir) {
+CheckpointedDeck checkpoint_deck(const std::string& dir) {
   CheckpointHeader h;
   (void)read_checkpoint(dir, h);
-  return h.deck;
+  return {h.deck, h.sets};
 }
 
 RunResult run_deck(const Deck& deck, const RunOptions& options) {

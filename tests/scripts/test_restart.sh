@@ -73,8 +73,7 @@ kill_and_resume() {
       ((rc == 0)) && break
       ((rc == 137)) || fail "$name: run ended with exit code $rc: $(tail -3 "$scratch/$name.log")"
       k=$((k + 1))
-      cmd=("$cspm" resume "$dir" --no-progress --threads "$threads")
-      for a in "$@"; do [[ $a == --set || $a == *=* ]] && cmd+=("$a"); done
+      cmd=("$cspm" resume "$dir" --no-progress --threads "$threads")  # the --set are stored
     done
     ((k > 0)) && break
     bound=$((bound / 2 + 1))  # the run ended before its kill: kill sooner
@@ -115,7 +114,7 @@ grep -q '"status": "interrupted"' "$dir/summary.json" || fail "SIGTERM: summary 
 grep -q "checkpoint written, .cspm resume $dir. continues the run" "$scratch/term.log" ||
   fail "SIGTERM: the message does not say how to continue: $(tail -3 "$scratch/term.log")"
 [[ -f $dir/checkpoint.cspm ]] || fail "SIGTERM: no checkpoint"
-"$cspm" resume "$dir" --no-progress "${term[@]}" --threads 2 >>"$scratch/term.log" 2>&1 ||
+"$cspm" resume "$dir" --no-progress --threads 2 >>"$scratch/term.log" 2>&1 ||
   fail "SIGTERM: resume failed: $(tail -3 "$scratch/term.log")"
 "$cspm" run "$root/share/decks/shock_tube_1d.ini" -o "$scratch/term.ref" --no-progress \
   "${term[@]}" >/dev/null 2>&1 || fail "SIGTERM: the uninterrupted run failed"
@@ -135,8 +134,7 @@ cp -r "$scratch/tube" "$scratch/bad"
   --set simulation.t_end=0.03 >/dev/null 2>&1 || fail "a short run with a checkpoint failed"
 cp "$scratch/ck/checkpoint.cspm" "$scratch/bad/"
 expect_error "\[scene\] particles = \[400.0\] in the checkpoint, \[300.0\] now" \
-  "$cspm" resume "$scratch/bad" --no-progress "${tube[@]}" --set simulation.t_end=0.03 \
-  --set scene.particles=300
+  "$cspm" resume "$scratch/bad" --no-progress --set scene.particles=300
 [[ -f $scratch/bad/summary.json ]] || fail "a restart that failed its checks removed files"
 size=$(stat -c %s "$scratch/bad/checkpoint.cspm")
 truncate -s $((size / 2)) "$scratch/bad/checkpoint.cspm"

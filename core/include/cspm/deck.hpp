@@ -22,6 +22,8 @@ class Deck {
                             const std::vector<std::string>& overrides = {});
 
   const std::string& path() const { return path_; }
+  /// The overrides it was loaded with, in order (a checkpoint keeps them for `cspm resume`).
+  const std::vector<std::string>& overrides() const { return overrides_; }
   bool has_section(const std::string& section) const;
   bool has(const std::string& section, const std::string& key) const;
   /// Raw text of a key, if present.
@@ -49,6 +51,7 @@ class Deck {
   boost::property_tree::ptree tree_;               // section -> key -> value
   std::map<std::string, int> lines_;               // "section\x1fkey" -> line (0: unknown)
   std::map<std::string, std::string> overridden_;  // keys set on the command line
+  std::vector<std::string> overrides_;
   void apply_overrides(const std::vector<std::string>& overrides);
   const boost::property_tree::ptree* section_tree(const std::string& section) const;
 };

@@ -45,9 +45,14 @@ void load_plugins(const Deck& deck);
 /// Validates the whole deck (plugins, parameters, scene, walls) without running; returns a
 /// summary line, then one line per wall (geometry, motion, treatments). Throws InputError.
 std::string check_deck(const Deck& deck);
-/// The deck a run folder's checkpoint was written by (its path, for `cspm resume DIR`). Throws
-/// InputError if DIR has no readable checkpoint.
-std::string checkpoint_deck(const std::string& dir);
+/// The deck a run folder's checkpoint was written by, for `cspm resume DIR`: its path and the
+/// --set overrides it was run with.
+struct CheckpointedDeck {
+  std::string path;
+  std::vector<std::string> sets;
+};
+/// Throws InputError if DIR has no readable checkpoint.
+CheckpointedDeck checkpoint_deck(const std::string& dir);
 /// Runs the deck. Throws InputError for bad input; an unstable run returns status "unstable".
 /// With write_output, the output folder gets run.log (the log at info level, from the moment
 /// the plugins are loaded and the core's settings read) besides the files of
