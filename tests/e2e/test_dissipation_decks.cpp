@@ -1,10 +1,12 @@
 // End to end with issue 29's plugins (METHOD.md section 8) on the 1D tube: the shipped conductivity
 // and conservative decks' accuracy and energy balance (the latter with the Riemann-solver pair
-// pressure too), thread independence of the dissipation.
+// pressure too, and its own deck at 400 and 3200 particles), thread independence of the
+// dissipation.
 #include <gtest/gtest.h>
 
 #include <boost/property_tree/json_parser.hpp>
 #include <string>
+#include <utility>
 
 #include "support.hpp"
 
@@ -94,6 +96,31 @@ TEST(DissipationDecks, RiemannSolverOnTheConservativeTubeMatchesItsValidation) {
       e);
   EXPECT_LE(e, 5.7e-3);
   EXPECT_LT(std::abs(drift), 1e-6);
+}
+
+TEST(DissipationDecks, RiemannDeckMatchesItsValidationAt400And3200) {
+  // share/decks/shock_tube_1d_riemann.ini (docs/validation/accuracy_tube.md, "The start-up at
+  // the jump"): 4.41e-3 at 400 particles and 5.55e-4 at 3200 measured. Bounds 4.6e-3 and
+  // 5.8e-4, 4 % above: below the same scheme at the paper's h = 1.3 spacings (5.30e-3,
+  // 6.71e-4) and below the recommended shock_tube_1d.ini (5.39e-3, 8.88e-4), so a change that
+  // widens the start-up again fails. The energy drift is the integrator's (6e-8 to 2e-7):
+  // bound 1e-6 as for the other conservative decks.
+  for (const auto& [particles, bound] :
+       {std::pair<std::string, double>{"320 80", 4.6e-3}, {"2560 640", 5.8e-4}}) {
+    const std::string dir = test::scratch_dir("tube_riemann_deck");
+    ASSERT_EQ(run("shock_tube_1d_riemann.ini", dir,
+                  "--set 'scene.particles=" + particles +
+                      "' --set output.times= --set output.frames=false"),
+              0);
+    const auto s = summary(dir);
+    EXPECT_EQ(s.get<std::string>("status"), "completed");
+    const double e = s.get<double>("exact_riemann.mean_abs_error.rho");
+    const double drift = s.get<double>("conservation.energy.relative_drift");
+    std::printf("riemann deck, %s particles: mean |rho - rho_exact| %.4g, energy drift %.3g\n",
+                particles.c_str(), e, drift);
+    EXPECT_LE(e, bound);
+    EXPECT_LT(std::abs(drift), 1e-6);
+  }
 }
 
 TEST(DissipationDecks, OneAndTwoThreadsGiveTheSameFile) {

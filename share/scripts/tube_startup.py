@@ -1,0 +1,149 @@
+#!/usr/bin/python3
+# Where a 1D tube run's density error is (per region of the wave pattern) and how its rarefaction
+# fan sits: each fan density level's position fitted as x = x0 + S (t - t0) (docs/validation/accuracy_tube.md).
+"""Region errors and the rarefaction fan's virtual centre of a cspm shock-tube run.
+
+Usage:
+  /usr/bin/python3 share/scripts/tube_startup.py RUN_DIR [RUN_DIR ...]
+
+Reads RUN_DIR/final.csv and RUN_DIR/summary.json (t_final, the scene's two states, gamma, the
+[verify] window), solves the Riemann problem exactly (Toro 2009, ch. 4; a left rarefaction and
+a right shock, as on Liu's tube) and prints:
+- the mean |rho - rho_exact| over the window's particles (summary.json's l1_rho) and its part
+  from each region of the pattern at t = 0.2 s on Liu's tube (x: -0.25..-0.20 rarefaction head,
+  -0.20..-0.10 fan, -0.10..0.05 tail and left plateau, 0.05..0.12 left plateau, 0.12..0.20
+  contact, 0.20..0.28 right plateau, 0.28..0.31 shock), summed over the window;
+- the fan: every particle left of x0 whose density lies in the middle 60 % of the fan's range
+  is an isentropic simple-wave level with speed S = u - c (exact: x = S t); the fit
+  x = x0 + S (t - t0) gives the fan's virtual centre (x0, t0), with its residual, and the
+  one-parameter fits (a shift in x only, t0 = 0; a delay only, x0 = 0) with theirs.
+Exit codes: 0 done, 2 bad arguments or input.
+"""
+
+import csv
+import json
+import math
+import sys
+
+REGIONS = [(-0.25, -0.20), (-0.20, -0.10), (-0.10, 0.05), (0.05, 0.12), (0.12, 0.20),
+           (0.20, 0.28), (0.28, 0.31)]
+FAN_MIDDLE = 0.2  # the fan's levels within this fraction of its density range of either end
+
+
+class Riemann:
+    """Exact solution of a Riemann problem with a left rarefaction and a right shock."""
+
+    def __init__(self, left, right, x0, gamma):
+        self.g, self.x0 = gamma, x0
+        (self.rl, self.ul, self.pl), (self.rr, self.ur, self.pr) = left, right
+        self.cl = math.sqrt(gamma * self.pl / self.rl)
+        self.cr = math.sqrt(gamma * self.pr / self.rr)
+        p = 0.5 * (self.pl + self.pr)
+        for _ in range(100):  # Newton on f_L(p) + f_R(p) + u_R - u_L = 0 (Toro Eq. 4.5)
+            f1, d1 = self.f(p, self.rl, self.pl, self.cl)
+            f2, d2 = self.f(p, self.rr, self.pr, self.cr)
+            step = (f1 + f2 + self.ur - self.ul) / (d1 + d2)
+            p = max(1e-14, p - step)
+            if abs(step) < 1e-15 * p:
+                break
+        self.ps = p
+        self.us = 0.5 * (self.ul + self.ur) + 0.5 * (self.f(p, self.rr, self.pr, self.cr)[0] -
+                                                     self.f(p, self.rl, self.pl, self.cl)[0])
+        if not (self.ps < self.pl and self.ps > self.pr):
+            raise ValueError("only a left rarefaction and a right shock are handled")
+        self.r3 = self.rl * (self.ps / self.pl) ** (1 / gamma)
+
+    def f(self, p, rho, pk, ck):
+        g = self.g
+        if p > pk:
+            a, b = 2 / ((g + 1) * rho), (g - 1) / (g + 1) * pk
+            return (p - pk) * math.sqrt(a / (p + b)), math.sqrt(a / (b + p)) * (1 - (p - pk) /
+                                                                                 (2 * (b + p)))
+        q = p / pk
+        return (2 * ck / (g - 1) * (q ** ((g - 1) / (2 * g)) - 1),
+                q ** (-(g + 1) / (2 * g)) / (rho * ck))
+
+    def rho(self, x, t):
+        g, s = self.g, (x - self.x0) / t
+        if s <= self.us:
+            if s <= self.ul - self.cl:
+                return self.rl
+            if s > self.us - self.cl * (self.ps / self.pl) ** ((g - 1) / (2 * g)):
+                return self.r3
+            c = 2 / (g + 1) * (self.cl + (g - 1) / 2 * (self.ul - s))
+            return self.rl * (c / self.cl) ** (2 / (g - 1))
+        q = self.ps / self.pr
+        if s >= self.ur + self.cr * math.sqrt((g + 1) / (2 * g) * q + (g - 1) / (2 * g)):
+            return self.rr
+        return self.rr * (q + (g - 1) / (g + 1)) / ((g - 1) / (g + 1) * q + 1)
+
+    def fan_speed(self, rho):
+        """S = u - c of the fan level with density rho (the left simple wave's invariant)."""
+        g = self.g
+        c = self.cl * (rho / self.rl) ** ((g - 1) / 2)
+        return self.ul + 2 / (g - 1) * (self.cl - c) - c
+
+
+def fail(message):
+    print("tube_startup.py: " + message, file=sys.stderr)
+    sys.exit(2)
+
+
+def analyse(run_dir):
+    try:
+        summary = json.load(open(run_dir + "/summary.json"))
+        rows = list(csv.DictReader(open(run_dir + "/final.csv")))
+    except (OSError, ValueError) as e:
+        fail(f"{run_dir}: {e}")
+    deck = summary["deck_values"]
+    edges = [float(v) for v in deck["scene.edges"].split()]
+    rho = [float(v) for v in deck["scene.rho"].split()]
+    pres = [float(v) for v in deck["scene.p"].split()]
+    vel = [float(v) for v in deck.get("scene.v", "0 0").split()] or [0.0, 0.0]
+    if len(edges) != 3:
+        fail(f"{run_dir}: expected a tube of two regions (scene.edges of three values)")
+    ex = Riemann((rho[0], vel[0], pres[0]), (rho[1], vel[1], pres[1]), edges[1],
+                 float(deck.get("eos.gamma", "1.4")))
+    t = summary["t_final"]
+    lo, hi = summary["exact_riemann"]["window"]
+    xs = [float(r["x"]) for r in rows]
+    rhos = [float(r["rho"]) for r in rows]
+    inside = [i for i in range(len(xs)) if lo <= xs[i] <= hi]
+    err = {i: abs(rhos[i] - ex.rho(xs[i], t)) for i in inside}
+    n = len(inside)
+    parts = [sum(err[i] for i in inside if a <= xs[i] < b) / n for a, b in REGIONS]
+    print(f"{run_dir}: t = {t:g}, mean |rho - rho_exact| {sum(err.values()) / n:.3e}; regions " +
+          " ".join(f"{v:.1e}" for v in parts))
+    span = ex.rl - ex.r3
+    speeds, offsets = [], []
+    for i in inside:
+        if xs[i] < ex.x0 and ex.r3 + FAN_MIDDLE * span < rhos[i] < ex.rl - FAN_MIDDLE * span:
+            s = ex.fan_speed(rhos[i])
+            speeds.append(s)
+            offsets.append(xs[i] - ex.x0 - s * t)  # x - x_exact of the particle's level
+    m = len(speeds)
+    if m < 3:
+        print("   fan: fewer than 3 particles in its middle")
+        return
+    ms, mo = sum(speeds) / m, sum(offsets) / m
+    slope = (sum((s - ms) * (o - mo) for s, o in zip(speeds, offsets)) /
+             sum((s - ms) ** 2 for s in speeds))
+    x0 = mo - slope * ms  # offset = x0 - S t0: slope = -t0
+    rms = lambda model: math.sqrt(sum((o - model(s)) ** 2 for s, o in zip(speeds, offsets)) / m)
+    delay = sum(s * o for s, o in zip(speeds, offsets)) / sum(s * s for s in speeds)
+    print(f"   fan ({m} particles): centre x0 {x0:+.2e} m, t0 {-slope:+.2e} s, residual "
+          f"{rms(lambda s: x0 + slope * s):.1e} m; shift only {mo:+.2e} m (residual "
+          f"{rms(lambda s: mo):.1e}); delay only t0 {-delay:+.2e} s (residual "
+          f"{rms(lambda s: delay * s):.1e})")
+
+
+def main(argv):
+    if len(argv) < 2 or argv[1] in ("-h", "--help"):
+        print(__doc__)
+        sys.exit(0 if len(argv) >= 2 else 2)
+    for d in argv[1:]:
+        analyse(d)
+
+
+if __name__ == "__main__":
+    main(sys.argv)
