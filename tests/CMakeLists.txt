@@ -114,6 +114,9 @@ set_tests_properties(Scripts.PlotRun PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 add_test(NAME Scripts.BenchScripts
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_bench_scripts.sh $<TARGET_FILE:cspm>)
 set_tests_properties(Scripts.BenchScripts PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+# share/scripts/tube_startup.py (accuracy_tube.md's fan fit) on synthetic runs: plain python3.
+add_test(NAME Scripts.TubeStartup
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_tube_startup.py)
 # The ParaView script must at least compile where ParaView cannot be had (Scripts.ParaView skips).
 add_test(NAME Scripts.ParaViewStateCompiles
   COMMAND /usr/bin/python3 -c "import ast, sys; ast.parse(open(sys.argv[1]).read(), sys.argv[1])"

@@ -6,8 +6,8 @@
 Usage:
   /usr/bin/python3 share/scripts/tube_startup.py RUN_DIR [RUN_DIR ...]
 
-Reads RUN_DIR/final.csv and RUN_DIR/summary.json (t_final, the scene's two states, gamma, the
-[verify] window), solves the Riemann problem exactly (Toro 2009, ch. 4; a left rarefaction and
+Reads RUN_DIR/final.csv and RUN_DIR/summary.json (t_final, the scene's states: regions of a
+left state, then of a right one; gamma, the [verify] window), solves the Riemann problem exactly (Toro 2009, ch. 4; a left rarefaction and
 a right shock, as on Liu's tube) and prints:
 - the mean |rho - rho_exact| over the window's particles (summary.json's l1_rho) and its part
   from each region of the pattern at t = 0.2 s on Liu's tube (x: -0.25..-0.20 rarefaction head,
@@ -90,6 +90,7 @@ def fail(message):
 
 
 def analyse(run_dir):
+    """The run's mean error, its parts per region and the fan's fits, as a dict."""
     try:
         summary = json.load(open(run_dir + "/summary.json"))
         rows = list(csv.DictReader(open(run_dir + "/final.csv")))
@@ -99,21 +100,28 @@ def analyse(run_dir):
     edges = [float(v) for v in deck["scene.edges"].split()]
     rho = [float(v) for v in deck["scene.rho"].split()]
     pres = [float(v) for v in deck["scene.p"].split()]
-    vel = [float(v) for v in deck.get("scene.v", "0 0").split()] or [0.0, 0.0]
-    if len(edges) != 3:
-        fail(f"{run_dir}: expected a tube of two regions (scene.edges of three values)")
-    ex = Riemann((rho[0], vel[0], pres[0]), (rho[1], vel[1], pres[1]), edges[1],
-                 float(deck.get("eos.gamma", "1.4")))
+    vel = [float(v) for v in deck.get("scene.v", "0").split()] or [0.0]
+    if len(vel) == 1:
+        vel = vel * len(rho)
+    states = list(zip(rho, vel, pres))
+    # One jump: regions of the left state, then of the right (a layout graded in regions).
+    jumps = [k for k in range(len(states) - 1) if states[k] != states[k + 1]]
+    if len(edges) != len(states) + 1 or len(jumps) != 1:
+        fail(f"{run_dir}: expected a tube with one jump between two states")
+    ex = Riemann(states[0], states[-1], edges[jumps[0] + 1], float(deck.get("eos.gamma", "1.4")))
     t = summary["t_final"]
-    lo, hi = summary["exact_riemann"]["window"]
+    # The comparison's window; a tube of more regions has no exact_riemann part: the deck's.
+    window = summary.get("exact_riemann", {}).get("window") or deck.get("verify.window", "").split()
+    if len(window) != 2:
+        fail(f"{run_dir}: no comparison window (summary.json exact_riemann, [verify] window)")
+    lo, hi = (float(v) for v in window)
     xs = [float(r["x"]) for r in rows]
     rhos = [float(r["rho"]) for r in rows]
     inside = [i for i in range(len(xs)) if lo <= xs[i] <= hi]
     err = {i: abs(rhos[i] - ex.rho(xs[i], t)) for i in inside}
     n = len(inside)
-    parts = [sum(err[i] for i in inside if a <= xs[i] < b) / n for a, b in REGIONS]
-    print(f"{run_dir}: t = {t:g}, mean |rho - rho_exact| {sum(err.values()) / n:.3e}; regions " +
-          " ".join(f"{v:.1e}" for v in parts))
+    out = {"t": t, "l1": sum(err.values()) / n,
+           "regions": [sum(err[i] for i in inside if a <= xs[i] < b) / n for a, b in REGIONS]}
     span = ex.rl - ex.r3
     speeds, offsets = [], []
     for i in inside:
@@ -123,18 +131,30 @@ def analyse(run_dir):
             offsets.append(xs[i] - ex.x0 - s * t)  # x - x_exact of the particle's level
     m = len(speeds)
     if m < 3:
-        print("   fan: fewer than 3 particles in its middle")
-        return
+        return out
     ms, mo = sum(speeds) / m, sum(offsets) / m
     slope = (sum((s - ms) * (o - mo) for s, o in zip(speeds, offsets)) /
              sum((s - ms) ** 2 for s in speeds))
     x0 = mo - slope * ms  # offset = x0 - S t0: slope = -t0
     rms = lambda model: math.sqrt(sum((o - model(s)) ** 2 for s, o in zip(speeds, offsets)) / m)
     delay = sum(s * o for s, o in zip(speeds, offsets)) / sum(s * s for s in speeds)
-    print(f"   fan ({m} particles): centre x0 {x0:+.2e} m, t0 {-slope:+.2e} s, residual "
-          f"{rms(lambda s: x0 + slope * s):.1e} m; shift only {mo:+.2e} m (residual "
-          f"{rms(lambda s: mo):.1e}); delay only t0 {-delay:+.2e} s (residual "
-          f"{rms(lambda s: delay * s):.1e})")
+    out["fan"] = {"particles": m, "x0": x0, "t0": -slope, "residual": rms(lambda s: x0 + slope * s),
+                  "shift": mo, "shift_residual": rms(lambda s: mo), "delay": -delay,
+                  "delay_residual": rms(lambda s: delay * s)}
+    return out
+
+
+def report(run_dir, r):
+    print(f"{run_dir}: t = {r['t']:g}, mean |rho - rho_exact| {r['l1']:.3e}; regions " +
+          " ".join(f"{v:.1e}" for v in r["regions"]))
+    f = r.get("fan")
+    if not f:
+        print("   fan: fewer than 3 particles in its middle")
+        return
+    print(f"   fan ({f['particles']} particles): centre x0 {f['x0']:+.2e} m, t0 {f['t0']:+.2e} s, "
+          f"residual {f['residual']:.1e} m; shift only {f['shift']:+.2e} m (residual "
+          f"{f['shift_residual']:.1e}); delay only t0 {f['delay']:+.2e} s (residual "
+          f"{f['delay_residual']:.1e})")
 
 
 def main(argv):
@@ -142,7 +162,7 @@ def main(argv):
         print(__doc__)
         sys.exit(0 if len(argv) >= 2 else 2)
     for d in argv[1:]:
-        analyse(d)
+        report(d, analyse(d))
 
 
 if __name__ == "__main__":

@@ -101,7 +101,7 @@ TEST(DissipationDecks, RiemannSolverOnTheConservativeTubeMatchesItsValidation) {
 TEST(DissipationDecks, RiemannDeckMatchesItsValidationAt400And3200) {
   // share/decks/shock_tube_1d_riemann.ini (docs/validation/accuracy_tube.md, "The start-up at
   // the jump"): 4.41e-3 at 400 particles and 5.55e-4 at 3200 measured. Bounds 4.6e-3 and
-  // 5.8e-4, 4 % above: below the same scheme at the paper's h = 1.3 spacings (5.30e-3,
+  // 5.8e-4, 4 % above: below the same scheme at the other decks' h = 1.3 spacings (5.30e-3,
   // 6.71e-4) and below the recommended shock_tube_1d.ini (5.39e-3, 8.88e-4), so a change that
   // widens the start-up again fails. The energy drift is the integrator's (6e-8 to 2e-7):
   // bound 1e-6 as for the other conservative decks.
