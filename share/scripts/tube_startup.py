@@ -1,19 +1,19 @@
 #!/usr/bin/python3
-# Where a 1D tube run's density error is (per region of the wave pattern) and how its rarefaction
-# fan sits: each fan density level's position fitted as x = x0 + S (t - t0) (docs/validation/accuracy_tube.md).
+# Where a 1D tube run's density error is (per region of the wave pattern) and how its fan sits:
+# each fan level fitted as x = x0 + S (t - t0) (METHOD.md Eq. F1-F2, validation/accuracy_tube.md).
 """Region errors and the rarefaction fan's virtual centre of a cspm shock-tube run.
 
 Usage:
   /usr/bin/python3 share/scripts/tube_startup.py RUN_DIR [RUN_DIR ...]
 
 Reads RUN_DIR/final.csv and RUN_DIR/summary.json (t_final, the scene's states: regions of a
-left state, then of a right one; gamma, the [verify] window), solves the Riemann problem exactly (Toro 2009, ch. 4; a left rarefaction and
-a right shock, as on Liu's tube) and prints:
+left state, then of a right one; gamma, the [verify] window), solves the Riemann problem
+exactly (Toro 2009, ch. 4; a left rarefaction and a right shock, as on Liu's tube) and prints:
 - the mean |rho - rho_exact| over the window's particles (summary.json's l1_rho) and its part
   from each region of the pattern at t = 0.2 s on Liu's tube (x: -0.25..-0.20 rarefaction head,
   -0.20..-0.10 fan, -0.10..0.05 tail and left plateau, 0.05..0.12 left plateau, 0.12..0.20
   contact, 0.20..0.28 right plateau, 0.28..0.31 shock), summed over the window;
-- the fan: every particle left of x0 whose density lies in the middle 60 % of the fan's range
+- the fan: every particle left of the jump whose density lies in the middle 60 % of the fan's range
   is an isentropic simple-wave level with speed S = u - c (exact: x = S t); the fit
   x = x0 + S (t - t0) gives the fan's virtual centre (x0, t0), with its residual, and the
   one-parameter fits (a shift in x only, t0 = 0; a delay only, x0 = 0) with theirs.
