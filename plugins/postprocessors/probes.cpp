@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cspm/atomic_file.hpp>
@@ -13,6 +12,7 @@
 #include <cspm/plugin.hpp>
 #include <cspm/postprocessor.hpp>
 #include <cspm_internal/number_text.hpp>
+#include <cspm_internal/point_text.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
@@ -27,49 +27,10 @@ constexpr const char* kFields[] = {"rho", "p", "u", "c", "vx", "vy", "vz"};
 /// enough that a mistyped count is an error rather than memory exhausted.
 constexpr long kMaxLinePoints = 100000;
 
-/// The words of `text` between white space and ';' (a ';' after a space starts an INI comment,
-/// so the deck may only have one right after a word).
-std::vector<std::string> words(const std::string& text) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : text + ' ') {
-    if (c == ';' || std::isspace(static_cast<unsigned char>(c))) {
-      if (!cur.empty()) out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  return out;
-}
-
-double to_real(const std::string& s, const std::string& key, const std::string& word) {
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0' || !std::isfinite(v))
-    throw InputError("[postprocessor.probes] " + key + ": '" + s + "' in '" + word +
-                     "' is not a finite real number");
-  return v;
-}
-
-/// A point "x[,y[,z]]" with exactly Dim coordinates.
+/// A point of this plugin's parameters.
 template <int Dim>
 Vec<Dim> point(const std::string& word, const std::string& key) {
-  std::vector<std::string> parts(1);
-  for (char c : word) {
-    if (c == ',')
-      parts.emplace_back();
-    else
-      parts.back() += c;
-  }
-  if (int(parts.size()) != Dim)
-    throw InputError("[postprocessor.probes] " + key + ": '" + word + "' has " +
-                     std::to_string(parts.size()) + " coordinate(s); a point in " +
-                     std::to_string(Dim) + "D has " + std::to_string(Dim) + " (" +
-                     std::string("x,y,z").substr(0, std::size_t(2 * Dim - 1)) + ")");
-  Vec<Dim> x;
-  for (int d = 0; d < Dim; ++d) x[d] = to_real(parts[std::size_t(d)], key, word);
-  return x;
+  return parse_point<Dim>(word, "[postprocessor.probes]", key);
 }
 
 /// Samples, at each probe point y, f(y) = sum_j f_j V_j W(|y - x_j|, h_j) / sum_j V_j W(...) over
@@ -102,8 +63,9 @@ class Probes : public Postprocessor<Dim> {
   }
 
   explicit Probes(const Params& p) : fields_(p.strings("fields")) {
-    for (const auto& w : words(p.string("points"))) points_.push_back(point<Dim>(w, "points"));
-    const std::vector<std::string> l = words(p.string("lines"));
+    for (const auto& w : point_words(p.string("points")))
+      points_.push_back(point<Dim>(w, "points"));
+    const std::vector<std::string> l = point_words(p.string("lines"));
     if (l.size() % 3 != 0)
       throw InputError("[postprocessor.probes] lines: '" + p.string("lines") +
                        "' is not a list of 'start end N' triples");

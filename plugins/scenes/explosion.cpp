@@ -162,6 +162,7 @@ class Explosion : public Scene<Dim> {
       s.walls.push_back(w);
     }
     s.postprocessors = {"shock_radius", "wall_pressure", "wall_work"};
+    if (Dim == 2) s.postprocessors.push_back("void_probe");  // 2D only: voids at a plate's ends
     return s;
   }
 
