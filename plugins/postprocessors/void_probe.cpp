@@ -17,6 +17,9 @@ namespace {
 /// g / sqrt 2 of the true one (g = spacing / 16), so its disc's diameter is at most sqrt 2 g =
 /// 0.09 spacings short; the local refinement below only enlarges it, never past the true one.
 constexpr double kGridPerSpacing = 16;
+/// Particles nearest a disc's centre whose volumes give its local spacing: a lattice's void is
+/// bounded by 4 (square) or 3 (hexagonal); 6 takes the rim and its nearest neighbours.
+constexpr std::size_t kLocal = 6;
 
 /// Distance from y to the wall's face (a plane, or its part within half_extent of the centre)
 /// at shift s, and whether y is behind a one-sided wall's face (in the solid, not in the gas).
@@ -34,7 +37,10 @@ double distance_to_wall(const Wall<Dim>& w, const Vec<Dim>& y, const Vec<Dim>& s
 /// centres c in the gas with |c - p| <= radius spacings: a grid of candidate centres, then a
 /// compass search from the best of them (halving its step down to 1/4096 spacing). The nearest
 /// particle comes from those within radius + kMargin spacings of p (exact whenever it is within
-/// kMargin spacings of c; else all particles are searched).
+/// kMargin spacings of c; else all particles are searched). Each diameter is given in two units:
+/// the run's spacing, and the local spacing: the mean (m / rho)^(1/dimension) of the kLocal
+/// particles nearest the disc's centre (its rim), so that a gas expanded or compressed with its
+/// particles (a lattice at any density: sqrt 2) is told from a hole in the particles.
 template <int Dim>
 class VoidProbe : public Postprocessor<Dim> {
  public:
@@ -66,16 +72,22 @@ class VoidProbe : public Postprocessor<Dim> {
   }
 
   static std::vector<StudyColumn> study_columns() {
+    const auto last = [](const char* key) {
+      return [key](const Json& s) {
+        const Json* vp = s.find("void_probe");
+        const Json* times = vp ? vp->find("times") : nullptr;
+        if (!times || times->items().empty()) return double(NAN);
+        const Json* d = times->items().back().second.find(key);
+        return d ? d->number() : NAN;
+      };
+    };
     return {{"void_diameter",
              "the largest empty disc near the void probe's points (finite walls' ends) at the last "
              "output time [spacings]",
-             [](const Json& s) {
-               const Json* vp = s.find("void_probe");
-               const Json* times = vp ? vp->find("times") : nullptr;
-               if (!times || times->items().empty()) return double(NAN);
-               const Json* d = times->items().back().second.find("largest_diameter");
-               return d ? d->number() : NAN;
-             }}};
+             last("largest_diameter")},
+            {"void_diameter_local",
+             "the same in the local spacing (m / rho)^(1/dimension) of the disc's rim",
+             last("largest_diameter_local")}};
   }
 
   void initialize(const PostprocessContext<Dim>& ctx) override {
@@ -104,6 +116,7 @@ class VoidProbe : public Postprocessor<Dim> {
       a.value("sample.points", s.points);
       a.value("sample.centres", s.centres);
       a.value("sample.diameters", s.diameters);
+      a.value("sample.local", s.local);
     });
   }
 
@@ -117,22 +130,27 @@ class VoidProbe : public Postprocessor<Dim> {
           "the gas within " +
               radius + " spacings of each point" +
               (tips_ ? " (the ends of the finite walls)" : "") +
-              "; diameters in spacings, at most 0.09 spacings short");
+              "; diameter: in spacings, at most 0.09 short; diameter_local: in the mean (m / "
+              "rho)^(1/d) "
+              "of the 6 particles nearest its centre");
     j.set("spacing", spacing_);
     Json& times = j["times"] = Json::array();
     for (const auto& s : samples_) {
       Json& o = times.push(Json::object());
       o.set("t", s.t);
-      double worst = 0;
+      double worst = 0, worst_local = 0;
       Json& pts = o["points"] = Json::array();
       for (std::size_t k = 0; k < s.points.size(); ++k) {
         Json& q = pts.push(Json::object());
         q.set("point", std::vector<double>(s.points[k].data(), s.points[k].data() + Dim));
         q.set("diameter", s.diameters[k]);
         q.set("centre", std::vector<double>(s.centres[k].data(), s.centres[k].data() + Dim));
+        q.set("diameter_local", s.local[k]);
         worst = std::max(worst, s.diameters[k]);
+        worst_local = std::max(worst_local, s.local[k]);
       }
       o.set("largest_diameter", worst);
+      o.set("largest_diameter_local", worst_local);
     }
     summary.set("void_probe", std::move(j));
   }
@@ -144,6 +162,7 @@ class VoidProbe : public Postprocessor<Dim> {
     double t = 0;
     std::vector<Vec<Dim>> points, centres;
     std::vector<double> diameters;  // in spacings
+    std::vector<double> local;      // in the local spacing of the disc's rim
   };
 
   /// The points at time t: the deck's, or the ends of the finite walls where they are then.
@@ -169,9 +188,9 @@ class VoidProbe : public Postprocessor<Dim> {
     for (const auto& w : walls) shifts.push_back(w.shift(t));
     const double reach = (radius_ + kMargin) * spacing_, margin = kMargin * spacing_;
     for (const Vec<Dim>& p : s.points) {
-      std::vector<Vec<Dim>> near;
+      std::vector<Index> near;
       for (Index i = 0; i < ps.n_owned; ++i)
-        if ((ps.x.col(i) - p).norm() <= reach) near.push_back(ps.x.col(i));
+        if ((ps.x.col(i) - p).norm() <= reach) near.push_back(i);
       // r(c): the empty radius at c, or -1 where c is not a centre in the gas near p.
       const auto empty_radius = [&](const Vec<Dim>& c) {
         if ((c - p).norm() > radius_ * spacing_ * (1 + 1e-12)) return -1.0;
@@ -182,7 +201,7 @@ class VoidProbe : public Postprocessor<Dim> {
           if (behind) return -1.0;
         }
         double d2 = std::numeric_limits<double>::infinity();
-        for (const auto& y : near) d2 = std::min(d2, (y - c).squaredNorm());
+        for (const Index i : near) d2 = std::min(d2, (ps.x.col(i) - c).squaredNorm());
         if (!(std::sqrt(d2) <= margin))
           for (Index i = 0; i < ps.n_owned; ++i) d2 = std::min(d2, (ps.x.col(i) - c).squaredNorm());
         return std::min(r, std::sqrt(d2));
@@ -222,8 +241,25 @@ class VoidProbe : public Postprocessor<Dim> {
       }
       s.centres.push_back(best_c);
       s.diameters.push_back(best >= 0 ? 2 * best / spacing_ : NAN);  // nan: no centre in the gas
+      s.local.push_back(best >= 0 ? 2 * best / local_spacing(ps, best_c) : NAN);
     }
     samples_.push_back(std::move(s));
+  }
+
+  /// The mean (m / rho)^(1/Dim) of the kLocal particles nearest c.
+  static double local_spacing(const Particles<Dim>& ps, const Vec<Dim>& c) {
+    std::vector<std::pair<double, Index>> by_distance;
+    for (Index i = 0; i < ps.n_owned; ++i)
+      by_distance.push_back({(ps.x.col(i) - c).squaredNorm(), i});
+    const std::size_t k = std::min(kLocal, by_distance.size());
+    std::partial_sort(by_distance.begin(), by_distance.begin() + std::ptrdiff_t(k),
+                      by_distance.end());
+    double sum = 0;
+    for (std::size_t q = 0; q < k; ++q) {
+      const Index i = by_distance[q].second;
+      sum += std::pow(ps.m[i] / ps.rho[i], 1.0 / Dim);
+    }
+    return sum / double(k);
   }
 
   double radius_;

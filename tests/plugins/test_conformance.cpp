@@ -952,7 +952,11 @@ std::vector<WallDeck> postprocessor_decks(int dim) {
                                           "scene.radius=0.4",       "scene.wall_x=0.5"};
   std::vector<std::string> free = coarse;
   if (dim == 3) free.pop_back();  // no wall: wall_x is not used
-  return {{"explosion_2d_free.ini", free}, {"explosion_2d_infinite_wall.ini", coarse}};
+  std::vector<WallDeck> decks{{"explosion_2d_free.ini", free},
+                              {"explosion_2d_infinite_wall.ini", coarse}};
+  // A finite wall in 2D: its ends are where the void probe measures by default.
+  if (dim == 2) decks.push_back({"explosion_2d_finite_wall.ini", coarse});
+  return decks;
 }
 
 TEST_P(PostprocessorConformance, ValidSummaryAndDeclaredColumns) {

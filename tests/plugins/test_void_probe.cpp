@@ -1,6 +1,6 @@
 // The void probe postprocessor on synthetic particle sets: a square lattice's own largest empty
-// disc, holes of known size cut out of it, a plate and a one-sided wall bounding the disc, the
-// finite wall's ends as the default points, and the parameters' errors.
+// disc, holes of known size cut out of it, the local spacing's unit, a plate and a one-sided wall
+// bounding the disc, the finite wall's ends as the default points, and the parameters' errors.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -62,10 +62,12 @@ struct Probe {
     pp->write(summary, "");
     vp = summary.find("void_probe");
   }
-  double diameter(std::size_t point) const {
+  double value(std::size_t point, const char* key) const {
     const Json& t = vp->find("times")->items().at(0).second;
-    return t.find("points")->items().at(point).second.find("diameter")->number();
+    return t.find("points")->items().at(point).second.find(key)->number();
   }
+  double diameter(std::size_t point) const { return value(point, "diameter"); }
+  double local(std::size_t point) const { return value(point, "diameter_local"); }
 };
 
 /// The probe's points key: the lattice point (i, j).
@@ -95,6 +97,14 @@ TEST(VoidProbe, LatticeAndHolesOfKnownSize) {
       lattice_without([](int a, int b) { return a >= 20 && a <= 21 && b >= 20 && b <= 21; }), {},
       at(20, 20) + "\nspacing = 0.025");
   EXPECT_NEAR(p.diameter(0), 2 * std::sqrt(2.5), kTol);
+  // The local spacing is the rim's (m / rho)^(1/2): the plain lattice's disc is sqrt 2 of it, and
+  // with four times the density (half the local spacing) twice that in the lattice's spacing.
+  EXPECT_NEAR(Probe(lattice_with_hole(-1), {}, at(20, 20)).local(0), std::sqrt(2.0), kTol);
+  Particles<2> dense = lattice_with_hole(-1);
+  for (Index i = 0; i < dense.n_owned; ++i) dense.rho[i] *= 4;
+  const Probe squeezed(dense, {}, at(20, 20) + "\nspacing = 0.025");
+  EXPECT_NEAR(squeezed.diameter(0), std::sqrt(2.0), kTol);
+  EXPECT_NEAR(squeezed.local(0), 2 * std::sqrt(2.0), 2 * kTol);
   // A hole farther from the point than the radius is not seen: 2 spacings away, radius 1.
   const Probe far(lattice_with_hole(1), {}, at(24, 20) + "\nradius = 1");
   EXPECT_NEAR(far.diameter(0), std::sqrt(2.0), kTol);
