@@ -2,6 +2,7 @@
 // 7.5): shock radius along the axes and the diagonal, pressure errors along the x axis.
 #include <algorithm>
 #include <cmath>
+#include <cspm/errors.hpp>
 #include <cspm/exact/radial_euler.hpp>
 #include <cspm/plugin.hpp>
 #include <cspm/postprocessor.hpp>
@@ -45,10 +46,18 @@ class ShockRadius : public Postprocessor<Dim> {
               "Cells of the radial reference per particle spacing (at least 1000 cells in all)")
         .min(1)
         .max(256);
+    p.reals("bands", "",
+            "Radii [m], ascending, splitting the x axis into bands: each band's share of the p "
+            "error (summary.json: pressure_error_x_bands; the shares add up to the error)");
     return p;
   }
 
-  explicit ShockRadius(const Params& p) : cells_per_spacing_(p.integer("cells_per_spacing")) {}
+  explicit ShockRadius(const Params& p)
+      : cells_per_spacing_(p.integer("cells_per_spacing")), bands_(p.reals("bands")) {
+    if (!std::is_sorted(bands_.begin(), bands_.end()) ||
+        std::adjacent_find(bands_.begin(), bands_.end()) != bands_.end())
+      throw InputError("[postprocessor.shock_radius] bands: the radii must be ascending");
+  }
 
   static std::vector<StudyColumn> study_columns() {
     return {
@@ -105,6 +114,8 @@ class ShockRadius : public Postprocessor<Dim> {
       a.value("sample.p_rel_error", s.p_rel_error);
       a.value("sample.rho_rel_error", s.rho_rel_error);
       a.value("sample.particles_x", s.particles_x);
+      a.value("sample.band_p_error", s.band_p_error);
+      a.value("sample.band_particles", s.band_particles);
     });
   }
 
@@ -130,16 +141,27 @@ class ShockRadius : public Postprocessor<Dim> {
       o.set("pressure_mean_relative_error_x", s.p_rel_error);
       o.set("density_mean_relative_error_x", s.rho_rel_error);
       o.set("particles_compared_x", s.particles_x);
+      if (bands_.empty()) continue;
+      Json& bands = o["pressure_error_x_bands"] = Json::array();
+      for (std::size_t b = 0; b <= bands_.size(); ++b) {
+        Json& band = bands.push(Json::object());
+        band.set("r_min", b ? bands_[b - 1] : 0.0);
+        band.set("r_max", b < bands_.size() ? bands_[b] : setup_.r_max);
+        band.set("particles", double(s.band_particles[b]));
+        band.set("share", s.particles_x ? s.band_p_error[b] / double(s.particles_x) : NAN);
+      }
     }
     summary.set("radial_probe", std::move(j));
   }
 
  private:
   struct Sample {
-    double t, r_ref, p_ambient;
+    double t = 0, r_ref = 0, p_ambient = 0;
     std::vector<double> r_rays;  // the axes, then the diagonal (kRayKeys without z in 2D)
     double p_rel_error = NAN, rho_rel_error = NAN;
     long particles_x = 0;
+    std::vector<double> band_p_error;  // sum of |p - p_ref| / p_ref per band
+    std::vector<double> band_particles;
   };
 
   void record(const Particles<Dim>& ps, double t) {
@@ -147,7 +169,10 @@ class ShockRadius : public Postprocessor<Dim> {
       return std::abs(a.t - t) < std::abs(b.t - t);
     });
     if (ref == reference_.end() || std::abs(ref->t - t) > 1e-9) return;
-    Sample s{t, exact::shock_radius(*ref, setup_.outer.p), setup_.outer.p, {}};
+    Sample s;
+    s.t = t;
+    s.r_ref = exact::shock_radius(*ref, setup_.outer.p);
+    s.p_ambient = setup_.outer.p;
     const double half = 0.5 * setup_.spacing;
     std::vector<Vec<Dim>> rays(Dim + 1, Vec<Dim>::Zero());
     for (int d = 0; d < Dim; ++d) {
@@ -179,9 +204,15 @@ class ShockRadius : public Postprocessor<Dim> {
       s.r_rays.push_back(prof.r.empty() ? NAN : exact::shock_radius(prof, setup_.outer.p));
       if (k != 0) continue;
       double ep = 0, er = 0;
+      s.band_p_error.assign(bands_.size() + 1, 0.0);
+      s.band_particles.assign(bands_.size() + 1, 0.0);
       for (const auto& [r, i] : on) {
         if (std::abs(r - s.r_ref) < 3 * ps.h[i]) continue;
         const exact::GasState g = exact::sample(*ref, r);
+        const std::size_t band =
+            std::size_t(std::upper_bound(bands_.begin(), bands_.end(), r) - bands_.begin());
+        s.band_p_error[band] += std::abs(ps.p[i] - g.p) / g.p;
+        s.band_particles[band] += 1;
         ep += std::abs(ps.p[i] - g.p) / g.p;
         er += std::abs(ps.rho[i] - g.rho) / g.rho;
         ++s.particles_x;
@@ -195,6 +226,7 @@ class ShockRadius : public Postprocessor<Dim> {
   }
 
   long cells_per_spacing_;
+  std::vector<double> bands_;  // the x axis's band edges [m]
   int cells_ = 0;
   bool active_ = false;  // the scene is radially symmetric and the gas ideal
   RadialSetup setup_;

@@ -36,7 +36,11 @@ pt::ptree summary(const std::string& dir) {
 
 TEST(Explosion, FreeExplosionMatchesRadialReference) {
   const std::string dir = test::scratch_dir("explosion_free");
-  ASSERT_EQ(run("explosion_2d_free.ini", dir, ""), 0);
+  // The bands of explosion_2d_free.md's split (centre, rarefaction, inner shock, compressed
+  // gas, contact, outer plateau): their shares add up to the error, their particles to its count.
+  ASSERT_EQ(run("explosion_2d_free.ini", dir,
+                "--set 'postprocessor.shock_radius.bands=0.15 0.47 0.55 0.88 0.95'"),
+            0);
   const auto s = summary(dir);
   EXPECT_EQ(s.get<long>("particles"), 9216);
   const double spacing = s.get<double>("radial_probe.spacing");
@@ -53,6 +57,16 @@ TEST(Explosion, FreeExplosionMatchesRadialReference) {
     // a 1.3-spacing kernel); 10 % flags a real regression.
     const double e = v.get<double>("pressure_mean_relative_error_x");
     EXPECT_LT(e, 0.10) << "t = " << t;
+    double shares = 0, particles = 0;
+    int bands = 0;
+    for (const auto& [b, band] : v.get_child("pressure_error_x_bands")) {
+      shares += band.get<double>("share");
+      particles += band.get<double>("particles");
+      ++bands;
+    }
+    EXPECT_EQ(bands, 6);
+    EXPECT_NEAR(shares, e, 1e-12 * e);  // the same sum, regrouped: rounding only
+    EXPECT_EQ(particles, v.get<double>("particles_compared_x"));
     std::printf("t = %.1f: shock radius ref %.4f, x %.4f, y %.4f, diagonal %.4f; p error %.3f\n", t,
                 ref, v.get<double>("shock_radius_x"), v.get<double>("shock_radius_y"),
                 v.get<double>("shock_radius_diagonal"), e);
@@ -111,6 +125,32 @@ TEST(Explosion, FiniteWallRunIsMirrorSymmetricAboutTheXAxis) {
                 "--set output.frames=false"),
             0);
   EXPECT_LT(mirror_error(test::csv_rows(dir + "/final.csv"), 1, -1), 1e-12);
+}
+
+// Issue 29: no void wider than two spacings at the finite plate's ends at t = 0.5 s. The void
+// probe's largest empty disc within 3 spacings of each end, in the local spacing (m/rho)^(1/2)
+// of its rim: the gas there has expanded from rho = 1 to about 0.42, so its particles' own
+// lattice leaves 2.2 initial spacings (1.4 local) empty without any plate
+// (docs/validation/explosion_2d_walls.md). The conservative approximation at cfl 0.5 meets the
+// bound (measured 1.66 local); CSPM at the deck's step does not (2.11).
+TEST(Explosion, FiniteWallEndsOpenNoVoidWiderThanTwoLocalSpacings) {
+  const std::string dir = test::scratch_dir("explosion_finite_voids");
+  ASSERT_EQ(run("explosion_2d_finite_wall.ini", dir,
+                "--set output.frames=false --set approximation.type=conservative_cspm "
+                "--set simulation.dt= --set simulation.cfl=0.5"),
+            0);
+  const auto s = summary(dir);
+  const auto& last = s.get_child("void_probe.times").back().second;
+  ASSERT_NEAR(last.get<double>("t"), 0.5, 1e-9);
+  int ends = 0;
+  for (const auto& [k, end] : last.get_child("points")) {
+    EXPECT_LE(end.get<double>("diameter_local"), 2.0);
+    std::printf("end at y = %.2f: void %.2f spacings, %.2f local\n",
+                std::next(end.get_child("point").begin())->second.get_value<double>(),
+                end.get<double>("diameter"), end.get<double>("diameter_local"));
+    ++ends;
+  }
+  EXPECT_EQ(ends, 2);
 }
 
 // The race check of docs/performance.md: the 2D engine (ghosts, plate filter, Verlet list, CSPM,

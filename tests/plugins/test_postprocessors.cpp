@@ -9,6 +9,7 @@
 #include <cspm/errors.hpp>
 #include <cspm/exact/riemann.hpp>
 #include <cspm/json.hpp>
+#include <cspm/postprocessor.hpp>
 #include <cspm/registry.hpp>
 #include <cspm/simulation.hpp>
 #include <filesystem>
@@ -198,6 +199,15 @@ TEST(Postprocessors, ExactRiemannWritesTheExactSolution) {
   pt::read_json(late + "/summary.json", u);
   EXPECT_FALSE(u.get<bool>("exact_riemann.valid"));
   EXPECT_FALSE(fs::exists(late + "/exact.csv"));
+}
+
+TEST(ShockRadius, BandsMustBeAscending) {
+  const auto make = [](const std::string& bands) {
+    test::make<Postprocessor, 2>("shock_radius", "bands = " + bands);
+  };
+  EXPECT_NO_THROW(make("0.15 0.5 0.9"));
+  EXPECT_THROW(make("0.5 0.15"), InputError);
+  EXPECT_THROW(make("0.5 0.5"), InputError);
 }
 
 // shock_radius's study column takes every ray the run has: x, y and the diagonal in 2D, and z
