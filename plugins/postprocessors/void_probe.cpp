@@ -1,6 +1,5 @@
-// Probe of voids in the gas (issue 29): at each output time, the largest empty disc (no particle
-// centre inside, not crossing a wall) whose centre lies in the gas within a given distance of
-// given points, the two ends of each finite wall by default; its diameter in particle spacings.
+// Probe of voids (issue 29): at the output times, the largest empty disc (no particle, no wall
+// inside) centred in the gas near given points, each finite wall's ends by default, in spacings.
 #include <algorithm>
 #include <cmath>
 #include <cspm/errors.hpp>
@@ -165,7 +164,8 @@ class VoidProbe : public Postprocessor<Dim> {
     std::vector<double> local;      // in the local spacing of the disc's rim
   };
 
-  /// The points at time t: the deck's, or the ends of the finite walls where they are then.
+  /// The points at time t: the deck's, or the ends of the finite walls where they are then. A
+  /// symmetry plane bounds a disc as a wall does (its mirror particles are not counted).
   std::vector<Vec<Dim>> points_at(const std::vector<Wall<Dim>>& walls, double t) const {
     if (!tips_) return points_;
     std::vector<Vec<Dim>> out;
@@ -174,8 +174,13 @@ class VoidProbe : public Postprocessor<Dim> {
       Vec<Dim> along = Vec<Dim>::Zero();  // the wall's direction in 2D: the normal turned
       along[0] = -w.normal[1];
       along[1] = w.normal[0];
-      for (double side : {-1.0, 1.0})
-        out.push_back(w.point + w.shift(t) + side * w.half_extent * along);
+      for (double side : {-1.0, 1.0}) {
+        const Vec<Dim> end = w.point + w.shift(t) + side * w.half_extent * along;
+        // An end behind a symmetry plane is the mirror image of one in front: not measured.
+        if (std::none_of(walls.begin(), walls.end(),
+                         [&](const Wall<Dim>& m) { return m.symmetry && m.distance(end, t) < 0; }))
+          out.push_back(end);
+      }
     }
     return out;
   }

@@ -1,6 +1,5 @@
-// The void probe postprocessor on synthetic particle sets: a square lattice's own largest empty
-// disc, holes of known size cut out of it, the local spacing's unit, a plate and a one-sided wall
-// bounding the disc, the finite wall's ends as the default points, and the parameters' errors.
+// The void probe on synthetic particles: lattices with holes of known size, the local spacing,
+// walls and symmetry planes bounding the disc or its points, the default points, bad parameters.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -127,6 +126,17 @@ TEST(VoidProbe, WallsBoundTheDisc) {
   const Probe tips(lattice_with_hole(1), {plate}, "");
   ASSERT_EQ(tips.vp->find("times")->items().at(0).second.find("points")->items().size(), 2u);
   for (std::size_t k = 0; k < 2; ++k) EXPECT_NEAR(tips.diameter(k), std::sqrt(2.0), kTol);
+  // Behind a symmetry plane (y = 0.5, the half y > 0.5 kept) an end is a mirror image: only the
+  // end in front is measured.
+  Wall<2> mirror;
+  mirror.point = Vec<2>(0.5, 0.5);
+  mirror.normal = Vec<2>(0, 1);
+  mirror.symmetry = true;
+  const Probe half(lattice_with_hole(1), {plate, mirror}, "");
+  const Json& points = *half.vp->find("times")->items().at(0).second.find("points");
+  ASSERT_EQ(points.items().size(), 1u);
+  EXPECT_NEAR(points.items().at(0).second.find("point")->items().at(1).second.number(), 0.625,
+              1e-12);
   // A one-sided wall half a spacing past the lattice's right edge (x = 1.0125, gas on its
   // left): no centre behind it, and it bounds the discs in front: the lattice's sqrt 2 at its
   // edge, where without it the empty half-plane would count (a 7-spacing disc 3 spacings out).

@@ -1,5 +1,5 @@
 // Points in a postprocessor's parameters: "x[,y[,z]]" words separated by spaces (the probes'
-// points and lines, the void probe's centres), with errors naming the section, key and word.
+// points and lines, the void probe's points), with errors naming the section, key and word.
 #pragma once
 
 #include <cctype>
