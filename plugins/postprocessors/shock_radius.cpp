@@ -147,7 +147,7 @@ class ShockRadius : public Postprocessor<Dim> {
         Json& band = bands.push(Json::object());
         band.set("r_min", b ? bands_[b - 1] : 0.0);
         band.set("r_max", b < bands_.size() ? bands_[b] : setup_.r_max);
-        band.set("particles", double(s.band_particles[b]));
+        band.set("particles", s.band_particles[b]);
         band.set("share", s.particles_x ? s.band_p_error[b] / double(s.particles_x) : NAN);
       }
     }
@@ -160,8 +160,8 @@ class ShockRadius : public Postprocessor<Dim> {
     std::vector<double> r_rays;  // the axes, then the diagonal (kRayKeys without z in 2D)
     double p_rel_error = NAN, rho_rel_error = NAN;
     long particles_x = 0;
-    std::vector<double> band_p_error;  // sum of |p - p_ref| / p_ref per band
-    std::vector<double> band_particles;
+    std::vector<double> band_p_error;    // sum of |p - p_ref| / p_ref per band
+    std::vector<double> band_particles;  // (a count; doubles for the state archive)
   };
 
   void record(const Particles<Dim>& ps, double t) {
@@ -211,9 +211,10 @@ class ShockRadius : public Postprocessor<Dim> {
         const exact::GasState g = exact::sample(*ref, r);
         const std::size_t band =
             std::size_t(std::upper_bound(bands_.begin(), bands_.end(), r) - bands_.begin());
-        s.band_p_error[band] += std::abs(ps.p[i] - g.p) / g.p;
+        const double e = std::abs(ps.p[i] - g.p) / g.p;
+        s.band_p_error[band] += e;
         s.band_particles[band] += 1;
-        ep += std::abs(ps.p[i] - g.p) / g.p;
+        ep += e;
         er += std::abs(ps.rho[i] - g.rho) / g.rho;
         ++s.particles_x;
       }
