@@ -20,6 +20,9 @@ option(CSPM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CSPM_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks (cspm_microbench)" ON)
 # The libFuzzer target of the deck readers and validation (tests/fuzz, docs/developer/fuzzing.md):
 # clang only; builds the core, the plugins and the fuzzer, nothing else.
+# Distributed runs on MPI (docs/developer/distributed.md): `mpirun -np N cspm run DECK`. The core
+# holds every MPI call; a build without it runs in one process as always.
+option(CSPM_MPI "Build distributed runs on MPI (OpenMPI: libopenmpi-dev)" OFF)
 option(CSPM_FUZZ "Build only the libFuzzer deck target (clang, with ASan and UBSan)" OFF)
 if(CSPM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -48,6 +51,10 @@ find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+if(CSPM_MPI)
+  enable_language(C)  # FindMPI's C component: the plain C API, no C++ bindings
+  find_package(MPI REQUIRED COMPONENTS C)
+endif()
 
 # No code here reads errno after a math call; without it GCC inlines sqrt and vectorises the
 # loops that call it (every output byte-identical; docs/performance.md).

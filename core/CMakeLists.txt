@@ -3,6 +3,10 @@
 configure_file(include/cspm/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/cspm/version.hpp @ONLY)
 
 file(GLOB_RECURSE CSPM_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# The MPI layer (src/mpi/) only in a CSPM_MPI build.
+if(NOT CSPM_MPI)
+  list(FILTER CSPM_CORE_SOURCES EXCLUDE REGEX "/src/mpi/")
+endif()
 add_library(cspm_core SHARED ${CSPM_CORE_SOURCES})
 add_library(cspm::core ALIAS cspm_core)
 set_target_properties(cspm_core PROPERTIES EXPORT_NAME core VERSION ${PROJECT_VERSION}
@@ -20,6 +24,12 @@ target_link_libraries(cspm_core
   PUBLIC Eigen3::Eigen Boost::headers spdlog::spdlog OpenMP::OpenMP_CXX
   PRIVATE cspm_warnings nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS}
           VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+if(CSPM_MPI)
+  # PRIVATE: no plugin and no installed header sees MPI. CSPM_SORTED_ROWS: every neighbour row in
+  # ascending index order, so that a rank's rows are summed in the single process's order.
+  target_link_libraries(cspm_core PRIVATE MPI::MPI_C)
+  target_compile_definitions(cspm_core PRIVATE CSPM_MPI CSPM_SORTED_ROWS OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+endif()
 if(NOT CSPM_FUZZ)  # the fuzzer's sanitizer and coverage runtimes are in its executable
   target_link_options(cspm_core PRIVATE -Wl,--no-undefined)
 endif()

@@ -153,3 +153,19 @@ add_test(NAME Install.PartialSlipFromGuide
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_partial_slip.sh ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/scratch/partial_slip)
 set_tests_properties(Install.PartialSlipFromGuide PROPERTIES TIMEOUT 300)
+
+# Distributed runs on MPI (CSPM_MPI builds only; docs/developer/distributed.md): 1, 2 and 4
+# ranks give the single process's final.csv; the .pvtu frames read back; a killed rank ends the
+# run. 4 ranks on 2 cores: mpirun --oversubscribe.
+if(CSPM_MPI)
+  add_test(NAME Mpi.ShockTube1D
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_ranks.sh $<TARGET_FILE:cspm>
+            ${CMAKE_CURRENT_BINARY_DIR}/scratch/mpi_tube ${PROJECT_SOURCE_DIR}/share/decks/shock_tube_1d.ini)
+  # 50 of the 500 steps: the shock crosses several cuts; the mirror ghosts of the box's walls.
+  add_test(NAME Mpi.Explosion2DFree
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_ranks.sh $<TARGET_FILE:cspm>
+            ${CMAKE_CURRENT_BINARY_DIR}/scratch/mpi_explosion
+            ${PROJECT_SOURCE_DIR}/share/decks/explosion_2d_free.ini --pvtu
+            --set simulation.t_end=0.05 --set output.times=0.02)
+  set_tests_properties(Mpi.ShockTube1D Mpi.Explosion2DFree PROPERTIES LABELS mpi TIMEOUT 300)
+endif()

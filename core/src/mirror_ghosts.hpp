@@ -174,6 +174,8 @@ class WallNeighbours {
   /// pair data.
   void pairs(PairData what, NeighbourStore<Dim>& out);
   const VerletList<Dim>& verlet() const { return verlet_; }
+  /// The next candidates search again and choose the ghost rows again (the points were replaced).
+  void invalidate() { verlet_.invalidate(); }
   /// The ghost rows and the Verlet list, to or from a checkpoint.
   void state(StateArchive& a) {
     ghosts_.state(a);

@@ -80,10 +80,17 @@ void build_rows(NeighbourSearch<Dim>& search, const Points<Dim>& x, const Scalar
   Index* offset = out.offset.data();
   // Range 0 writes into out.j itself, the others into buffers of their own, appended after.
   internal::for_each_chunk(rows, nc, [&](int c, Index first, Index last) {
-    BufferWriter to(c == 0 ? out.j : out.range_rows[std::size_t(c)]);
+    BigVector<NeighbourIndex>& buf = c == 0 ? out.j : out.range_rows[std::size_t(c)];
+    BufferWriter to(buf);
     for (Index i = first; i < last; ++i) {
+      [[maybe_unused]] const Index from = to.end();
       search.row(i, to);
       offset[i + 1] = to.end();
+#ifdef CSPM_SORTED_ROWS
+      // The row in ascending index order: a rank's local order is the particles' id order, so
+      // its sums then run in the same order as in one process (docs/developer/distributed.md).
+      std::sort(buf.data() + from, buf.data() + to.end());
+#endif
     }
     out.range_entries[std::size_t(c)] = to.end();
   });

@@ -53,7 +53,8 @@ bool earlier_runs(const std::string& name, long frames_from) {
   if (name == "summary.json" || name == "final.csv" || plugin_output(name)) return true;
   if (name.size() > 1 && name[0] == '.' && name.find(".tmp") != std::string::npos) return true;
   if (frames_from >= 0) return frame_number(name) >= frames_from;
-  return frame_stem(name) || name == "particles.pvd" || name == "walls.vtu" ||
+  const bool pvtu = name.rfind("particles_", 0) == 0 && fs::path(name).extension() == ".pvtu";
+  return frame_stem(name) || pvtu || name == "particles.pvd" || name == "walls.vtu" ||
          name == "walls.pvd" || name == "checkpoint.cspm";
 }
 

@@ -19,6 +19,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
+#include <set>
 
 #include "checkpoint.hpp"
 #include "crash_report.hpp"
@@ -32,6 +33,10 @@
 #include "run_summary.hpp"
 #include "symmetry.hpp"
 #include "wall_sections.hpp"
+#ifdef CSPM_MPI
+#include "mpi/domain.hpp"
+#include "mpi/session.hpp"
+#endif
 
 namespace cspm {
 
@@ -43,6 +48,18 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
+
+#ifdef CSPM_MPI
+std::string exception_text(std::exception_ptr e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const std::exception& x) {
+    return x.what();
+  } catch (...) {
+    return "an exception that is no std::exception (thrown by a plugin?)";
+  }
+}
+#endif
 
 /// Accumulates wall time per phase.
 class PhaseTimer {
@@ -105,6 +122,10 @@ class Simulation {
       model_.postprocessors = Model<Dim>::make_postprocessors(
           deck_, setup_.postprocessors,
           deck_.where("scene", "type") + " (its default [postprocessors] list)", &model_.resolved);
+#ifdef CSPM_MPI
+    root_ = mpi::rank() == 0;
+    if (mpi::launched() && mpi::size() > 1) refuse_on_ranks();
+#endif
   }
 
   /// Who asked for the run and when (summary.json's run); run() adds the threads and the deck.
@@ -142,6 +163,10 @@ class Simulation {
   /// particles next to them per evaluation; between plugin calls, so no plugin sees them move.
   void rates(Particles<Dim>& ps, Rates<Dim>& out) {
     auto t0 = Clock::now();
+#ifdef CSPM_MPI
+    if (domain_ && !fresh_) refresh_halo();  // the owners' state at this stage
+    fresh_ = false;
+#endif
     rate_search_->candidates(ps, ctx_.t, 1.0);
     timer_.add("neighbours", t0);
     t0 = Clock::now();
@@ -211,8 +236,12 @@ class Simulation {
       }
       return dt;
     };
-    return *s_.cfl * reduce(ps_.n_owned, double(INFINITY), smallest,
-                            [](double a, double b) { return std::min(a, b); });
+    const double dt = *s_.cfl * reduce(ps_.n_owned, double(INFINITY), smallest,
+                                       [](double a, double b) { return std::min(a, b); });
+#ifdef CSPM_MPI
+    if (domain_) return mpi::min(dt);  // a minimum: the same on any cut
+#endif
+    return dt;
   }
 
   RunResult run() {
@@ -225,6 +254,9 @@ class Simulation {
     if (opts_.write_output && s_.frames)
       vtk = std::make_unique<VtkOutput<Dim>>(res.output_dir, parse_vtk_encoding(s_.encoding),
                                              s_.fields);
+#ifdef CSPM_MPI
+    if (vtk && mpi::launched()) vtk->set_piece(mpi::rank(), mpi::size());
+#endif
     // The default thread count before anything runs in parallel (the stabilizers' set-up
     // included); run_deck set an explicit one before the scene.
     if (opts_.threads <= 0 && !std::getenv("OMP_NUM_THREADS"))
@@ -241,7 +273,8 @@ class Simulation {
     const PostprocessContext<Dim> pp_ctx{ps_,         setup_.walls,   setup_,
                                          *model_.eos, s_.t_end,       s_.output_times,
                                          s_.window,   res.output_dir, *model_.kernel};
-    for (auto& pp : model_.postprocessors) pp->initialize(pp_ctx);
+    if (root_)  // on several ranks, rank 0's postprocessors see the gathered state
+      for (auto& pp : model_.postprocessors) pp->initialize(pp_ctx);
     if (auto bad = monitor.check(ps_, ps_.x, setup_.walls, 0.0, 0.0))
       throw InputError(deck_.path() + ": the initial state is invalid: " + bad->reason +
                        " at particle " + std::to_string(bad->particle));
@@ -249,8 +282,14 @@ class Simulation {
     auto write_frame = [&](double t) {
       const auto t0 = Clock::now();
       if (vtk) {
+#ifdef CSPM_MPI
+        if (domain_) domain_->owned(ps_, gathered_);  // this rank's piece
+        vtk->write_frame(domain_ ? gathered_ : shown(), t);
+#else
         vtk->write_frame(shown(), t);
-        if (!setup_.walls.empty()) vtk->write_walls(setup_.walls, wall_treatments_, frame_box(t));
+#endif
+        const auto box = frame_box(t);  // a collective on several ranks
+        if (!setup_.walls.empty() && root_) vtk->write_walls(setup_.walls, wall_treatments_, box);
       }
       last_frame_time_ = t;
       timer_.add("output", t0);
@@ -260,7 +299,7 @@ class Simulation {
     double t = 0;
     long step = 0;
     std::size_t next_out = 0;
-    Progress progress(s_.t_end, opts_.progress);
+    Progress progress(s_.t_end, opts_.progress && root_);
     Particles<Dim> last_good;
     std::optional<Instability<Dim>> instability;
     struct Stop {
@@ -285,7 +324,7 @@ class Simulation {
       if (vtk) vtk->state(a);
     };
     const auto checkpoint = [&] {
-      if (!opts_.write_output) return;
+      if (!opts_.write_output || !root_) return;  // several ranks: refused at the start
       const auto t0 = Clock::now();
       StateArchive a;
       CheckpointHeader h{CSPM_VERSION,
@@ -316,6 +355,9 @@ class Simulation {
       if (!cleared.empty()) spdlog::info("{}: removed {}", res.output_dir, cleared);
       spdlog::info("restarted from {} at step {} (t = {:.6g})", a.where(), step, t);
     }
+#ifdef CSPM_MPI
+    if (mpi::launched() && mpi::size() > 1) distribute();
+#endif
     spdlog::info("running {} particles in {}D to t = {} ({} threads)", ps_.n_owned, Dim, s_.t_end,
                  omp_get_max_threads());
     try {
@@ -325,7 +367,7 @@ class Simulation {
       }
       while (next_out < s_.output_times.size()) {
         CrashReport::at_step(step);
-        if (const int sig = interrupt_signal()) {
+        if (const int sig = any_rank(interrupt_signal())) {
           checkpoint();  // before the closing frame and the postprocessors' finish
           stop = Stop{"interrupted", kExitInterrupted,
                       std::string(sig == SIGINT ? "SIGINT" : "SIGTERM") + " received after step " +
@@ -365,6 +407,9 @@ class Simulation {
               [&](Particles<Dim>& ps, Index b, Index e) { close(ps, b, e); });
           internal::resize_ghosts(ps_, 0);  // the rates' ghosts
         } catch (const NumericalBreakdown& e) {
+#ifdef CSPM_MPI
+          if (domain_) mpi::abort(e.what(), kExitUnstable);  // the other ranks may wait for it
+#endif
           ps_ = std::move(last_good);
           instability = Instability<Dim>{std::string(e.what()) + " in step " +
                                          std::to_string(step + 1) + " (t = " + std::to_string(t) +
@@ -381,10 +426,16 @@ class Simulation {
         t0 = Clock::now();
         for (std::size_t k = 0; k < model_.boundaries.size(); ++k) after_step(k);
         timer_.add("boundaries", t0);
+#ifdef CSPM_MPI
+        if (domain_) refresh_halo();  // the copies of the step's end: for the monitor and dt
+#endif
         t = hits ? target : t + dt;
         ++step;
         t0 = Clock::now();
         instability = monitor.check(ps_, last_good.x, setup_.walls, t - dt, t);
+#ifdef CSPM_MPI
+        if (domain_) instability = first_of_ranks(std::move(instability));
+#endif
         timer_.add("monitor", t0);
         if (instability) {
           ps_ = std::move(last_good);
@@ -396,12 +447,22 @@ class Simulation {
           break;
         }
         start_walls(p_initial, t);
-        for (auto& pp : model_.postprocessors) pp->observe(ps_, setup_.walls, t, dt, hits);
+#ifdef CSPM_MPI
+        if (domain_ && !model_.postprocessors.empty()) {
+          domain_->gather(ps_, gathered_);  // every step: a postprocessor may sum per step
+          if (root_)
+            for (auto& pp : model_.postprocessors) pp->observe(gathered_, setup_.walls, t, dt, hits);
+        } else
+#endif
+          for (auto& pp : model_.postprocessors) pp->observe(ps_, setup_.walls, t, dt, hits);
         if (hits) {
           write_frame(t);
           ++next_out;
         }
         advance_walls(t);
+#ifdef CSPM_MPI
+        if (domain_ && domain_->due(ps_)) cut_again();
+#endif
         progress.update(step, t, dt);
         if (next_out < s_.output_times.size() &&
             (t >= next_checkpoint || seconds_since(last_checkpoint) >= wall_every)) {
@@ -413,6 +474,10 @@ class Simulation {
         }
       }
     } catch (...) {
+#ifdef CSPM_MPI
+      // One rank's error: the others may wait for it in an exchange.
+      if (domain_) mpi::abort(exception_text(std::current_exception()), kExitInternal);
+#endif
       // Whatever failed (a plugin may throw anything, an int too) is the run's error: the
       // summary says so; a file that could not be written is a result of its own (exit 5).
       bool output = false;
@@ -605,6 +670,19 @@ class Simulation {
     res.particles = long(ps_.n_owned);
     res.rate_evaluations = rate_evaluations_;
     res.pair_entries = pair_entries_;
+#ifdef CSPM_MPI
+    if (domain_) {  // rank 0 writes the run's files from every rank's particles, in id order
+      domain_stats_ = {{"mpi_ranks", double(mpi::size())},
+                       {"mpi_halo_fraction", domain_->halo_fraction()},
+                       {"mpi_bytes_per_refresh", domain_->bytes_per_refresh()},
+                       {"mpi_refreshes", double(domain_->refreshes())},
+                       {"mpi_cuts", double(domain_->cuts())}};
+      domain_->gather(ps_, gathered_);
+      if (!root_) return;
+      ps_ = std::move(gathered_);
+      res.particles = long(ps_.n_owned);
+    }
+#endif
     for (auto& pp : model_.postprocessors) {
       pp->finish(ps_, setup_.walls, t);
       res.errors.merge(pp->errors());
@@ -668,7 +746,17 @@ class Simulation {
     const Particles<Dim>& all = full ? shown_ : ps_;
     for (Index i = 0; i < all.n_owned; ++i) box.extend(Vec<Dim>(all.x.col(i)));
     for (const auto& w : setup_.walls) box.extend(Vec<Dim>(w.point + w.shift(t)));
-    const double margin = model_.kernel->support() * (ps_.n_owned ? ps_.h.maxCoeff() : 0.0);
+    double margin = model_.kernel->support() * (ps_.n_owned ? ps_.h.maxCoeff() : 0.0);
+#ifdef CSPM_MPI
+    if (domain_) {  // every rank's particles
+      margin = mpi::max(margin);
+      const bool empty = box.isEmpty();
+      for (int d = 0; d < Dim; ++d) {
+        box.min()[d] = mpi::min(empty ? INFINITY : box.min()[d]);
+        box.max()[d] = mpi::max(empty ? -INFINITY : box.max()[d]);
+      }
+    }
+#endif
     box.min().array() -= margin;
     box.max().array() += margin;
     return box;
@@ -691,6 +779,7 @@ class Simulation {
     }
     stats["stabilizer_neighbour_searches"] = own_builds;
     stats["stabilizer_neighbour_list_updates"] = own_updates;
+    stats.insert(domain_stats_.begin(), domain_stats_.end());
     const Totals<Dim> final_t = totals(ps_);
     std::vector<std::string> part_errors;  // the postprocessors' files that could not be written
     const SummaryInput<Dim> in{
@@ -745,6 +834,84 @@ class Simulation {
     return j;
   }
 
+  /// v on this rank, or its largest on any rank (a signal received by one): the same everywhere.
+  int any_rank(int v) const {
+#ifdef CSPM_MPI
+    if (domain_) return mpi::max(v);
+#endif
+    return v;
+  }
+
+#ifdef CSPM_MPI
+  /// What the first slice of distributed runs cannot do yet on several ranks: an error at the
+  /// start naming the deck's key, never a run that goes wrong.
+  void refuse_on_ranks() const {
+    const auto no = [&](const std::string& where, const std::string& what) {
+      throw InputError(where + ": " + what + " is not yet supported on several ranks (mpirun -np " +
+                       std::to_string(mpi::size()) + "); run it in one process");
+    };
+    if (!opts_.restart.empty()) no(opts_.restart, "a restart from a checkpoint");
+    if (s_.checkpoint_interval) no(deck_.where("output", "checkpoint_interval"), "a checkpoint");
+    if (s_.checkpoint_wall_minutes)
+      no(deck_.where("output", "checkpoint_wall_minutes"), "a checkpoint");
+    if (!symmetry_.planes.empty()) no(deck_.where("scene", "symmetry"), "a symmetry plane");
+    for (const auto& w : setup_.walls) {
+      const std::string at = deck_.has_section("wall." + w.name)
+                                 ? deck_.where("wall." + w.name)
+                                 : deck_.where("scene") + " (the scene's wall '" + w.name + "')";
+      if (w.two_sided) no(at, "a finite (two-sided) wall");
+      if (w.motion && (w.motion->coupled() || w.motion->shock_trigger() > 0))
+        no(at + " motion", "the motion law '" + w.motion_law +
+                               "' (moved by the gas, or started by the shock)");
+    }
+    // The treatments checked on several ranks (tests/mpi): per-particle work or pair sums over
+    // the rates' neighbours, no per-particle state of their own between steps.
+    static const std::map<std::string, std::pair<std::string, std::set<std::string>>> checked = {
+        {"stabilizer", {"stabilizers", {"initial_smoothing", "artificial_viscosity"}}},
+        {"boundary", {"boundaries", {"zero_normal_velocity"}}}};
+    for (const auto& u : model_.used) {
+      const auto it = checked.find(u.family);
+      if (it == checked.end()) continue;
+      if (!it->second.second.count(u.name))
+        no(deck_.where(it->second.first, "list"), u.family + " '" + u.name + "'");
+      const auto sw = u.params.find("switch");  // its div_v of the last step, per particle
+      if (sw != u.params.end() && sw->second != "none")
+        no(deck_.where(u.section, "switch"), "the viscosity switch '" + sw->second + "'");
+    }
+  }
+  /// The particles cut between the ranks, at the start: each keeps its part and the halo.
+  void distribute() {
+    domain_ = std::make_unique<mpi::Domain<Dim>>(model_.kernel->support(),
+                                                 std::max(s_.neighbour_skin, 0.1));
+    cut_again();
+    spdlog::info("{} ranks: rank 0 holds {} particles (owned and halo)", mpi::size(), ps_.n_owned);
+  }
+  void cut_again() {
+    domain_->cut(ps_, h0_, rho0_, domain_->cuts() == 0);
+    rate_search_->invalidate();  // new points: searched again
+    fresh_ = true;
+  }
+  void refresh_halo() {
+    const auto t0 = Clock::now();
+    domain_->refresh(ps_, h0_, rho0_);
+    fresh_ = true;
+    timer_.add("halo", t0);
+  }
+  /// The instability found on the lowest rank that found one, on every rank.
+  std::optional<Instability<Dim>> first_of_ranks(std::optional<Instability<Dim>> bad) const {
+    const int first = -mpi::max(bad ? -mpi::rank() : -mpi::size());
+    if (first == mpi::size()) return std::nullopt;
+    Instability<Dim> r = bad && mpi::rank() == first ? *bad : Instability<Dim>{};
+    r.reason = mpi::broadcast(r.reason, first);
+    return r;
+  }
+  std::unique_ptr<mpi::Domain<Dim>> domain_;  // on several ranks: this rank's part
+  bool fresh_ = false;                        // the halo holds its owners' values
+  Particles<Dim> gathered_;  // every rank's particles (rank 0), or this rank's piece
+#endif
+  std::map<std::string, double> domain_stats_;  // summary.json's figures of the ranks
+  bool root_ = true;  // rank 0, or the one process: writes the run's files
+
   const Deck& deck_;
   RunOptions opts_;
   Model<Dim> model_;
@@ -792,6 +959,15 @@ class Simulation {
   double dt_min_ = INFINITY, dt_max_ = 0;
   double last_frame_time_ = 0;
 };
+
+/// Whether this process writes the run's folder: the one process, or rank 0 of several.
+bool mpi_root() {
+#ifdef CSPM_MPI
+  return mpi::rank() == 0;
+#else
+  return true;
+#endif
+}
 
 template <class F>
 auto dispatch(int dim, F&& f) {
@@ -864,7 +1040,17 @@ RunResult run_deck(const Deck& deck, const RunOptions& options) {
                   (!options.output_dir.empty() && !same(options.output_dir, options.restart))))
     throw InputError("a restarted run writes into the folder it continues (" + options.restart +
                      "), not into " + (options.write_output ? options.output_dir : "nothing"));
-  if (options.write_output) {
+#ifdef CSPM_MPI
+  // Several ranks: rank 0 alone keeps the folder, the log and the crash report; the others log
+  // warnings and errors only, and wait until the folder is ready (or say why it is not).
+  const bool ranks = mpi::launched() && mpi::size() > 1;
+  if (ranks && mpi::rank() > 0) {
+    spdlog::set_level(std::max(spdlog::get_level(), spdlog::level::warn));
+    if (!std::freopen("/dev/null", "w", stdout)) spdlog::warn("rank {}: stdout kept", mpi::rank());
+  }
+  std::string folder_error;
+#endif
+  if (options.write_output && mpi_root()) try {
     const std::string dir = restart                      ? options.restart
                             : options.output_dir.empty() ? s.output_dir
                                                          : options.output_dir;
@@ -879,7 +1065,18 @@ RunResult run_deck(const Deck& deck, const RunOptions& options) {
     if (!info.command.empty()) log->note("command: " + command_text(info.command));
     log->note("deck: " + deck.path());
     if (!folder->cleared().empty()) spdlog::info("{}: removed {}", dir, folder->cleared());
+  } catch (const std::exception& e) {
+#ifdef CSPM_MPI
+    if (ranks) folder_error = e.what();
+    else
+#endif
+      throw;
   }
+#ifdef CSPM_MPI
+  if (ranks) {
+    if (const std::string why = mpi::broadcast(folder_error); !why.empty()) throw InputError(why);
+  }
+#endif
   try {
     RunResult res = dispatch(s.dimension, [&](auto dim) {
       Simulation<decltype(dim)::value> sim(deck, options);

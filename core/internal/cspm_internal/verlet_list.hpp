@@ -46,6 +46,9 @@ class VerletList {
              long layout, Index points = -1) const;
   /// Counts an update whose candidates the caller has checked with valid (no prepare).
   void reuse() { ++updates_; }
+  /// The next prepare searches again, whatever moved: the points were replaced by others (a
+  /// distributed run's new cut, docs/developer/distributed.md).
+  void invalidate() { layout_ = -2; }
   /// Rows (offset, j) of the candidates within support x h_ij into out, without the pairs
   /// `filter` (if any) drops; with a kernel also their pair data `what` (out.x = &x).
   void filter(const Points<Dim>& x, const Scalars& h, double support, NeighbourStore<Dim>& out,

@@ -69,6 +69,14 @@ class VtkOutput {
                    const std::vector<std::vector<std::string>>& treatments,
                    const Eigen::AlignedBox<double, Dim>& box);
 
+  /// A distributed run's rank of ranks: each frame is then this rank's piece
+  /// DIR/particles_NNNNN_RRRR.vtu, and rank 0 writes DIR/particles_NNNNN.pvtu (ParaView's
+  /// parallel format, naming every rank's piece), which particles.pvd lists.
+  void set_piece(int rank, int ranks) {
+    rank_ = rank;
+    ranks_ = ranks;
+  }
+
   /// Number of particle frames written so far.
   std::size_t frames() const { return times_.size(); }
 
@@ -92,6 +100,7 @@ class VtkOutput {
   std::vector<double> times_;             // time of frame k
   std::vector<std::size_t> wall_frames_;  // the frames with a walls_NNNNN.vtu
   std::unique_ptr<detail::VtkFrameBuffers> buffers_;
+  int rank_ = 0, ranks_ = 1;  // set_piece
 };
 
 extern template class VtkOutput<1>;

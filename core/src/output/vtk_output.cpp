@@ -337,6 +337,47 @@ std::string frame_name(const char* stem, std::size_t k) {
   return buf;
 }
 
+/// A distributed run's files of frame k: rank r's piece, and the .pvtu that names them all.
+std::string piece_name(std::size_t k, int r) {
+  char buf[48];
+  std::snprintf(buf, sizeof(buf), "particles_%05zu_%04d.vtu", k, r);
+  return buf;
+}
+std::string pvtu_name(std::size_t k) {
+  char buf[48];
+  std::snprintf(buf, sizeof(buf), "particles_%05zu.pvtu", k);
+  return buf;
+}
+
+/// Writes DIR/particles_NNNNN.pvtu for frame k of a run on `ranks` ranks: the arrays of rank 0's
+/// piece `grid` (every piece has the same), and every rank's piece.
+void write_pvtu(const std::string& dir, std::size_t k, int ranks, vtkUnstructuredGrid* grid) {
+  const auto array = [](vtkDataArray* a, const char* name) {
+    const char* type = a->GetDataType() == VTK_DOUBLE ? "Float64"
+                       : a->GetDataType() == VTK_FLOAT ? "Float32"
+                       : a->GetDataTypeSize() == 8     ? "Int64"
+                                                       : "Int32";
+    std::ostringstream s;
+    s << "      <PDataArray type=\"" << type << "\"";
+    if (name) s << " Name=\"" << name << "\"";
+    s << " NumberOfComponents=\"" << a->GetNumberOfComponents() << "\"/>\n";
+    return s.str();
+  };
+  std::ostringstream s;
+  s << "<?xml version=\"1.0\"?>\n"
+    << "<VTKFile type=\"PUnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+    << "  <PUnstructuredGrid GhostLevel=\"0\">\n    <PPointData>\n";
+  vtkPointData* pd = grid->GetPointData();
+  for (int a = 0; a < pd->GetNumberOfArrays(); ++a)
+    s << array(pd->GetArray(a), pd->GetArrayName(a));
+  s << "    </PPointData>\n    <PPoints>\n"
+    << array(grid->GetPoints()->GetData(), nullptr)
+    << "    </PPoints>\n";
+  for (int r = 0; r < ranks; ++r) s << "    <Piece Source=\"" << piece_name(k, r) << "\"/>\n";
+  s << "  </PUnstructuredGrid>\n</VTKFile>\n";
+  write_text_atomically((std::filesystem::path(dir) / pvtu_name(k)).string(), s.str());
+}
+
 }  // namespace
 
 template <int Dim>
@@ -370,14 +411,20 @@ void VtkOutput<Dim>::ensure_dir() const {
 template <int Dim>
 void VtkOutput<Dim>::write_frame(const Particles<Dim>& ps, double t) {
   ensure_dir();
+  const std::size_t k = times_.size();
   const std::string path =
-      (std::filesystem::path(dir_) / frame_name("particles", times_.size())).string();
+      (std::filesystem::path(dir_) /
+       (ranks_ > 1 ? piece_name(k, rank_) : frame_name("particles", k)))
+          .string();
+  vtkSmartPointer<vtkUnstructuredGrid> grid;
   write_atomically(path, [&](const std::string& tmp) {
     if (!buffers_) buffers_ = std::make_unique<detail::VtkFrameBuffers>();  // moved from
-    const auto grid = particle_grid(ps, t, fields_, *buffers_);
+    grid = particle_grid(ps, t, fields_, *buffers_);
     write_grid(grid, tmp, enc_);
   });
   times_.push_back(t);  // the frame is complete: list it from now on
+  if (rank_ > 0) return;
+  if (ranks_ > 1) write_pvtu(dir_, k, ranks_, grid.Get());
   std::vector<std::size_t> frames(times_.size());
   std::iota(frames.begin(), frames.end(), std::size_t(0));
   write_pvd("particles", frames);
@@ -392,7 +439,8 @@ void VtkOutput<Dim>::write_pvd(const std::string& stem,
     << "  <Collection>\n";
   for (std::size_t k : frames) {
     s << "    <DataSet timestep=\"" << number(times_[k]) << "\" group=\"\" part=\"0\" file=\""
-      << frame_name(stem.c_str(), k) << "\"/>\n";
+      << (ranks_ > 1 && stem == "particles" ? pvtu_name(k) : frame_name(stem.c_str(), k))
+      << "\"/>\n";
   }
   s << "  </Collection>\n"
     << "</VTKFile>\n";

@@ -1,0 +1,28 @@
+// The MPI session of a distributed run (docs/developer/distributed.md): started when mpirun
+// launched the process, the world's rank and size, the few collectives the time loop needs.
+#pragma once
+
+#include <string>
+
+namespace cspm::mpi {
+
+/// Whether mpirun (or another MPI launcher) started this process: then MPI is initialised on the
+/// first call (and finalised at exit); else the run is the single process of a plain build.
+bool launched();
+/// This process's rank and the ranks of the run (0 and 1 when not launched).
+int rank();
+int size();
+
+/// Ends every rank of the run with `code` after logging `why` on this one: for an error on one
+/// rank while the others may wait for it in an exchange (no rank is left hanging).
+[[noreturn]] void abort(const std::string& why, int code);
+
+double min(double v);
+double max(double v);
+double sum(double v);
+int max(int v);
+/// root's text, on every rank.
+std::string broadcast(const std::string& text, int root = 0);
+void barrier();
+
+}  // namespace cspm::mpi
