@@ -167,5 +167,9 @@ if(CSPM_MPI)
             ${CMAKE_CURRENT_BINARY_DIR}/scratch/mpi_explosion
             ${PROJECT_SOURCE_DIR}/share/decks/explosion_2d_free.ini --pvtu
             --set simulation.t_end=0.05 --set output.times=0.02)
-  set_tests_properties(Mpi.ShockTube1D Mpi.Explosion2DFree PROPERTIES LABELS mpi TIMEOUT 300)
+  add_test(NAME Mpi.KilledRankEndsTheRun
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_kill_rank.sh $<TARGET_FILE:cspm>
+            ${CMAKE_CURRENT_BINARY_DIR}/scratch/mpi_kill ${PROJECT_SOURCE_DIR}/share/decks/explosion_2d_free.ini)
+  set_tests_properties(Mpi.ShockTube1D Mpi.Explosion2DFree Mpi.KilledRankEndsTheRun
+                       PROPERTIES LABELS mpi TIMEOUT 300 RUN_SERIAL ON)
 endif()

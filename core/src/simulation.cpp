@@ -131,7 +131,9 @@ class Simulation {
   /// Who asked for the run and when (summary.json's run); run() adds the threads and the deck.
   RunInfo info;
 
-  Index particles() const { return ps_.n_owned; }
+  Index particles() const {
+    return ps_.n_owned;
+  }
 
   /// The steps to t_end at the initial time step (exact for a fixed dt); more than max_steps is
   /// an error before the run, not a run that stops after hours.
@@ -451,7 +453,8 @@ class Simulation {
         if (domain_ && !model_.postprocessors.empty()) {
           domain_->gather(ps_, gathered_);  // every step: a postprocessor may sum per step
           if (root_)
-            for (auto& pp : model_.postprocessors) pp->observe(gathered_, setup_.walls, t, dt, hits);
+            for (auto& pp : model_.postprocessors)
+              pp->observe(gathered_, setup_.walls, t, dt, hits);
         } else
 #endif
           for (auto& pp : model_.postprocessors) pp->observe(ps_, setup_.walls, t, dt, hits);
@@ -861,8 +864,8 @@ class Simulation {
                                  : deck_.where("scene") + " (the scene's wall '" + w.name + "')";
       if (w.two_sided) no(at, "a finite (two-sided) wall");
       if (w.motion && (w.motion->coupled() || w.motion->shock_trigger() > 0))
-        no(at + " motion", "the motion law '" + w.motion_law +
-                               "' (moved by the gas, or started by the shock)");
+        no(at + " motion",
+           "the motion law '" + w.motion_law + "' (moved by the gas, or started by the shock)");
     }
     // The treatments checked on several ranks (tests/mpi): per-particle work or pair sums over
     // the rates' neighbours, no per-particle state of their own between steps.
@@ -1051,27 +1054,28 @@ RunResult run_deck(const Deck& deck, const RunOptions& options) {
   std::string folder_error;
 #endif
   if (options.write_output && mpi_root()) try {
-    const std::string dir = restart                      ? options.restart
-                            : options.output_dir.empty() ? s.output_dir
-                                                         : options.output_dir;
-    // Locked, and cleared before anything of this run is written (a restart clears only once
-    // its checkpoint is checked, and keeps the frames and the run.log it continues).
-    folder.emplace(dir, restart);
-    log.emplace((fs::path(dir) / "run.log").string(), restart);
-    crash.emplace(dir, deck.path());  // a crash still leaves a summary.json saying so
-    log->note("cspm " CSPM_VERSION " (plugin ABI " + std::to_string(CSPM_PLUGIN_ABI_VERSION) +
-              ", " CSPM_BUILD_FLAVOUR ") on " + (info.host.empty() ? "?" : info.host) + ", " +
-              info.date);
-    if (!info.command.empty()) log->note("command: " + command_text(info.command));
-    log->note("deck: " + deck.path());
-    if (!folder->cleared().empty()) spdlog::info("{}: removed {}", dir, folder->cleared());
-  } catch (const std::exception& e) {
+      const std::string dir = restart                      ? options.restart
+                              : options.output_dir.empty() ? s.output_dir
+                                                           : options.output_dir;
+      // Locked, and cleared before anything of this run is written (a restart clears only once
+      // its checkpoint is checked, and keeps the frames and the run.log it continues).
+      folder.emplace(dir, restart);
+      log.emplace((fs::path(dir) / "run.log").string(), restart);
+      crash.emplace(dir, deck.path());  // a crash still leaves a summary.json saying so
+      log->note("cspm " CSPM_VERSION " (plugin ABI " + std::to_string(CSPM_PLUGIN_ABI_VERSION) +
+                ", " CSPM_BUILD_FLAVOUR ") on " + (info.host.empty() ? "?" : info.host) + ", " +
+                info.date);
+      if (!info.command.empty()) log->note("command: " + command_text(info.command));
+      log->note("deck: " + deck.path());
+      if (!folder->cleared().empty()) spdlog::info("{}: removed {}", dir, folder->cleared());
+    } catch (const std::exception& e) {
 #ifdef CSPM_MPI
-    if (ranks) folder_error = e.what();
-    else
+      if (ranks)
+        folder_error = e.what();
+      else
 #endif
-      throw;
-  }
+        throw;
+    }
 #ifdef CSPM_MPI
   if (ranks) {
     if (const std::string why = mpi::broadcast(folder_error); !why.empty()) throw InputError(why);

@@ -77,19 +77,21 @@ std::vector<int> displacements(const std::vector<int>& counts) {
 
 /// Each rank's lists to every rank (to[r]), exchanged: what every rank sent this one.
 std::vector<std::vector<std::int64_t>> swap_lists(const std::vector<std::vector<std::int64_t>>& to,
-                                                int size) {
+                                                  int size) {
   std::vector<int> sc(static_cast<std::size_t>(size)), rc(static_cast<std::size_t>(size));
   for (int r = 0; r < size; ++r) sc[std::size_t(r)] = int(to[std::size_t(r)].size());
   MPI_Alltoall(sc.data(), 1, MPI_INT, rc.data(), 1, MPI_INT, MPI_COMM_WORLD);
   const std::vector<int> sd = displacements(sc), rd = displacements(rc);
   std::vector<std::int64_t> out(std::size_t(sd.back())), in(std::size_t(rd.back()));
   for (int r = 0; r < size; ++r)
-    std::copy(to[std::size_t(r)].begin(), to[std::size_t(r)].end(), out.begin() + sd[std::size_t(r)]);
+    std::copy(to[std::size_t(r)].begin(), to[std::size_t(r)].end(),
+              out.begin() + sd[std::size_t(r)]);
   MPI_Alltoallv(out.data(), sc.data(), sd.data(), MPI_INT64_T, in.data(), rc.data(), rd.data(),
                 MPI_INT64_T, MPI_COMM_WORLD);
   std::vector<std::vector<std::int64_t>> from(static_cast<std::size_t>(size));
   for (int r = 0; r < size; ++r)
-    from[std::size_t(r)].assign(in.begin() + rd[std::size_t(r)], in.begin() + rd[std::size_t(r) + 1]);
+    from[std::size_t(r)].assign(in.begin() + rd[std::size_t(r)],
+                                in.begin() + rd[std::size_t(r) + 1]);
   return from;
 }
 
@@ -327,8 +329,8 @@ void Domain<Dim>::gather(const Particles<Dim>& ps, Particles<Dim>& full) {
   MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
   const std::vector<int> displs = displacements(counts);
   if (rank_ == 0) in_.resize(std::size_t(displs.back()));
-  MPI_Gatherv(out_.data(), count, MPI_DOUBLE, in_.data(), counts.data(), displs.data(),
-              MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  MPI_Gatherv(out_.data(), count, MPI_DOUBLE, in_.data(), counts.data(), displs.data(), MPI_DOUBLE,
+              0, MPI_COMM_WORLD);
   full.fields = ps.fields;
   if (rank_ != 0) {
     full.resize(0);

@@ -49,13 +49,13 @@ class Domain {
   int rank_, size_;
   std::vector<char> owned_;  // per local particle
   Index n_owned_ = 0;
-  std::vector<int> peers_;                  // the ranks this one exchanges halo rows with
-  std::vector<std::vector<Index>> send_;    // per peer: the owned particles it holds a copy of
-  std::vector<std::vector<Index>> recv_;    // per peer: the halo particles it owns
-  Points<Dim> x_cut_;                       // the positions at the cut
-  std::vector<double> out_, in_;            // exchange buffers
+  std::vector<int> peers_;                // the ranks this one exchanges halo rows with
+  std::vector<std::vector<Index>> send_;  // per peer: the owned particles it holds a copy of
+  std::vector<std::vector<Index>> recv_;  // per peer: the halo particles it owns
+  Points<Dim> x_cut_;                     // the positions at the cut
+  std::vector<double> out_, in_;          // exchange buffers
   long refreshes_ = 0, cuts_ = 0;
-  double sent_ = 0;                         // bytes of the last refresh, this rank
+  double sent_ = 0;  // bytes of the last refresh, this rank
 };
 
 extern template class Domain<1>;

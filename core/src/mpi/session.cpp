@@ -33,8 +33,7 @@ bool started() {
 
 bool launched() {
   // OpenMPI's and the PMI launchers' (MPICH, Slurm) variables.
-  return std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") ||
-         std::getenv("PMIX_RANK");
+  return std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK");
 }
 
 int rank() {
@@ -64,10 +63,18 @@ T all(T v, MPI_Datatype type, MPI_Op op) {
 }
 }  // namespace
 
-double min(double v) { return all(v, MPI_DOUBLE, MPI_MIN); }
-double max(double v) { return all(v, MPI_DOUBLE, MPI_MAX); }
-double sum(double v) { return all(v, MPI_DOUBLE, MPI_SUM); }
-int max(int v) { return all(v, MPI_INT, MPI_MAX); }
+double min(double v) {
+  return all(v, MPI_DOUBLE, MPI_MIN);
+}
+double max(double v) {
+  return all(v, MPI_DOUBLE, MPI_MAX);
+}
+double sum(double v) {
+  return all(v, MPI_DOUBLE, MPI_SUM);
+}
+int max(int v) {
+  return all(v, MPI_INT, MPI_MAX);
+}
 
 std::string broadcast(const std::string& text, int root) {
   if (size() == 1) return text;

@@ -353,7 +353,7 @@ std::string pvtu_name(std::size_t k) {
 /// piece `grid` (every piece has the same), and every rank's piece.
 void write_pvtu(const std::string& dir, std::size_t k, int ranks, vtkUnstructuredGrid* grid) {
   const auto array = [](vtkDataArray* a, const char* name) {
-    const char* type = a->GetDataType() == VTK_DOUBLE ? "Float64"
+    const char* type = a->GetDataType() == VTK_DOUBLE  ? "Float64"
                        : a->GetDataType() == VTK_FLOAT ? "Float32"
                        : a->GetDataTypeSize() == 8     ? "Int64"
                                                        : "Int32";
@@ -371,8 +371,7 @@ void write_pvtu(const std::string& dir, std::size_t k, int ranks, vtkUnstructure
   for (int a = 0; a < pd->GetNumberOfArrays(); ++a)
     s << array(pd->GetArray(a), pd->GetArrayName(a));
   s << "    </PPointData>\n    <PPoints>\n"
-    << array(grid->GetPoints()->GetData(), nullptr)
-    << "    </PPoints>\n";
+    << array(grid->GetPoints()->GetData(), nullptr) << "    </PPoints>\n";
   for (int r = 0; r < ranks; ++r) s << "    <Piece Source=\"" << piece_name(k, r) << "\"/>\n";
   s << "  </PUnstructuredGrid>\n</VTKFile>\n";
   write_text_atomically((std::filesystem::path(dir) / pvtu_name(k)).string(), s.str());
@@ -412,10 +411,9 @@ template <int Dim>
 void VtkOutput<Dim>::write_frame(const Particles<Dim>& ps, double t) {
   ensure_dir();
   const std::size_t k = times_.size();
-  const std::string path =
-      (std::filesystem::path(dir_) /
-       (ranks_ > 1 ? piece_name(k, rank_) : frame_name("particles", k)))
-          .string();
+  const std::string path = (std::filesystem::path(dir_) /
+                            (ranks_ > 1 ? piece_name(k, rank_) : frame_name("particles", k)))
+                               .string();
   vtkSmartPointer<vtkUnstructuredGrid> grid;
   write_atomically(path, [&](const std::string& tmp) {
     if (!buffers_) buffers_ = std::make_unique<detail::VtkFrameBuffers>();  // moved from
