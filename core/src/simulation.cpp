@@ -582,13 +582,13 @@ class Simulation {
     for (auto& w : setup_.walls) {
       const double ratio = w.motion ? w.motion->shock_trigger() : 0.0;
       if (!(ratio > 0)) continue;
-      for (Index i = 0; i < ps_.n_owned; ++i)
-        if (std::abs(w.distance(ps_.x.col(i), t)) < 2 * ps_.h[i] &&
-            ps_.p[i] > ratio * p_initial[i]) {
-          w.motion->start(t);
-          spdlog::info("wall '{}' starts moving at t = {:.6g} (shock arrived)", w.name, t);
-          break;
-        }
+      bool arrived = false;
+      for (Index i = 0; i < ps_.n_owned && !arrived; ++i)
+        arrived = std::abs(w.distance(ps_.x.col(i), t)) < 2 * ps_.h[i] &&
+                  ps_.p[i] > ratio * p_initial[initial_index(i)];
+      if (!any_rank(arrived)) continue;
+      w.motion->start(t);
+      spdlog::info("wall '{}' starts moving at t = {:.6g} (shock arrived)", w.name, t);
     }
   }
 
@@ -597,12 +597,22 @@ class Simulation {
     for (const auto& w : setup_.walls) {
       if (!w.motion || !w.motion->coupled()) continue;
       find_wall_contacts(ps_, std::vector<Wall<Dim>>{w}, t, 1.0, load_contacts_);
-      double sum[2] = {0, 0};
-      long n[2] = {0, 0};
+      // (particle id, face, p) of each contact in particle order: every rank's, on several.
+      load_.clear();
       for (const auto& c : load_contacts_) {
         if (c.distance < 0) continue;  // behind a one-sided wall: not gas it holds
-        const int back = c.normal.dot(w.normal) < 0;
-        sum[back] += ps_.p[c.particle];
+        if (!is_owned(c.particle)) continue;
+        load_.insert(load_.end(), {double(ps_.id[c.particle]), double(c.normal.dot(w.normal) < 0),
+                                   ps_.p[c.particle]});
+      }
+#ifdef CSPM_MPI
+      if (domain_) load_ = mpi::ordered_rows(load_, 3);
+#endif
+      double sum[2] = {0, 0};
+      long n[2] = {0, 0};
+      for (std::size_t k = 0; k < load_.size(); k += 3) {
+        const int back = int(load_[k + 1]);
+        sum[back] += load_[k + 2];
         ++n[back];
       }
       WallLoad<Dim> load;
@@ -661,6 +671,9 @@ class Simulation {
       st.after_step(ps_, Neighbours<Dim>{}, ctx_);
       return;
     }
+#ifdef CSPM_MPI
+    if (domain_) refresh_halo();  // its neighbours' values of the step's end
+#endif
     own->search->build(ps_, ctx_.t + ctx_.dt, own->request.scale, own->request.what, own_nb_);
     st.after_step(ps_, own_nb_.view(), ctx_);
     internal::resize_ghosts(ps_, 0);
@@ -837,6 +850,21 @@ class Simulation {
     return j;
   }
 
+  /// Particle i's index in the state the run started from (on several ranks, its id).
+  Index initial_index(Index i) const {
+#ifdef CSPM_MPI
+    if (domain_) return Index(ps_.id[i]);
+#endif
+    return i;
+  }
+  /// Whether this rank owns particle i (of the one process: every particle).
+  bool is_owned([[maybe_unused]] Index i) const {
+#ifdef CSPM_MPI
+    if (domain_) return domain_->is_owned(i);
+#endif
+    return true;
+  }
+
   /// v on this rank, or its largest on any rank (a signal received by one): the same everywhere.
   int any_rank(int v) const {
 #ifdef CSPM_MPI
@@ -858,20 +886,14 @@ class Simulation {
     if (s_.checkpoint_wall_minutes)
       no(deck_.where("output", "checkpoint_wall_minutes"), "a checkpoint");
     if (!symmetry_.planes.empty()) no(deck_.where("scene", "symmetry"), "a symmetry plane");
-    for (const auto& w : setup_.walls) {
-      const std::string at = deck_.has_section("wall." + w.name)
-                                 ? deck_.where("wall." + w.name)
-                                 : deck_.where("scene") + " (the scene's wall '" + w.name + "')";
-      if (w.two_sided) no(at, "a finite (two-sided) wall");
-      if (w.motion && (w.motion->coupled() || w.motion->shock_trigger() > 0))
-        no(at + " motion",
-           "the motion law '" + w.motion_law + "' (moved by the gas, or started by the shock)");
-    }
     // The treatments checked on several ranks (tests/mpi): per-particle work or pair sums over
     // the rates' neighbours, no per-particle state of their own between steps.
     static const std::map<std::string, std::pair<std::string, std::set<std::string>>> checked = {
-        {"stabilizer", {"stabilizers", {"initial_smoothing", "artificial_viscosity"}}},
-        {"boundary", {"boundaries", {"zero_normal_velocity"}}}};
+        {"stabilizer",
+         {"stabilizers",
+          {"initial_smoothing", "artificial_viscosity", "artificial_conductivity",
+           "velocity_smoothing", "density_summation"}}},
+        {"boundary", {"boundaries", {"zero_normal_velocity", "modified_equations"}}}};
     for (const auto& u : model_.used) {
       const auto it = checked.find(u.family);
       if (it == checked.end()) continue;
@@ -884,7 +906,10 @@ class Simulation {
   }
   /// The particles cut between the ranks, at the start: each keeps its part and the halo.
   void distribute() {
-    domain_ = std::make_unique<mpi::Domain<Dim>>(model_.kernel->support(),
+    // The halo's depth: the longest pair, the rates' or a stabilizer's own set's (scale x h).
+    double scale = 1;
+    for (const auto& o : own_sets_) scale = std::max(scale, o.request.scale);
+    domain_ = std::make_unique<mpi::Domain<Dim>>(scale * model_.kernel->support(),
                                                  std::max(s_.neighbour_skin, 0.1));
     cut_again();
     spdlog::info("{} ranks: rank 0 holds {} particles (owned and halo)", mpi::size(), ps_.n_owned);
@@ -892,6 +917,7 @@ class Simulation {
   void cut_again() {
     domain_->cut(ps_, h0_, rho0_, domain_->cuts() == 0);
     rate_search_->invalidate();  // new points: searched again
+    for (auto& o : own_sets_) o.search->invalidate();
     fresh_ = true;
   }
   void refresh_halo() {
@@ -941,6 +967,7 @@ class Simulation {
   std::vector<std::vector<std::string>> wall_treatments_;  // per wall of setup_.walls
   std::vector<std::vector<Wall<Dim>>> treatment_walls_;    // per treatment
   std::vector<WallContact<Dim>> load_contacts_;            // advance_walls'
+  std::vector<double> load_;                               // and its (id, face, p) rows
   /// Per treatment: its per-contact hook's reach and event names, and the events counted.
   struct EventCounts {
     double n[BoundaryTreatment<Dim>::kContactEvents] = {};

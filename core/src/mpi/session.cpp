@@ -5,7 +5,9 @@
 #include <mpi.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <numeric>
 
 namespace cspm::mpi {
 
@@ -74,6 +76,25 @@ double sum(double v) {
 }
 int max(int v) {
   return all(v, MPI_INT, MPI_MAX);
+}
+
+std::vector<double> ordered_rows(const std::vector<double>& rows, int width) {
+  const int n = size(), count = int(rows.size());
+  std::vector<int> counts(static_cast<std::size_t>(n)), displs(static_cast<std::size_t>(n) + 1, 0);
+  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  std::partial_sum(counts.begin(), counts.end(), displs.begin() + 1);
+  std::vector<double> all(std::size_t(displs.back()));
+  MPI_Allgatherv(rows.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(),
+                 MPI_DOUBLE, MPI_COMM_WORLD);
+  const std::size_t w = std::size_t(width), m = all.size() / w;
+  std::vector<std::size_t> order(m);
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return all[w * a] < all[w * b]; });
+  std::vector<double> out(all.size());
+  for (std::size_t k = 0; k < m; ++k)
+    std::copy_n(all.begin() + std::ptrdiff_t(w * order[k]), w, out.begin() + std::ptrdiff_t(w * k));
+  return out;
 }
 
 std::string broadcast(const std::string& text, int root) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace cspm::mpi {
 
@@ -21,6 +22,8 @@ double min(double v);
 double max(double v);
 double sum(double v);
 int max(int v);
+/// Every rank's rows of `width` doubles (the first an id), on every rank, in id order.
+std::vector<double> ordered_rows(const std::vector<double>& rows, int width);
 /// root's text, on every rank.
 std::string broadcast(const std::string& text, int root = 0);
 void barrier();
