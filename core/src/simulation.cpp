@@ -262,7 +262,7 @@ class Simulation {
     // The default thread count before anything runs in parallel (the stabilizers' set-up
     // included); run_deck set an explicit one before the scene.
     if (opts_.threads <= 0 && !std::getenv("OMP_NUM_THREADS"))
-      omp_set_num_threads(int(std::clamp<Index>(ps_.n_owned / 5000, 1, omp_get_num_procs())));
+      omp_set_num_threads(default_threads());
     info.threads = omp_get_max_threads();
     info.deck = model_.resolved;
     for (auto& st : model_.stabilizers) st->initialize(ps_, ctx_);
@@ -691,6 +691,7 @@ class Simulation {
       domain_stats_ = {{"mpi_ranks", double(mpi::size())},
                        {"mpi_halo_fraction", domain_->halo_fraction()},
                        {"mpi_bytes_per_refresh", domain_->bytes_per_refresh()},
+                       {"mpi_peers_max", double(domain_->peers())},
                        {"mpi_refreshes", double(domain_->refreshes())},
                        {"mpi_cuts", double(domain_->cuts())}};
       domain_->gather(ps_, gathered_);
@@ -850,6 +851,17 @@ class Simulation {
     return j;
   }
 
+  /// One thread per 5000 particles, at most one per core: on several ranks, of the rank's share
+  /// and of its share of the node's cores.
+  int default_threads() const {
+    Index n = ps_.n_owned;
+    int cores = omp_get_num_procs();
+#ifdef CSPM_MPI
+    n /= mpi::size();
+    cores = std::max(1, cores / mpi::local_size());
+#endif
+    return int(std::clamp<Index>(n / 5000, 1, cores));
+  }
   /// Particle i's index in the state the run started from (on several ranks, its id).
   Index initial_index(Index i) const {
 #ifdef CSPM_MPI

@@ -356,6 +356,13 @@ double Domain<Dim>::halo_fraction() const {
 }
 
 template <int Dim>
+int Domain<Dim>::peers() const {
+  int p = int(peers_.size());
+  MPI_Allreduce(MPI_IN_PLACE, &p, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  return p;
+}
+
+template <int Dim>
 double Domain<Dim>::bytes_per_refresh() const {
   double b = sent_;
   MPI_Allreduce(MPI_IN_PLACE, &b, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);

@@ -40,6 +40,8 @@ class Domain {
   /// ranks'), the bytes every rank sends per refresh (summed), refreshes and cuts.
   double halo_fraction() const;
   double bytes_per_refresh() const;
+  /// The most ranks any rank exchanges halo rows with (a collective).
+  int peers() const;
   long refreshes() const { return refreshes_; }
   long cuts() const { return cuts_; }
 

@@ -50,6 +50,11 @@ int size() {
   return n;
 }
 
+int local_size() {
+  const char* n = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
+  return n ? std::max(1, std::atoi(n)) : 1;
+}
+
 void abort(const std::string& why, int code) {
   spdlog::error("rank {} of {}: {}; ending every rank of the run", rank(), size(), why);
   spdlog::default_logger()->flush();

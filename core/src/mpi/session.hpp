@@ -13,6 +13,8 @@ bool launched();
 /// This process's rank and the ranks of the run (0 and 1 when not launched).
 int rank();
 int size();
+/// The ranks of the run on this machine (OpenMPI's OMPI_COMM_WORLD_LOCAL_SIZE; else 1).
+int local_size();
 
 /// Ends every rank of the run with `code` after logging `why` on this one: for an error on one
 /// rank while the others may wait for it in an exchange (no rank is left hanging).
