@@ -167,9 +167,26 @@ if(CSPM_MPI)
             ${CMAKE_CURRENT_BINARY_DIR}/scratch/mpi_explosion
             ${PROJECT_SOURCE_DIR}/share/decks/explosion_2d_free.ini --pvtu
             --set simulation.t_end=0.05 --set output.times=0.02)
+  # The plate: pairs across it filtered, its ghosts, the shock on it by t = 0.1.
+  add_test(NAME Mpi.Explosion2DFiniteWall
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_ranks.sh $<TARGET_FILE:cspm>
+            ${CMAKE_CURRENT_BINARY_DIR}/scratch/mpi_finite_wall
+            ${PROJECT_SOURCE_DIR}/share/decks/explosion_2d_finite_wall.ini
+            --set simulation.t_end=0.1 --set output.times=0.05)
+  # 3D on a coarse lattice (8000 particles, 20 steps).
+  add_test(NAME Mpi.Explosion3DFree
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_ranks.sh $<TARGET_FILE:cspm>
+            ${CMAKE_CURRENT_BINARY_DIR}/scratch/mpi_3d
+            ${PROJECT_SOURCE_DIR}/share/decks/explosion_3d_free.ini --pvtu
+            --set scene.spacing=0.15 --set simulation.t_end=0.05 --set output.times=0.025)
+  # A deck the first slice cannot run on several ranks is refused at the start, naming the key.
+  add_test(NAME Mpi.RefusedOnRanks
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_refused.sh $<TARGET_FILE:cspm>
+            ${CMAKE_CURRENT_BINARY_DIR}/scratch/mpi_refused ${PROJECT_SOURCE_DIR}/share/decks)
   add_test(NAME Mpi.KilledRankEndsTheRun
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_kill_rank.sh $<TARGET_FILE:cspm>
             ${CMAKE_CURRENT_BINARY_DIR}/scratch/mpi_kill ${PROJECT_SOURCE_DIR}/share/decks/explosion_2d_free.ini)
-  set_tests_properties(Mpi.ShockTube1D Mpi.Explosion2DFree Mpi.KilledRankEndsTheRun
+  set_tests_properties(Mpi.ShockTube1D Mpi.Explosion2DFree Mpi.Explosion2DFiniteWall
+                       Mpi.Explosion3DFree Mpi.RefusedOnRanks Mpi.KilledRankEndsTheRun
                        PROPERTIES LABELS mpi TIMEOUT 300 RUN_SERIAL ON)
 endif()
