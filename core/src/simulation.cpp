@@ -326,7 +326,7 @@ class Simulation {
       if (vtk) vtk->state(a);
     };
     const auto checkpoint = [&] {
-      if (!opts_.write_output || !root_) return;  // several ranks: refused at the start
+      if (!opts_.write_output || distributed()) return;  // one process's state only
       const auto t0 = Clock::now();
       StateArchive a;
       CheckpointHeader h{CSPM_VERSION,
@@ -371,12 +371,13 @@ class Simulation {
         CrashReport::at_step(step);
         if (const int sig = any_rank(interrupt_signal())) {
           checkpoint();  // before the closing frame and the postprocessors' finish
-          stop = Stop{"interrupted", kExitInterrupted,
-                      std::string(sig == SIGINT ? "SIGINT" : "SIGTERM") + " received after step " +
-                          std::to_string(step) + " (t = " + fmt::format("{:.6g}", t) + ")" +
-                          (opts_.write_output ? "; checkpoint written, `cspm resume " +
-                                                    res.output_dir + "` continues the run"
-                                              : "")};
+          stop = Stop{
+              "interrupted", kExitInterrupted,
+              std::string(sig == SIGINT ? "SIGINT" : "SIGTERM") + " received after step " +
+                  std::to_string(step) + " (t = " + fmt::format("{:.6g}", t) + ")" +
+                  (opts_.write_output && !distributed() ? "; checkpoint written, `cspm resume " +
+                                                              res.output_dir + "` continues the run"
+                                                        : "")};
           break;
         }
         if (step >= s_.max_steps) {
@@ -877,6 +878,14 @@ class Simulation {
     return true;
   }
 
+  /// Whether this run is one of several ranks.
+  bool distributed() const {
+#ifdef CSPM_MPI
+    return domain_ != nullptr;
+#else
+    return false;
+#endif
+  }
   /// v on this rank, or its largest on any rank (a signal received by one): the same everywhere.
   int any_rank(int v) const {
 #ifdef CSPM_MPI
