@@ -1093,41 +1093,33 @@ RunResult run_deck(const Deck& deck, const RunOptions& options) {
                      "), not into " + (options.write_output ? options.output_dir : "nothing"));
 #ifdef CSPM_MPI
   // Several ranks: rank 0 alone keeps the folder, the log and the crash report; the others log
-  // warnings and errors only, and wait until the folder is ready (or say why it is not).
+  // warnings and errors only.
   const bool ranks = mpi::launched() && mpi::size() > 1;
   if (ranks && mpi::rank() > 0) {
     spdlog::set_level(std::max(spdlog::get_level(), spdlog::level::warn));
     if (!std::freopen("/dev/null", "w", stdout)) spdlog::warn("rank {}: stdout kept", mpi::rank());
   }
-  std::string folder_error;
+  // Rank 0 tells the others that the folder is ready, or that it could not make it.
+  mpi::RootGate folder_ready(ranks);
 #endif
-  if (options.write_output && mpi_root()) try {
-      const std::string dir = restart                      ? options.restart
-                              : options.output_dir.empty() ? s.output_dir
-                                                           : options.output_dir;
-      // Locked, and cleared before anything of this run is written (a restart clears only once
-      // its checkpoint is checked, and keeps the frames and the run.log it continues).
-      folder.emplace(dir, restart);
-      log.emplace((fs::path(dir) / "run.log").string(), restart);
-      crash.emplace(dir, deck.path());  // a crash still leaves a summary.json saying so
-      log->note("cspm " CSPM_VERSION " (plugin ABI " + std::to_string(CSPM_PLUGIN_ABI_VERSION) +
-                ", " CSPM_BUILD_FLAVOUR ") on " + (info.host.empty() ? "?" : info.host) + ", " +
-                info.date);
-      if (!info.command.empty()) log->note("command: " + command_text(info.command));
-      log->note("deck: " + deck.path());
-      if (!folder->cleared().empty()) spdlog::info("{}: removed {}", dir, folder->cleared());
-    } catch (const std::exception& e) {
-#ifdef CSPM_MPI
-      if (ranks)
-        folder_error = e.what();
-      else
-#endif
-        throw;
-    }
-#ifdef CSPM_MPI
-  if (ranks) {
-    if (const std::string why = mpi::broadcast(folder_error); !why.empty()) throw InputError(why);
+  if (options.write_output && mpi_root()) {
+    const std::string dir = restart                      ? options.restart
+                            : options.output_dir.empty() ? s.output_dir
+                                                         : options.output_dir;
+    // Locked, and cleared before anything of this run is written (a restart clears only once
+    // its checkpoint is checked, and keeps the frames and the run.log it continues).
+    folder.emplace(dir, restart);
+    log.emplace((fs::path(dir) / "run.log").string(), restart);
+    crash.emplace(dir, deck.path());  // a crash still leaves a summary.json saying so
+    log->note("cspm " CSPM_VERSION " (plugin ABI " + std::to_string(CSPM_PLUGIN_ABI_VERSION) +
+              ", " CSPM_BUILD_FLAVOUR ") on " + (info.host.empty() ? "?" : info.host) + ", " +
+              info.date);
+    if (!info.command.empty()) log->note("command: " + command_text(info.command));
+    log->note("deck: " + deck.path());
+    if (!folder->cleared().empty()) spdlog::info("{}: removed {}", dir, folder->cleared());
   }
+#ifdef CSPM_MPI
+  folder_ready.pass();
 #endif
   try {
     RunResult res = dispatch(s.dimension, [&](auto dim) {

@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cspm/errors.hpp>
 #include <cstdlib>
 #include <numeric>
 
@@ -100,6 +101,20 @@ std::vector<double> ordered_rows(const std::vector<double>& rows, int width) {
   for (std::size_t k = 0; k < m; ++k)
     std::copy_n(all.begin() + std::ptrdiff_t(w * order[k]), w, out.begin() + std::ptrdiff_t(w * k));
   return out;
+}
+
+RootGate::~RootGate() {
+  if (!on_ || passed_ || rank() != 0) return;
+  int ok = 0;  // rank 0 left by an exception: the others are told, and throw too
+  MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
+}
+
+void RootGate::pass() {
+  if (!on_) return;
+  passed_ = true;
+  int ok = 1;
+  MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (!ok) throw InputError("rank 0 could not prepare the run (its error says why)");
 }
 
 std::string broadcast(const std::string& text, int root) {

@@ -20,6 +20,21 @@ int local_size();
 /// rank while the others may wait for it in an exchange (no rank is left hanging).
 [[noreturn]] void abort(const std::string& why, int code);
 
+/// Rank 0 tells the other ranks whether what it did since the gate was made succeeded: at
+/// pass(), or by an exception that leaves the gate's scope on rank 0. The others wait in pass()
+/// and throw InputError if rank 0 failed (its own error says why). A no-op when `on` is false.
+class RootGate {
+ public:
+  explicit RootGate(bool on) : on_(on) {}
+  RootGate(const RootGate&) = delete;
+  RootGate& operator=(const RootGate&) = delete;
+  ~RootGate();
+  void pass();
+
+ private:
+  bool on_, passed_ = false;
+};
+
 double min(double v);
 double max(double v);
 double sum(double v);
