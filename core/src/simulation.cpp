@@ -410,6 +410,17 @@ class Simulation {
               [&](Particles<Dim>& ps, Rates<Dim>& out) { rates(ps, out); },
               [&](Particles<Dim>& ps, Index b, Index e) { close(ps, b, e); });
           internal::resize_ghosts(ps_, 0);  // the rates' ghosts
+          timer_.add("integrate", t0);
+          // Stabilizers first, so the wall conditions have the last word. One may have changed
+          // rho or u (density_summation): the state is closed again (the same bits if none
+          // did). Their neighbour searches may find the step's state broken too.
+          t0 = Clock::now();
+          for (auto& st : model_.stabilizers) after_step(*st);
+          if (!model_.stabilizers.empty()) close(ps_);
+          timer_.add("smoothing", t0);
+          t0 = Clock::now();
+          for (std::size_t k = 0; k < model_.boundaries.size(); ++k) after_step(k);
+          timer_.add("boundaries", t0);
         } catch (const NumericalBreakdown& e) {
 #ifdef CSPM_MPI
           if (domain_) mpi::abort(e.what(), kExitUnstable);  // the other ranks may wait for it
@@ -420,16 +431,6 @@ class Simulation {
                                          " -> " + std::to_string(t + dt) + ")"};
           break;
         }
-        timer_.add("integrate", t0);
-        // Stabilizers first, so the wall conditions have the last word. One may have changed
-        // rho or u (density_summation): the state is closed again (the same bits if none did).
-        t0 = Clock::now();
-        for (auto& st : model_.stabilizers) after_step(*st);
-        if (!model_.stabilizers.empty()) close(ps_);
-        timer_.add("smoothing", t0);
-        t0 = Clock::now();
-        for (std::size_t k = 0; k < model_.boundaries.size(); ++k) after_step(k);
-        timer_.add("boundaries", t0);
 #ifdef CSPM_MPI
         if (domain_) refresh_halo();  // the copies of the step's end: for the monitor and dt
 #endif
@@ -703,7 +704,14 @@ class Simulation {
     }
 #endif
     for (auto& pp : model_.postprocessors) {
-      pp->finish(ps_, setup_.walls, t);
+      try {
+        pp->finish(ps_, setup_.walls, t);
+      } catch (const std::exception& e) {
+        if (res.status != "failed") throw;
+        // The run's own error is the one to report, not what a postprocessor made of its state.
+        spdlog::warn("a postprocessor could not finish on the failed run's state: {}", e.what());
+        continue;
+      }
       res.errors.merge(pp->errors());
     }
     res.wall_seconds = seconds_since(start);

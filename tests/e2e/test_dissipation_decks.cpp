@@ -1,7 +1,7 @@
 // End to end with issue 29's plugins (METHOD.md section 8) on the 1D tube: the shipped conductivity
 // and conservative decks' accuracy and energy balance (the latter with the Riemann-solver pair
-// pressure too, and its own deck at 400 and 3200 particles), thread independence of the
-// dissipation.
+// pressure too, and its own deck at 400 and 3200 particles), a breakdown inside a stabilizer
+// as an instability, thread independence of the dissipation.
 #include <gtest/gtest.h>
 
 #include <boost/property_tree/json_parser.hpp>
@@ -121,6 +121,21 @@ TEST(DissipationDecks, RiemannDeckMatchesItsValidationAt400And3200) {
     EXPECT_LE(e, bound);
     EXPECT_LT(std::abs(drift), 1e-6);
   }
+}
+
+TEST(DissipationDecks, BreakdownInAStabilizersSearchIsAnInstability) {
+  // The Riemann deck with free ends (a free surface to the pairwise pressure: accuracy_tube.md's
+  // stability map) breaks down in its first step, where density_summation searches its own
+  // neighbours. That is the run going unstable (exit 3, the last good state written), not an
+  // internal error, and no postprocessor's complaint about the broken state replaces it.
+  const std::string dir = test::scratch_dir("tube_riemann_free_ends");
+  EXPECT_EQ(run("shock_tube_1d_riemann.ini", dir,
+                "--set scene.ends=free --set simulation.cfl=0.2 --set output.frames=false"),
+            3);
+  const auto s = summary(dir);
+  EXPECT_EQ(s.get<std::string>("status"), "unstable");
+  EXPECT_NE(s.get<std::string>("message").find("non-finite"), std::string::npos)
+      << s.get<std::string>("message");
 }
 
 TEST(DissipationDecks, OneAndTwoThreadsGiveTheSameFile) {
