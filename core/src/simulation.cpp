@@ -49,17 +49,14 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+/// Whether this process writes the run's folder: the one process, or rank 0 of several.
+bool mpi_root() {
 #ifdef CSPM_MPI
-std::string exception_text(std::exception_ptr e) {
-  try {
-    std::rethrow_exception(e);
-  } catch (const std::exception& x) {
-    return x.what();
-  } catch (...) {
-    return "an exception that is no std::exception (thrown by a plugin?)";
-  }
-}
+  return mpi::rank() == 0;
+#else
+  return true;
 #endif
+}
 
 /// Accumulates wall time per phase.
 class PhaseTimer {
@@ -123,7 +120,6 @@ class Simulation {
           deck_, setup_.postprocessors,
           deck_.where("scene", "type") + " (its default [postprocessors] list)", &model_.resolved);
 #ifdef CSPM_MPI
-    root_ = mpi::rank() == 0;
     if (mpi::launched() && mpi::size() > 1) refuse_on_ranks();
 #endif
   }
@@ -480,10 +476,6 @@ class Simulation {
         }
       }
     } catch (...) {
-#ifdef CSPM_MPI
-      // One rank's error: the others may wait for it in an exchange.
-      if (domain_) mpi::abort(exception_text(std::current_exception()), kExitInternal);
-#endif
       // Whatever failed (a plugin may throw anything, an int too) is the run's error: the
       // summary says so; a file that could not be written is a result of its own (exit 5).
       bool output = false;
@@ -497,6 +489,10 @@ class Simulation {
         res.message = e.what();
       } catch (...) {
       }
+#ifdef CSPM_MPI
+      // One rank's error: the others may wait for it in an exchange.
+      if (domain_) mpi::abort(res.message, kExitInternal);
+#endif
       progress.finish();
       res.status = "failed";
       res.exit_code = output ? kExitOutput : kExitInternal;
@@ -969,7 +965,7 @@ class Simulation {
   Particles<Dim> gathered_;  // every rank's particles (rank 0), or this rank's piece
 #endif
   std::map<std::string, double> domain_stats_;  // summary.json's figures of the ranks
-  bool root_ = true;  // rank 0, or the one process: writes the run's files
+  const bool root_ = mpi_root();  // rank 0, or the one process: writes the run's files
 
   const Deck& deck_;
   RunOptions opts_;
@@ -1019,15 +1015,6 @@ class Simulation {
   double dt_min_ = INFINITY, dt_max_ = 0;
   double last_frame_time_ = 0;
 };
-
-/// Whether this process writes the run's folder: the one process, or rank 0 of several.
-bool mpi_root() {
-#ifdef CSPM_MPI
-  return mpi::rank() == 0;
-#else
-  return true;
-#endif
-}
 
 template <class F>
 auto dispatch(int dim, F&& f) {
