@@ -158,8 +158,8 @@ add_test(NAME Install.PartialSlipFromGuide
 set_tests_properties(Install.PartialSlipFromGuide PROPERTIES TIMEOUT 300)
 
 # Distributed runs on MPI (CSPM_MPI builds only; docs/developer/distributed.md): 1, 2 and 4
-# ranks give the single process's final.csv; the .pvtu frames read back; a killed rank ends the
-# run. 4 ranks on 2 cores: mpirun --oversubscribe.
+# ranks give the single process's final.csv; the .pvtu frames read back; every plugin; resumed
+# checkpoints; a killed rank ends the run. 4 ranks on 2 cores: mpirun --oversubscribe.
 if(CSPM_MPI)
   add_test(NAME Mpi.ShockTube1D
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_ranks.sh $<TARGET_FILE:cspm>
@@ -182,14 +182,21 @@ if(CSPM_MPI)
             ${CMAKE_CURRENT_BINARY_DIR}/scratch/mpi_3d
             ${PROJECT_SOURCE_DIR}/share/decks/explosion_3d_free.ini --pvtu
             --set scene.spacing=0.15 --set simulation.t_end=0.05 --set output.times=0.025)
-  # A deck the first slice cannot run on several ranks is refused at the start, naming the key.
-  add_test(NAME Mpi.RefusedOnRanks
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_refused.sh $<TARGET_FILE:cspm>
-            ${CMAKE_CURRENT_BINARY_DIR}/scratch/mpi_refused ${PROJECT_SOURCE_DIR}/share/decks)
+  # Every shipped plugin, a symmetry plane and the out-of-tree example, on 3 ranks.
+  add_test(NAME Mpi.EveryPlugin
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_plugins.sh ${PROJECT_BINARY_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/scratch/mpi_plugins ${PROJECT_SOURCE_DIR}/share/decks)
+  # A checkpoint written on 2 ranks, resumed on 4 and on 1 (SIGTERM, SIGKILL).
+  add_test(NAME Mpi.ResumeOnOtherRanks
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_resume.sh $<TARGET_FILE:cspm>
+            ${CMAKE_CURRENT_BINARY_DIR}/scratch/mpi_resume
+            ${PROJECT_SOURCE_DIR}/share/decks/explosion_2d_free.ini
+            --set simulation.t_end=0.1 --set output.times=0.05)
   add_test(NAME Mpi.KilledRankEndsTheRun
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_kill_rank.sh $<TARGET_FILE:cspm>
             ${CMAKE_CURRENT_BINARY_DIR}/scratch/mpi_kill ${PROJECT_SOURCE_DIR}/share/decks/explosion_2d_free.ini)
   set_tests_properties(Mpi.ShockTube1D Mpi.Explosion2DFree Mpi.Explosion2DFiniteWall
-                       Mpi.Explosion3DFree Mpi.RefusedOnRanks Mpi.KilledRankEndsTheRun
+                       Mpi.Explosion3DFree Mpi.EveryPlugin Mpi.ResumeOnOtherRanks
+                       Mpi.KilledRankEndsTheRun
                        PROPERTIES LABELS mpi TIMEOUT 300 RUN_SERIAL ON)
 endif()

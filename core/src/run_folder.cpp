@@ -19,16 +19,22 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// The length of a frame's stem ("particles_", "walls_") if `name` is a frame's (.vtu), else 0.
+/// The length of a frame's stem ("particles_", "walls_") if `name` is a frame's (.vtu, or the
+/// .pvtu of a run on several ranks), else 0.
 std::size_t frame_stem(const std::string& name) {
-  if (fs::path(name).extension() != ".vtu") return 0;
-  return name.rfind("particles_", 0) == 0 ? 10 : name.rfind("walls_", 0) == 0 ? 6 : 0;
+  const fs::path ext = fs::path(name).extension();
+  const bool particles = name.rfind("particles_", 0) == 0;
+  if (ext == ".pvtu") return particles ? 10 : 0;
+  if (ext != ".vtu") return 0;
+  return particles ? 10 : name.rfind("walls_", 0) == 0 ? 6 : 0;
 }
 
-/// The number NNNNN of a frame particles_NNNNN.vtu or walls_NNNNN.vtu, else -1.
+/// The number NNNNN of a frame particles_NNNNN.vtu or walls_NNNNN.vtu, of a rank's piece
+/// particles_NNNNN_RRRR.vtu or of the pieces' particles_NNNNN.pvtu; else -1.
 long frame_number(const std::string& name) {
   const std::size_t stem = frame_stem(name);
-  const std::string digits = stem ? name.substr(stem, name.size() - 4 - stem) : "";
+  std::string digits = stem ? name.substr(stem, name.rfind('.') - stem) : "";
+  digits = digits.substr(0, digits.find('_'));
   if (digits.empty() || digits.size() > 9 ||
       digits.find_first_not_of("0123456789") != std::string::npos)
     return -1;
@@ -53,8 +59,7 @@ bool earlier_runs(const std::string& name, long frames_from) {
   if (name == "summary.json" || name == "final.csv" || plugin_output(name)) return true;
   if (name.size() > 1 && name[0] == '.' && name.find(".tmp") != std::string::npos) return true;
   if (frames_from >= 0) return frame_number(name) >= frames_from;
-  const bool pvtu = name.rfind("particles_", 0) == 0 && fs::path(name).extension() == ".pvtu";
-  return frame_stem(name) || pvtu || name == "particles.pvd" || name == "walls.vtu" ||
+  return frame_stem(name) || name == "particles.pvd" || name == "walls.vtu" ||
          name == "walls.pvd" || name == "checkpoint.cspm";
 }
 

@@ -28,8 +28,9 @@ class RunFolder {
 
 /// What a restart removes once its checkpoint is checked: the summary and final state of the
 /// run it continues, the temporaries of a killed run, and the frames (particles_NNNNN.vtu,
-/// walls_NNNNN.vtu) numbered first_frame or later, which a run killed after its checkpoint wrote
-/// and the restart writes again. Says what, for the log ("" if nothing).
+/// walls_NNNNN.vtu; on several ranks particles_NNNNN.pvtu and its pieces particles_NNNNN_RRRR.vtu)
+/// numbered first_frame or later, which a run killed after its checkpoint wrote and the restart
+/// writes again. Says what, for the log ("" if nothing).
 std::string clear_for_restart(const std::string& dir, std::size_t first_frame);
 
 }  // namespace cspm

@@ -19,7 +19,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
-#include <set>
 
 #include "checkpoint.hpp"
 #include "crash_report.hpp"
@@ -119,17 +118,12 @@ class Simulation {
       model_.postprocessors = Model<Dim>::make_postprocessors(
           deck_, setup_.postprocessors,
           deck_.where("scene", "type") + " (its default [postprocessors] list)", &model_.resolved);
-#ifdef CSPM_MPI
-    if (mpi::launched() && mpi::size() > 1) refuse_on_ranks();
-#endif
   }
 
   /// Who asked for the run and when (summary.json's run); run() adds the threads and the deck.
   RunInfo info;
 
-  Index particles() const {
-    return ps_.n_owned;
-  }
+  Index particles() const { return ps_.n_owned; }
 
   /// The steps to t_end at the initial time step (exact for a fixed dt); more than max_steps is
   /// an error before the run, not a run that stops after hours.
@@ -282,9 +276,9 @@ class Simulation {
       if (vtk) {
 #ifdef CSPM_MPI
         if (domain_) domain_->owned(ps_, gathered_);  // this rank's piece
-        vtk->write_frame(domain_ ? gathered_ : shown(), t);
+        vtk->write_frame(shown(domain_ ? gathered_ : ps_), t);
 #else
-        vtk->write_frame(shown(), t);
+        vtk->write_frame(shown(ps_), t);
 #endif
         const auto box = frame_box(t);  // a collective on several ranks
         if (!setup_.walls.empty() && root_) vtk->write_walls(setup_.walls, wall_treatments_, box);
@@ -322,7 +316,7 @@ class Simulation {
       if (vtk) vtk->state(a);
     };
     const auto checkpoint = [&] {
-      if (!opts_.write_output || distributed()) return;  // one process's state only
+      if (!opts_.write_output) return;
       const auto t0 = Clock::now();
       StateArchive a;
       CheckpointHeader h{CSPM_VERSION,
@@ -334,8 +328,8 @@ class Simulation {
                          t,
                          deck_.overrides()};
       h.state(a);
-      state(a);
-      write_checkpoint(res.output_dir, a);
+      state(a);  // on several ranks, every rank's particles in rank 0's archive
+      if (root_) write_checkpoint(res.output_dir, a);
       last_checkpoint = Clock::now();
       spdlog::info("checkpoint at step {} (t = {:.6g}): {}, {:.3g} MB in {:.3f} s", step, t,
                    (fs::path(res.output_dir) / kCheckpointFile).string(), a.bytes().size() / 1e6,
@@ -350,7 +344,8 @@ class Simulation {
       if (!a.at_end())
         throw InputError(a.where() + ": more state than this run has (another build wrote it)");
       if (!s_.checkpoint_interval) next_checkpoint = INFINITY;
-      const std::string cleared = clear_for_restart(res.output_dir, vtk ? vtk->frames() : 0);
+      const std::string cleared =
+          root_ ? clear_for_restart(res.output_dir, vtk ? vtk->frames() : 0) : "";
       if (!cleared.empty()) spdlog::info("{}: removed {}", res.output_dir, cleared);
       spdlog::info("restarted from {} at step {} (t = {:.6g})", a.where(), step, t);
     }
@@ -372,9 +367,9 @@ class Simulation {
               "interrupted", kExitInterrupted,
               std::string(sig == SIGINT ? "SIGINT" : "SIGTERM") + " received after step " +
                   std::to_string(step) + " (t = " + fmt::format("{:.6g}", t) + ")" +
-                  (opts_.write_output && !distributed() ? "; checkpoint written, `cspm resume " +
-                                                              res.output_dir + "` continues the run"
-                                                        : "")};
+                  (opts_.write_output ? "; checkpoint written, `" + resume_command(res.output_dir) +
+                                            "` continues the run"
+                                      : "")};
           break;
         }
         if (step >= s_.max_steps) {
@@ -403,7 +398,7 @@ class Simulation {
         try {
           take_step(
               *model_.integrator, ps_, dt, rates_,
-              [&](Particles<Dim>& ps, Rates<Dim>& out) { rates(ps, out); },
+              [&](Particles<Dim>& ps, Rates<Dim>& out) { on_every_rank([&] { rates(ps, out); }); },
               [&](Particles<Dim>& ps, Index b, Index e) { close(ps, b, e); });
           internal::resize_ghosts(ps_, 0);  // the rates' ghosts
           timer_.add("integrate", t0);
@@ -411,16 +406,14 @@ class Simulation {
           // rho or u (density_summation): the state is closed again (the same bits if none
           // did). Their neighbour searches may find the step's state broken too.
           t0 = Clock::now();
-          for (auto& st : model_.stabilizers) after_step(*st);
+          for (auto& st : model_.stabilizers) on_every_rank([&] { after_step(*st); });
           if (!model_.stabilizers.empty()) close(ps_);
           timer_.add("smoothing", t0);
           t0 = Clock::now();
-          for (std::size_t k = 0; k < model_.boundaries.size(); ++k) after_step(k);
+          for (std::size_t k = 0; k < model_.boundaries.size(); ++k)
+            on_every_rank([&] { after_step(k); });
           timer_.add("boundaries", t0);
-        } catch (const NumericalBreakdown& e) {
-#ifdef CSPM_MPI
-          if (domain_) mpi::abort(e.what(), kExitUnstable);  // the other ranks may wait for it
-#endif
+        } catch (const NumericalBreakdown& e) {  // in one process
           ps_ = std::move(last_good);
           instability = Instability<Dim>{std::string(e.what()) + " in step " +
                                          std::to_string(step + 1) + " (t = " + std::to_string(t) +
@@ -435,7 +428,10 @@ class Simulation {
         t0 = Clock::now();
         instability = monitor.check(ps_, last_good.x, setup_.walls, t - dt, t);
 #ifdef CSPM_MPI
-        if (domain_) instability = first_of_ranks(std::move(instability));
+        if (domain_) {
+          if (broken_) instability = Instability<Dim>{*broken_};  // it came first
+          instability = first_of_ranks(std::move(instability));
+        }
 #endif
         timer_.add("monitor", t0);
         if (instability) {
@@ -467,7 +463,9 @@ class Simulation {
 #endif
         progress.update(step, t, dt);
         if (next_out < s_.output_times.size() &&
-            (t >= next_checkpoint || seconds_since(last_checkpoint) >= wall_every)) {
+            // The wall clock's say is rank 0's: every rank writes its part at the same step.
+            (t >= next_checkpoint ||
+             any_rank(root_ && seconds_since(last_checkpoint) >= wall_every))) {
           if (t >= next_checkpoint) {
             next_checkpoint += *s_.checkpoint_interval;
             if (next_checkpoint <= t) next_checkpoint = t + *s_.checkpoint_interval;
@@ -491,7 +489,7 @@ class Simulation {
       }
 #ifdef CSPM_MPI
       // One rank's error: the others may wait for it in an exchange.
-      if (domain_) mpi::abort(res.message, kExitInternal);
+      if (domain_) mpi::abort(res.message, output ? kExitOutput : kExitInternal);
 #endif
       progress.finish();
       res.status = "failed";
@@ -523,36 +521,32 @@ class Simulation {
   /// The state between steps besides the time and the frames, to or from a checkpoint (state.hpp):
   /// the particles, what the rates and the summary carry over, the neighbour lists (filtered in
   /// the same order after a restart), each plugin's and each wall's motion law's state.
+  /// On several ranks (a collective) the particles of every rank are gathered into rank 0's
+  /// archive, in id order, without the neighbour lists (a rank's are of its own particles): the
+  /// run that loads it searches again, on any number of ranks. The lists change only the order
+  /// of a row's sums, which the MPI build sorts (distributed.md): it continues bit for bit.
   void state(StateArchive& a) {
-    a.value("particles.n_owned", ps_.n_owned);
-    a.matrix("particles.x", ps_.x);
-    a.matrix("particles.v", ps_.v);
-    for (auto [name, s] : {std::pair{"m", &ps_.m},
-                           {"rho", &ps_.rho},
-                           {"u", &ps_.u},
-                           {"p", &ps_.p},
-                           {"c", &ps_.c},
-                           {"h", &ps_.h}})
-      a.matrix(std::string("particles.") + name, *s);
-    a.matrix("particles.flags", ps_.flags);
-    a.matrix("particles.id", ps_.id);
-    std::size_t fields = ps_.fields.size();
-    a.value("particles.fields", fields);
-    auto field = ps_.fields.begin();
-    for (std::size_t k = 0; k < fields; ++k) {
-      std::string name = a.loading() ? "" : field->first;
-      a.value("field.name", name);
-      a.matrix("field." + name, a.loading() ? ps_.fields[name] : (field++)->second);
-    }
-    a.matrix("h0", h0_);
-    a.matrix("rho0", rho0_);
+#ifdef CSPM_MPI
+    if (domain_ && !a.loading()) {
+      domain_->gather(ps_, gathered_, &h0_, &rho0_, &gathered_h0_, &gathered_rho0_);
+      particles_state(a, gathered_, gathered_h0_, gathered_rho0_);
+    } else
+#endif
+      particles_state(a, ps_, h0_, rho0_);
     a.value("rate_evaluations", rate_evaluations_);
     a.value("pair_entries", pair_entries_);
     a.value("dt_min", dt_min_);
     a.value("dt_max", dt_max_);
     a.value("last_frame_time", last_frame_time_);
-    rate_search_->state(a);
-    for (auto& o : own_sets_) o.search->state(a);
+    bool lists = !distributed();
+    a.value("neighbour_lists", lists);
+    if (lists) {
+      rate_search_->state(a);
+      for (auto& o : own_sets_) o.search->state(a);
+    } else if (a.loading()) {
+      rate_search_->invalidate();
+      for (auto& o : own_sets_) o.search->invalidate();
+    }
     const auto part = [&](const std::string& label, auto& plugin) {
       std::string found = label;
       a.value("plugin", found);
@@ -566,13 +560,41 @@ class Simulation {
       part("stabilizer " + std::to_string(k), *model_.stabilizers[k]);
     for (std::size_t k = 0; k < model_.boundaries.size(); ++k) {
       part("boundary " + model_.boundary_names[k], *model_.boundaries[k]);
-      for (std::size_t e = 0; e < BoundaryTreatment<Dim>::kContactEvents; ++e)
-        a.value("contact_events", contact_counts_[k].n[e]);
+      for (double& n : contact_counts_[k].n) {  // every rank's, held by rank 0 after a load
+        double all = a.loading() ? 0 : sum_of_ranks(n);
+        a.value("contact_events", all);
+        if (a.loading()) n = root_ ? all : 0;
+      }
     }
     for (std::size_t k = 0; k < model_.postprocessors.size(); ++k)
       part("postprocessor " + std::to_string(k), *model_.postprocessors[k]);
     for (auto& w : setup_.walls)
       if (w.motion) part("motion of wall " + w.name, *w.motion);
+  }
+
+  static void particles_state(StateArchive& a, Particles<Dim>& ps, Scalars& h0, Scalars& rho0) {
+    a.value("particles.n_owned", ps.n_owned);
+    a.matrix("particles.x", ps.x);
+    a.matrix("particles.v", ps.v);
+    for (auto [name, s] : {std::pair{"m", &ps.m},
+                           {"rho", &ps.rho},
+                           {"u", &ps.u},
+                           {"p", &ps.p},
+                           {"c", &ps.c},
+                           {"h", &ps.h}})
+      a.matrix(std::string("particles.") + name, *s);
+    a.matrix("particles.flags", ps.flags);
+    a.matrix("particles.id", ps.id);
+    std::size_t fields = ps.fields.size();
+    a.value("particles.fields", fields);
+    auto field = ps.fields.begin();
+    for (std::size_t k = 0; k < fields; ++k) {
+      std::string name = a.loading() ? "" : field->first;
+      a.value("field.name", name);
+      a.matrix("field." + name, a.loading() ? ps.fields[name] : (field++)->second);
+    }
+    a.matrix("h0", h0);
+    a.matrix("rho0", rho0);
   }
 
   /// Walls waiting for the incident shock start moving at the end of the step in which a
@@ -648,16 +670,20 @@ class Simulation {
     const StepContext<Dim> c = treatment_ctx(k);
     b.after_step(ps_, c);
     if (!(contact_reach_[k] > 0)) return;
-    contact_counts_[k] = for_each_wall_contact(
-        ps_, *c.walls, c.t + c.dt, contact_reach_[k], contact_counts_[k],
-        [&](const WallContact<Dim>& wc, EventCounts& n) { n.add(b.after_contact(ps_, wc, c)); });
+    contact_counts_[k] =
+        for_each_wall_contact(ps_, *c.walls, c.t + c.dt, contact_reach_[k], contact_counts_[k],
+                              [&](const WallContact<Dim>& wc, EventCounts& n) {
+                                const unsigned events = b.after_contact(ps_, wc, c);
+                                if (owned(wc.particle))
+                                  n.add(events);  // a halo copy's contact is its owner's
+                              });
   }
 
   /// The particles the outputs show: the owned ones, or with [output] mirror_symmetry the full
   /// field (their mirror images through the symmetry planes too).
-  const Particles<Dim>& shown() {
-    if (!s_.mirror_symmetry || symmetry_.planes.empty()) return ps_;
-    mirrored_field(ps_, setup_.walls, std::int64_t(symmetry_.scene_particles), shown_);
+  const Particles<Dim>& shown(const Particles<Dim>& ps) {
+    if (!s_.mirror_symmetry || symmetry_.planes.empty()) return ps;
+    mirrored_field(ps, setup_.walls, std::int64_t(symmetry_.scene_particles), shown_);
     return shown_;
   }
 
@@ -693,6 +719,8 @@ class Simulation {
                        {"mpi_peers_max", double(domain_->peers())},
                        {"mpi_refreshes", double(domain_->refreshes())},
                        {"mpi_cuts", double(domain_->cuts())}};
+      for (auto& counts : contact_counts_)
+        for (double& n : counts.n) n = sum_of_ranks(n);
       domain_->gather(ps_, gathered_);
       if (!root_) return;
       ps_ = std::move(gathered_);
@@ -724,7 +752,8 @@ class Simulation {
       }
     };
     attempt([&] {
-      write_text_atomically((fs::path(res.output_dir) / "final.csv").string(), csv_text(shown()));
+      write_text_atomically((fs::path(res.output_dir) / "final.csv").string(),
+                            csv_text(shown(ps_)));
     });
     timer_.add("output", t0);
     res.wall_seconds = seconds_since(start);
@@ -883,6 +912,14 @@ class Simulation {
     return true;
   }
 
+  /// Whether local particle i is this process's own (not a halo copy of another rank's).
+  bool owned(Index i) const {
+#ifdef CSPM_MPI
+    if (domain_) return domain_->is_owned(i);
+#endif
+    (void)i;
+    return true;
+  }
   /// Whether this run is one of several ranks.
   bool distributed() const {
 #ifdef CSPM_MPI
@@ -898,38 +935,40 @@ class Simulation {
 #endif
     return v;
   }
+  /// f(), and on several ranks a numerical breakdown in it kept for the step's end, where every
+  /// rank stops with the lowest rank's (first_of_ranks): until then the rank takes the step's
+  /// exchanges as the others do (the state it exchanges is thrown away), none is left waiting.
+  template <class F>
+  void on_every_rank(F&& f) {
+#ifdef CSPM_MPI
+    if (domain_) {
+      try {
+        f();
+      } catch (const NumericalBreakdown& e) {
+        if (!broken_) broken_ = e.what();
+      }
+      return;
+    }
+#endif
+    f();
+  }
+  /// The command that continues this run from its checkpoint in dir.
+  static std::string resume_command(const std::string& dir) {
+#ifdef CSPM_MPI
+    if (mpi::launched() && mpi::size() > 1)
+      return "mpirun -np " + std::to_string(mpi::size()) + " cspm resume " + dir;
+#endif
+    return "cspm resume " + dir;
+  }
+  /// v summed over the ranks, on every rank (v in one process).
+  double sum_of_ranks(double v) const {
+#ifdef CSPM_MPI
+    if (domain_) return mpi::sum(v);
+#endif
+    return v;
+  }
 
 #ifdef CSPM_MPI
-  /// What the first slice of distributed runs cannot do yet on several ranks: an error at the
-  /// start naming the deck's key, never a run that goes wrong.
-  void refuse_on_ranks() const {
-    const auto no = [&](const std::string& where, const std::string& what) {
-      throw InputError(where + ": " + what + " is not yet supported on several ranks (mpirun -np " +
-                       std::to_string(mpi::size()) + "); run it in one process");
-    };
-    if (!opts_.restart.empty()) no(opts_.restart, "a restart from a checkpoint");
-    if (s_.checkpoint_interval) no(deck_.where("output", "checkpoint_interval"), "a checkpoint");
-    if (s_.checkpoint_wall_minutes)
-      no(deck_.where("output", "checkpoint_wall_minutes"), "a checkpoint");
-    if (!symmetry_.planes.empty()) no(deck_.where("scene", "symmetry"), "a symmetry plane");
-    // The treatments checked on several ranks (tests/mpi): per-particle work or pair sums over
-    // the rates' neighbours, no per-particle state of their own between steps.
-    static const std::map<std::string, std::pair<std::string, std::set<std::string>>> checked = {
-        {"stabilizer",
-         {"stabilizers",
-          {"initial_smoothing", "artificial_viscosity", "artificial_conductivity",
-           "velocity_smoothing", "density_summation"}}},
-        {"boundary", {"boundaries", {"zero_normal_velocity", "modified_equations"}}}};
-    for (const auto& u : model_.used) {
-      const auto it = checked.find(u.family);
-      if (it == checked.end()) continue;
-      if (!it->second.second.count(u.name))
-        no(deck_.where(it->second.first, "list"), u.family + " '" + u.name + "'");
-      const auto sw = u.params.find("switch");  // its div_v of the last step, per particle
-      if (sw != u.params.end() && sw->second != "none")
-        no(deck_.where(u.section, "switch"), "the viscosity switch '" + sw->second + "'");
-    }
-  }
   /// The particles cut between the ranks, at the start: each keeps its part and the halo.
   void distribute() {
     // The halo's depth: the longest pair, the rates' or a stabilizer's own set's (scale x h).
@@ -962,7 +1001,9 @@ class Simulation {
   }
   std::unique_ptr<mpi::Domain<Dim>> domain_;  // on several ranks: this rank's part
   bool fresh_ = false;                        // the halo holds its owners' values
-  Particles<Dim> gathered_;  // every rank's particles (rank 0), or this rank's piece
+  std::optional<std::string> broken_;         // this step's numerical breakdown, on this rank
+  Particles<Dim> gathered_;              // every rank's particles (rank 0), or this rank's piece
+  Scalars gathered_h0_, gathered_rho0_;  // with a checkpoint's gathered_, theirs
 #endif
   std::map<std::string, double> domain_stats_;  // summary.json's figures of the ranks
   const bool root_ = mpi_root();  // rank 0, or the one process: writes the run's files

@@ -86,18 +86,22 @@ class VtkOutput {
   /// and lists the earlier ones in its .pvd files (continued, not overwritten).
   void state(StateArchive& a) {
     a.value("frames.times", times_);
+    a.value("frames.pieces", pieces_);
     a.value("frames.walls", wall_frames_);
   }
 
  private:
   void ensure_dir() const;
-  /// Rewrites DIR/STEM.pvd listing the frames `frames` (indices into times_): STEM_NNNNN.vtu.
+  /// Rewrites DIR/STEM.pvd listing the frames `frames` (indices into times_): STEM_NNNNN.vtu, or
+  /// particles_NNNNN.pvtu for a frame in pieces.
   void write_pvd(const std::string& stem, const std::vector<std::size_t>& frames) const;
 
   std::string dir_;
   VtkEncoding enc_;
   std::vector<std::string> fields_;       // the point data written (every name: all)
   std::vector<double> times_;             // time of frame k
+  std::vector<int> pieces_;               // the pieces of frame k (> 1: a .pvtu; after a resume
+                                          // on another number of ranks, not all the same)
   std::vector<std::size_t> wall_frames_;  // the frames with a walls_NNNNN.vtu
   std::unique_ptr<detail::VtkFrameBuffers> buffers_;
   int rank_ = 0, ranks_ = 1;  // set_piece

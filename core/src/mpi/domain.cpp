@@ -1,16 +1,17 @@
-// A rank's part of a distributed run (domain.hpp): the Morton cut of equal counts, the two halo
-// layers chosen on a cell grid, the rows of particles exchanged as doubles, the gather to rank 0.
+// A rank's part of a distributed run (domain.hpp): the Morton cut of equal counts (its points found
+// by bisection on counts, nothing gathered), the two halo layers chosen on a cell grid between
+// neighbouring ranks, the rows of particles exchanged as doubles, the gather to rank 0.
 #include "domain.hpp"
 
 #include <mpi.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cspm_internal/particle_arrays.hpp>
 #include <cstdint>
 #include <numeric>
 #include <unordered_map>
-#include <unordered_set>
 
 namespace cspm::mpi {
 
@@ -69,6 +70,14 @@ std::uint64_t cell_hash(const std::int64_t* c) {
   return h;
 }
 
+/// A cell's coordinates as a key of the halo's maps (the hash above; equality on the coordinates).
+template <int Dim>
+struct CellHash {
+  std::size_t operator()(const std::array<std::int64_t, Dim>& c) const {
+    return std::size_t(cell_hash<Dim>(c.data()));
+  }
+};
+
 std::vector<int> displacements(const std::vector<int>& counts) {
   std::vector<int> displs(counts.size() + 1, 0);
   std::partial_sum(counts.begin(), counts.end(), displs.begin() + 1);
@@ -76,23 +85,85 @@ std::vector<int> displacements(const std::vector<int>& counts) {
 }
 
 /// Each rank's lists to every rank (to[r]), exchanged: what every rank sent this one.
-std::vector<std::vector<std::int64_t>> swap_lists(const std::vector<std::vector<std::int64_t>>& to,
-                                                  int size) {
+template <class T>
+std::vector<std::vector<T>> swap_lists(const std::vector<std::vector<T>>& to, int size,
+                                       MPI_Datatype type) {
   std::vector<int> sc(static_cast<std::size_t>(size)), rc(static_cast<std::size_t>(size));
   for (int r = 0; r < size; ++r) sc[std::size_t(r)] = int(to[std::size_t(r)].size());
   MPI_Alltoall(sc.data(), 1, MPI_INT, rc.data(), 1, MPI_INT, MPI_COMM_WORLD);
   const std::vector<int> sd = displacements(sc), rd = displacements(rc);
-  std::vector<std::int64_t> out(std::size_t(sd.back())), in(std::size_t(rd.back()));
+  std::vector<T> out(std::size_t(sd.back())), in(std::size_t(rd.back()));
   for (int r = 0; r < size; ++r)
     std::copy(to[std::size_t(r)].begin(), to[std::size_t(r)].end(),
               out.begin() + sd[std::size_t(r)]);
-  MPI_Alltoallv(out.data(), sc.data(), sd.data(), MPI_INT64_T, in.data(), rc.data(), rd.data(),
-                MPI_INT64_T, MPI_COMM_WORLD);
-  std::vector<std::vector<std::int64_t>> from(static_cast<std::size_t>(size));
+  MPI_Alltoallv(out.data(), sc.data(), sd.data(), type, in.data(), rc.data(), rd.data(), type,
+                MPI_COMM_WORLD);
+  std::vector<std::vector<T>> from(static_cast<std::size_t>(size));
   for (int r = 0; r < size; ++r)
     from[std::size_t(r)].assign(in.begin() + rd[std::size_t(r)],
                                 in.begin() + rd[std::size_t(r) + 1]);
   return from;
+}
+
+/// A particle on the curve: its cell's key, then its id (the order of the cut).
+struct CurvePoint {
+  std::uint64_t key;
+  std::int64_t id;
+  bool operator<(const CurvePoint& o) const { return key != o.key ? key < o.key : id < o.id; }
+};
+
+/// The points at global positions t[r] of every rank's sorted points together, on every rank,
+/// without gathering them: the key, then the id among that key's points, by bisection on the
+/// counts below a candidate (one allreduce of every target's count per round, 64 + 63 rounds
+/// at most).
+std::vector<CurvePoint> points_at(const std::vector<CurvePoint>& sorted,
+                                  const std::vector<long long>& t) {
+  const std::size_t m = t.size();
+  std::vector<long long> count(m);
+  // The largest v in [lo, hi] with below(v) <= t for every target, below(v) summed over ranks.
+  const auto bisect = [&](std::vector<std::uint64_t> lo, std::vector<std::uint64_t> hi,
+                          const auto& local_below, const std::vector<long long>& target) {
+    for (;;) {
+      std::vector<std::uint64_t> mid(m);
+      bool open = false;
+      for (std::size_t r = 0; r < m; ++r) {
+        mid[r] = hi[r] > lo[r] ? lo[r] + (hi[r] - lo[r]) / 2 + 1 : lo[r];
+        open = open || hi[r] > lo[r];
+      }
+      if (!open) return lo;
+      for (std::size_t r = 0; r < m; ++r) count[r] = local_below(r, mid[r]);
+      MPI_Allreduce(MPI_IN_PLACE, count.data(), int(m), MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+      for (std::size_t r = 0; r < m; ++r) {
+        if (hi[r] <= lo[r]) continue;
+        if (count[r] <= target[r])
+          lo[r] = mid[r];
+        else
+          hi[r] = mid[r] - 1;
+      }
+    }
+  };
+  const auto below_key = [&](std::size_t, std::uint64_t k) {
+    return long(std::lower_bound(sorted.begin(), sorted.end(), CurvePoint{k, INT64_MIN}) -
+                sorted.begin());
+  };
+  const std::vector<std::uint64_t> keys = bisect(
+      std::vector<std::uint64_t>(m, 0), std::vector<std::uint64_t>(m, UINT64_MAX), below_key, t);
+  // Among the points of that key, the (t - below) th in id order.
+  std::vector<long long> before(m);
+  for (std::size_t r = 0; r < m; ++r) before[r] = below_key(r, keys[r]);
+  MPI_Allreduce(MPI_IN_PLACE, before.data(), int(m), MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+  std::vector<long long> within(m);
+  for (std::size_t r = 0; r < m; ++r) within[r] = t[r] - before[r];
+  const auto below_id = [&](std::size_t r, std::uint64_t id) {
+    return long(
+        std::lower_bound(sorted.begin(), sorted.end(), CurvePoint{keys[r], std::int64_t(id)}) -
+        std::lower_bound(sorted.begin(), sorted.end(), CurvePoint{keys[r], INT64_MIN}));
+  };
+  const std::vector<std::uint64_t> ids = bisect(
+      std::vector<std::uint64_t>(m, 0), std::vector<std::uint64_t>(m, INT64_MAX), below_id, within);
+  std::vector<CurvePoint> at(m);
+  for (std::size_t r = 0; r < m; ++r) at[r] = {keys[r], std::int64_t(ids[r])};
+  return at;
 }
 
 }  // namespace
@@ -110,132 +181,166 @@ void Domain<Dim>::cut(Particles<Dim>& ps, Scalars& h0, Scalars& rho0, bool every
     owned_.assign(std::size_t(n_local), 0);
     for (Index i = rank_; i < n_local; i += size_) owned_[std::size_t(i)] = 1;
   }
-  // 1. Every owned particle's id, position and h, on every rank, with its owner.
-  constexpr int w = Dim + 2;
-  std::vector<double> mine;
+  // 1. The cell grid: cells of support x h_max x (1 + skin), from the lowest corner of every
+  // rank's particles.
+  double lo[Dim + 1];  // the corner, and -h_max
+  std::fill(lo, lo + Dim + 1, INFINITY);
   for (Index i = 0; i < n_local; ++i)
     if (owned_[std::size_t(i)]) {
-      mine.push_back(double(ps.id[i]));
-      for (int d = 0; d < Dim; ++d) mine.push_back(ps.x(d, i));
-      mine.push_back(ps.h[i]);
+      for (int d = 0; d < Dim; ++d) lo[d] = std::min(lo[d], ps.x(d, i));
+      lo[Dim] = std::min(lo[Dim], -ps.h[i]);
     }
-  std::vector<int> counts(static_cast<std::size_t>(size_));
-  const int count = int(mine.size());
-  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
-  const std::vector<int> displs = displacements(counts);
-  std::vector<double> all(std::size_t(displs.back()));
-  MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(),
-                 MPI_DOUBLE, MPI_COMM_WORLD);
-  const std::size_t n = all.size() / w;
-  std::vector<int> old_owner(n);
-  for (int r = 0; r < size_; ++r)
-    for (int k = displs[std::size_t(r)] / w; k < displs[std::size_t(r) + 1] / w; ++k)
-      old_owner[std::size_t(k)] = r;
-  // 2. The cell grid: cells of support x h_max x (1 + skin), from the lowest corner.
-  double lo[Dim], h_max = 0;
-  std::fill(lo, lo + Dim, INFINITY);
-  for (std::size_t k = 0; k < n; ++k) {
-    for (int d = 0; d < Dim; ++d) lo[d] = std::min(lo[d], all[w * k + 1 + d]);
-    h_max = std::max(h_max, all[w * k + 1 + Dim]);
-  }
-  cell_ = support_ * h_max * (1 + skin_);
-  std::vector<std::int64_t> cells(n * Dim);
-  for (std::size_t k = 0; k < n; ++k)
-    for (int d = 0; d < Dim; ++d)
-      cells[Dim * k + d] = std::int64_t(std::floor((all[w * k + 1 + d] - lo[d]) / cell_));
-  // 3. The curve cut into equal counts, ties in id order.
-  std::vector<std::uint64_t> key(n);
-  for (std::size_t k = 0; k < n; ++k) key[k] = morton<Dim>(&cells[Dim * k]);
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), std::size_t(0));
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return key[a] != key[b] ? key[a] < key[b] : all[w * a] < all[w * b];
-  });
-  std::vector<int> owner(n);
-  for (int r = 0; r < size_; ++r)
-    for (std::size_t s = n * std::size_t(r) / std::size_t(size_);
-         s < n * std::size_t(r + 1) / std::size_t(size_); ++s)
-      owner[order[s]] = r;
-  // 4. What this rank holds: its particles and every particle within two cells of theirs.
-  std::unordered_map<std::uint64_t, std::vector<std::size_t>> in_cell;
-  for (std::size_t k = 0; k < n; ++k) in_cell[cell_hash<Dim>(&cells[Dim * k])].push_back(k);
-  std::unordered_set<std::uint64_t> seen;
-  std::vector<char> held(n, 0);
-  for (std::size_t k = 0; k < n; ++k) {
-    if (owner[k] != rank_ || !seen.insert(cell_hash<Dim>(&cells[Dim * k])).second) continue;
-    std::int64_t c[Dim];
-    for (int o = 0; o < int(std::pow(5, Dim)); ++o) {
-      for (int d = 0, q = o; d < Dim; ++d, q /= 5) c[d] = cells[Dim * k + d] + q % 5 - 2;
-      const auto it = in_cell.find(cell_hash<Dim>(c));
-      if (it == in_cell.end()) continue;
-      for (std::size_t m : it->second) {
-        bool same = true;  // a hash collision holds no particle of this cell
-        for (int d = 0; d < Dim; ++d) same = same && cells[Dim * m + d] == c[d];
-        if (same) held[m] = 1;
-      }
-    }
-  }
-  std::vector<std::size_t> hold;
-  for (std::size_t k = 0; k < n; ++k)
-    if (held[k]) hold.push_back(k);
-  std::sort(hold.begin(), hold.end(),
-            [&](std::size_t a, std::size_t b) { return all[w * a] < all[w * b]; });
-  // 5. Their rows from their owners before the cut, in id order per owner.
-  std::vector<std::vector<std::int64_t>> ask(static_cast<std::size_t>(size_));
-  for (std::size_t k : hold) ask[std::size_t(old_owner[k])].push_back(std::int64_t(all[w * k]));
-  const auto asked = swap_lists(ask, size_);
-  std::unordered_map<std::int64_t, Index> local;
+  MPI_Allreduce(MPI_IN_PLACE, lo, Dim + 1, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+  cell_ = support_ * -lo[Dim] * (1 + skin_);
+  const auto cell_of = [&](const Particles<Dim>& p, Index i, std::int64_t* c) {
+    for (int d = 0; d < Dim; ++d) c[d] = std::int64_t(std::floor((p.x(d, i) - lo[d]) / cell_));
+  };
+  // 2. The curve cut into equal counts, ties in id order: rank r takes the points from global
+  // position n r / N on, as if every point were sorted in one place.
+  std::vector<CurvePoint> mine;
+  std::vector<Index> which;
   for (Index i = 0; i < n_local; ++i)
-    if (owned_[std::size_t(i)]) local[ps.id[i]] = i;
+    if (owned_[std::size_t(i)]) {
+      std::int64_t c[Dim];
+      cell_of(ps, i, c);
+      mine.push_back({morton<Dim>(c), ps.id[i]});
+      which.push_back(i);
+    }
+  long long n = (long long)mine.size();
+  MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+  std::vector<CurvePoint> sorted = mine;
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<long long> starts;
+  for (int r = 1; r < size_; ++r) starts.push_back(n * r / size_);
+  const std::vector<CurvePoint> first = points_at(sorted, starts);
+  // 3. Each particle to its owner (rows in id order per sender).
   const int width = row_width(ps);
-  std::vector<int> sc(static_cast<std::size_t>(size_)), rc(static_cast<std::size_t>(size_));
-  for (int r = 0; r < size_; ++r) {
-    sc[std::size_t(r)] = int(asked[std::size_t(r)].size()) * width;
-    rc[std::size_t(r)] = int(ask[std::size_t(r)].size()) * width;
+  std::vector<std::vector<double>> to(static_cast<std::size_t>(size_));
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    const int owner = int(std::upper_bound(first.begin(), first.end(), mine[k]) - first.begin());
+    auto& rows = to[std::size_t(owner)];
+    rows.resize(rows.size() + std::size_t(width));
+    pack(ps, h0, rho0, which[k], rows.data() + rows.size() - std::size_t(width));
   }
-  const std::vector<int> sd = displacements(sc), rd = displacements(rc);
-  out_.resize(std::size_t(sd.back()));
-  in_.resize(std::size_t(rd.back()));
-  for (int r = 0; r < size_; ++r)
-    for (std::size_t q = 0; q < asked[std::size_t(r)].size(); ++q)
-      pack(ps, h0, rho0, local.at(asked[std::size_t(r)][q]),
-           out_.data() + sd[std::size_t(r)] + std::size_t(width) * q);
-  MPI_Alltoallv(out_.data(), sc.data(), sd.data(), MPI_DOUBLE, in_.data(), rc.data(), rd.data(),
-                MPI_DOUBLE, MPI_COMM_WORLD);
+  Particles<Dim> own;
+  own.fields = ps.fields;
+  Scalars own_h0, own_rho0;
+  const auto unpack_all = [&](const std::vector<std::vector<double>>& from, Particles<Dim>& out,
+                              Scalars& out_h0, Scalars& out_rho0, std::vector<int>* sender) {
+    std::size_t rows = 0;
+    for (const auto& f : from) rows += f.size() / std::size_t(width);
+    out.resize(Index(rows));
+    out_h0.resize(Index(rows));
+    out_rho0.resize(Index(rows));
+    Index q = 0;
+    for (std::size_t r = 0; r < from.size(); ++r)
+      for (std::size_t o = 0; o < from[r].size(); o += std::size_t(width), ++q) {
+        unpack(from[r].data() + o, q, out, &out_h0, &out_rho0);
+        if (sender) sender->push_back(int(r));
+      }
+  };
+  unpack_all(swap_lists(to, size_, MPI_DOUBLE), own, own_h0, own_rho0, nullptr);
+  // 4. The halo: every particle of another rank within two cells of one of this rank's cells.
+  // Each rank shows its occupied cells to the ranks whose cells' box, two cells wider, meets
+  // its own; they send back their particles next to them.
+  using Cell = std::array<std::int64_t, Dim>;
+  std::unordered_map<Cell, std::vector<Index>, CellHash<Dim>> in_cell;  // own, in id order
+  std::vector<Index> by_id(static_cast<std::size_t>(own.n_owned));
+  std::iota(by_id.begin(), by_id.end(), Index(0));
+  std::sort(by_id.begin(), by_id.end(), [&](Index a, Index b) { return own.id[a] < own.id[b]; });
+  std::vector<std::int64_t> occupied;
+  std::int64_t box[2 * Dim];  // this rank's cells: the lowest, then minus the highest, per axis
+  std::fill(box, box + 2 * Dim, INT64_MAX);
+  for (const Index i : by_id) {
+    Cell c;
+    cell_of(own, i, c.data());
+    auto& list = in_cell[c];
+    if (list.empty())
+      for (int d = 0; d < Dim; ++d) {
+        occupied.push_back(c[std::size_t(d)]);
+        box[d] = std::min(box[d], c[std::size_t(d)]);
+        box[Dim + d] = std::min(box[Dim + d], -c[std::size_t(d)]);
+      }
+    list.push_back(i);
+  }
+  std::vector<std::int64_t> boxes(std::size_t(2 * Dim * size_));
+  MPI_Allgather(box, 2 * Dim, MPI_INT64_T, boxes.data(), 2 * Dim, MPI_INT64_T, MPI_COMM_WORLD);
+  const auto near = [&](int q) {  // q's box, two cells wider, meets this rank's (both occupied)
+    const std::int64_t* b = &boxes[std::size_t(2 * Dim * q)];
+    if (q == rank_ || b[0] == INT64_MAX || box[0] == INT64_MAX) return false;
+    for (int d = 0; d < Dim; ++d)
+      if (b[d] - 2 > -box[Dim + d] || box[d] > -b[Dim + d] + 2) return false;
+    return true;
+  };
+  std::vector<std::vector<std::int64_t>> show(static_cast<std::size_t>(size_));
+  for (int q = 0; q < size_; ++q)
+    if (near(q)) show[std::size_t(q)] = occupied;
+  const auto shown = swap_lists(show, size_, MPI_INT64_T);
+  std::vector<std::vector<double>> halo_to(static_cast<std::size_t>(size_));
+  std::vector<std::vector<std::int64_t>> sent(static_cast<std::size_t>(size_));  // their ids
+  std::vector<char> next_to(static_cast<std::size_t>(own.n_owned));
+  for (int q = 0; q < size_; ++q) {
+    const auto& cells = shown[std::size_t(q)];
+    if (cells.empty()) continue;
+    std::fill(next_to.begin(), next_to.end(), 0);
+    for (std::size_t k = 0; k < cells.size(); k += Dim)
+      for (int o = 0; o < int(std::pow(5, Dim)); ++o) {
+        Cell c;
+        for (int d = 0, v = o; d < Dim; ++d, v /= 5)
+          c[std::size_t(d)] = cells[k + std::size_t(d)] + v % 5 - 2;
+        const auto it = in_cell.find(c);
+        if (it != in_cell.end())
+          for (const Index i : it->second) next_to[std::size_t(i)] = 1;
+      }
+    for (const Index i : by_id) {  // in id order: the order q stores them in
+      if (!next_to[std::size_t(i)]) continue;
+      auto& rows = halo_to[std::size_t(q)];
+      rows.resize(rows.size() + std::size_t(width));
+      pack(own, own_h0, own_rho0, i, rows.data() + rows.size() - std::size_t(width));
+      sent[std::size_t(q)].push_back(own.id[i]);
+    }
+  }
+  Particles<Dim> halo;
+  halo.fields = ps.fields;
+  Scalars halo_h0, halo_rho0;
+  std::vector<int> from;
+  unpack_all(swap_lists(halo_to, size_, MPI_DOUBLE), halo, halo_h0, halo_rho0, &from);
+  // 5. Owned and halo together in id order; the refresh lists by peer.
+  std::vector<std::pair<std::int64_t, Index>> order;  // (id, index: own, or halo after own)
+  for (Index i = 0; i < own.n_owned; ++i) order.push_back({own.id[i], i});
+  for (Index i = 0; i < halo.n_owned; ++i) order.push_back({halo.id[i], own.n_owned + i});
+  std::sort(order.begin(), order.end());
   Particles<Dim> next;
   next.fields = ps.fields;
-  next.resize(Index(hold.size()));
-  Scalars next_h0(Index(hold.size())), next_rho0(Index(hold.size()));
-  std::vector<int> cursor(rd.begin(), rd.end() - 1);
-  owned_.assign(hold.size(), 0);
+  next.resize(Index(order.size()));
+  Scalars next_h0(Index(order.size())), next_rho0(Index(order.size()));
+  owned_.assign(order.size(), 0);
   send_.assign(std::size_t(size_), {});
   recv_.assign(std::size_t(size_), {});
-  std::vector<std::vector<std::int64_t>> want(static_cast<std::size_t>(size_));
-  for (std::size_t q = 0; q < hold.size(); ++q) {
-    const std::size_t k = hold[q];
-    int& at = cursor[std::size_t(old_owner[k])];
-    unpack(in_.data() + at, Index(q), next, &next_h0, &next_rho0);
-    at += width;
-    owned_[q] = owner[k] == rank_;
-    if (!owned_[q]) {
-      recv_[std::size_t(owner[k])].push_back(Index(q));
-      want[std::size_t(owner[k])].push_back(next.id[Index(q)]);
+  std::unordered_map<std::int64_t, Index> local;
+  std::vector<double> row(static_cast<std::size_t>(width));
+  for (std::size_t q = 0; q < order.size(); ++q) {
+    const Index i = order[q].second;
+    const bool is_own = i < own.n_owned;
+    if (is_own) {
+      pack(own, own_h0, own_rho0, i, row.data());
+      local[own.id[i]] = Index(q);
+    } else {
+      pack(halo, halo_h0, halo_rho0, i - own.n_owned, row.data());
+      recv_[std::size_t(from[std::size_t(i - own.n_owned)])].push_back(Index(q));
     }
+    unpack(row.data(), Index(q), next, &next_h0, &next_rho0);
+    owned_[q] = is_own;
+  }
+  peers_.clear();
+  for (int r = 0; r < size_; ++r) {
+    for (std::int64_t id : sent[std::size_t(r)]) send_[std::size_t(r)].push_back(local.at(id));
+    if (!send_[std::size_t(r)].empty() || !recv_[std::size_t(r)].empty()) peers_.push_back(r);
   }
   ps = std::move(next);
   h0 = std::move(next_h0);
   rho0 = std::move(next_rho0);
-  // 6. The refresh lists: what each rank holds of this one's particles, in its (id) order.
-  local.clear();
-  for (Index i = 0; i < ps.n_owned; ++i)
-    if (owned_[std::size_t(i)]) local[ps.id[i]] = i;
-  const auto wanted = swap_lists(want, size_);
-  peers_.clear();
-  for (int r = 0; r < size_; ++r) {
-    for (std::int64_t id : wanted[std::size_t(r)]) send_[std::size_t(r)].push_back(local.at(id));
-    if (!send_[std::size_t(r)].empty() || !recv_[std::size_t(r)].empty()) peers_.push_back(r);
-  }
-  n_owned_ = Index(std::count(owned_.begin(), owned_.end(), 1));
+  n_owned_ = own.n_owned;
   x_cut_ = ps.x;
   ++cuts_;
 }
@@ -317,13 +422,15 @@ void Domain<Dim>::owned(const Particles<Dim>& ps, Particles<Dim>& out) const {
 }
 
 template <int Dim>
-void Domain<Dim>::gather(const Particles<Dim>& ps, Particles<Dim>& full) {
+void Domain<Dim>::gather(const Particles<Dim>& ps, Particles<Dim>& full, const Scalars* h0,
+                         const Scalars* rho0, Scalars* full_h0, Scalars* full_rho0) {
   const int width = row_width(ps);
   out_.resize(std::size_t(n_owned_) * std::size_t(width));
-  const Scalars zero = Scalars::Zero(ps.n_owned);
+  const Scalars zero = h0 && rho0 ? Scalars() : Scalars::Zero(ps.n_owned);
   Index k = 0;
   for (Index i = 0; i < ps.n_owned; ++i)
-    if (owned_[std::size_t(i)]) pack(ps, zero, zero, i, out_.data() + std::size_t(width) * k++);
+    if (owned_[std::size_t(i)])
+      pack(ps, h0 ? *h0 : zero, rho0 ? *rho0 : zero, i, out_.data() + std::size_t(width) * k++);
   std::vector<int> counts(static_cast<std::size_t>(size_));
   const int count = int(out_.size());
   MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
@@ -343,9 +450,11 @@ void Domain<Dim>::gather(const Particles<Dim>& ps, Particles<Dim>& full) {
     return in_[std::size_t(width * a + 2 * Dim + 7)] < in_[std::size_t(width * b + 2 * Dim + 7)];
   });
   full.resize(n);
+  if (full_h0) full_h0->resize(n);
+  if (full_rho0) full_rho0->resize(n);
   for (Index q = 0; q < n; ++q)
     unpack<Dim>(in_.data() + std::size_t(width) * std::size_t(order[std::size_t(q)]), q, full,
-                nullptr, nullptr);
+                full_h0, full_rho0);
 }
 
 template <int Dim>

@@ -30,8 +30,10 @@ class Domain {
   /// The halo's values from their owners (a collective).
   void refresh(Particles<Dim>& ps, Scalars& h0, Scalars& rho0);
   /// Rank 0: every rank's owned particles, in id order (n_owned = all); the others: nothing (a
-  /// collective).
-  void gather(const Particles<Dim>& ps, Particles<Dim>& full);
+  /// collective). With h0 and rho0 (per local particle), theirs too, into full_h0 and full_rho0.
+  void gather(const Particles<Dim>& ps, Particles<Dim>& full, const Scalars* h0 = nullptr,
+              const Scalars* rho0 = nullptr, Scalars* full_h0 = nullptr,
+              Scalars* full_rho0 = nullptr);
   /// The rank's owned particles alone, in id order.
   void owned(const Particles<Dim>& ps, Particles<Dim>& out) const;
   bool is_owned(Index i) const { return owned_[std::size_t(i)] != 0; }

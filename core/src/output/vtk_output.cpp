@@ -421,6 +421,7 @@ void VtkOutput<Dim>::write_frame(const Particles<Dim>& ps, double t) {
     write_grid(grid, tmp, enc_);
   });
   times_.push_back(t);  // the frame is complete: list it from now on
+  pieces_.push_back(ranks_);
   if (rank_ > 0) return;
   if (ranks_ > 1) write_pvtu(dir_, k, ranks_, grid.Get());
   std::vector<std::size_t> frames(times_.size());
@@ -437,7 +438,7 @@ void VtkOutput<Dim>::write_pvd(const std::string& stem,
     << "  <Collection>\n";
   for (std::size_t k : frames) {
     s << "    <DataSet timestep=\"" << number(times_[k]) << "\" group=\"\" part=\"0\" file=\""
-      << (ranks_ > 1 && stem == "particles" ? pvtu_name(k) : frame_name(stem.c_str(), k))
+      << (pieces_[k] > 1 && stem == "particles" ? pvtu_name(k) : frame_name(stem.c_str(), k))
       << "\"/>\n";
   }
   s << "  </Collection>\n"
