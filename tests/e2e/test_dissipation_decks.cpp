@@ -123,6 +123,35 @@ TEST(DissipationDecks, RiemannDeckMatchesItsValidationAt400And3200) {
   }
 }
 
+TEST(DissipationDecks, IsentropicStartOnTheRiemannDeckAt400And3200) {
+  // The Riemann deck with its initial smoothing on each side's own spacing and along each side's
+  // isentrope (METHOD.md 8.8, Eq. I1-I2; docs/validation/accuracy_tube.md, "The start-up at the
+  // jump"): 4.114e-3 at 400 particles and 5.259e-4 at 3200 measured against the exact solution,
+  // the contact's part halved. Bounds 4.3e-3 and 5.45e-4, 4.5 % and 3.6 % above: below the
+  // deck's own 4.41e-3 and 5.55e-4, so the test fails if the start no longer gains. The energy
+  // drift stays the integrator's (1e-7): bound 1e-6 as for the deck.
+  for (const auto& [particles, bound] :
+       {std::pair<std::string, double>{"320 80", 4.3e-3}, {"2560 640", 5.45e-4}}) {
+    const std::string dir = test::scratch_dir("tube_riemann_isentropic");
+    ASSERT_EQ(run("shock_tube_1d_riemann.ini", dir,
+                  "--set 'scene.particles=" + particles +
+                      "' --set stabilizer.initial_smoothing.spacing=own"
+                      " --set stabilizer.initial_smoothing.isentropic=true"
+                      " --set output.times= --set output.frames=false"),
+              0);
+    const auto s = summary(dir);
+    EXPECT_EQ(s.get<std::string>("status"), "completed");
+    const double e = s.get<double>("exact_riemann.mean_abs_error.rho");
+    const double drift = s.get<double>("conservation.energy.relative_drift");
+    std::printf(
+        "riemann deck, isentropic start, %s particles: mean |rho - rho_exact| %.4g, "
+        "energy drift %.3g\n",
+        particles.c_str(), e, drift);
+    EXPECT_LE(e, bound);
+    EXPECT_LT(std::abs(drift), 1e-6);
+  }
+}
+
 TEST(DissipationDecks, BreakdownInAStabilizersSearchIsAnInstability) {
   // The Riemann deck with free ends (a free surface to the pairwise pressure: accuracy_tube.md's
   // stability map) breaks down in its first step, where density_summation searches its own

@@ -1,6 +1,6 @@
 // Unit tests of the stabilizers: velocity field smoothing (METHOD.md Eq. 31), initial smoothing
-// (Eq. 32, Monaghan 1997), the Monaghan-Gingold artificial viscosity (Eq. 28-29) and the density
-// summation (Eq. D1).
+// (Eq. 32, Monaghan 1997; Eq. I1-I2), the Monaghan-Gingold artificial viscosity (Eq. 28-29) and
+// the density summation (Eq. D1).
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -337,6 +337,71 @@ TEST(StabilizerInitialSmoothing, TwoRegions1D) {
   test::make<Stabilizer, 1>("initial_smoothing", "width = 2")->initialize(wide, ctx);
   EXPECT_NEAR(wide.rho[201], blend(1.0, 0.25, 1.0), 4e-15);
   EXPECT_GT(wide.rho[201], ps.rho[201]);
+}
+
+TEST(StabilizerInitialSmoothing, IsentropicOnOwnSpacing1D) {
+  // The tube's states (ideal gas, gamma 1.4) on left spacing 0.01 and right 0.04, spacing = own
+  // (Eq. I1: d = 0.005 on the left, 0.02 on the right, width 1) and isentropic = true (Eq. I2):
+  // p is Eq. 32's blend, each particle stays on its own side's isentrope p / rho^gamma, and the
+  // k-th particle on either side takes the same fraction of the other side's pressure.
+  const double dl = 0.01, dr = 0.04, g = 1.4;
+  Discontinuity<1> jump{[](const Vec<1>& y) { return y[0]; }, 1.0, 2.5, 0.25, 1.795, dl, dr};
+  const double pl = (g - 1) * 1.0 * 2.5, pr = (g - 1) * 0.25 * 1.795;
+  Particles<1> ps;
+  ps.resize(200 + 50);
+  for (Index i = 0; i < ps.size(); ++i) {
+    const bool left = i < 200;  // centred layout: no particle on the jump
+    ps.x(0, i) = left ? -(double(199 - i) + 0.5) * dl : (double(i - 200) + 0.5) * dr;
+    ps.rho[i] = left ? jump.rho_in : jump.rho_out;
+    ps.u[i] = left ? jump.u_in : jump.u_out;
+    ps.p[i] = (g - 1) * ps.rho[i] * ps.u[i];
+    ps.c[i] = std::sqrt(g * ps.p[i] / ps.rho[i]);
+    ps.m[i] = ps.rho[i] * (left ? dl : dr);
+    ps.v(0, i) = 0.1 * double(i);
+  }
+  const Particles<1> before = ps;
+  std::vector<Discontinuity<1>> jumps{jump};
+  StepContext<1> ctx;
+  ctx.discontinuities = &jumps;
+  test::make<Stabilizer, 1>("initial_smoothing", "width = 1\nspacing = own\nisentropic = true")
+      ->initialize(ps, ctx);
+  EXPECT_EQ(ps.m, before.m);
+  EXPECT_EQ(ps.v, before.v);
+  std::vector<double> far(ps.size());  // the fraction of the far side's p each particle took
+  for (Index i = 0; i < ps.size(); ++i) {
+    const double x = ps.x(0, i), p = (g - 1) * ps.rho[i] * ps.u[i];
+    const bool left = x < 0;
+    EXPECT_NEAR(p, blend(pl, pr, x / (left ? 0.5 * dl : 0.5 * dr)), 1e-14) << x;
+    const double entropy = p / std::pow(ps.rho[i], g);
+    const double own = left ? pl / std::pow(1.0, g) : pr / std::pow(0.25, g);
+    EXPECT_NEAR(entropy / own, 1.0, 1e-13) << x;
+    far[std::size_t(i)] = left ? (pl - p) / (pl - pr) : (p - pr) / (pl - pr);
+  }
+  for (int k = 0; k < 50; ++k)
+    EXPECT_NEAR(far[std::size_t(199 - k)], far[std::size_t(200 + k)], 1e-14) << k;
+  EXPECT_NEAR(far[199], 1.0 / (1.0 + std::exp(1.0)), 1e-14);  // half a spacing out: x/d = 1
+  EXPECT_LT(ps.rho[199], 1.0);                                // the left side expands
+  EXPECT_GT(ps.rho[200], 0.25);                               // the right is compressed
+
+  // Without the isentrope, Eq. 32 on rho and u at the same d: the blended particles' entropy
+  // is not their side's (what isentropic = true avoids).
+  Particles<1> plain = before;
+  test::make<Stabilizer, 1>("initial_smoothing", "width = 1\nspacing = own")
+      ->initialize(plain, ctx);
+  EXPECT_NEAR(plain.rho[200], blend(1.0, 0.25, 1.0), 4e-15);
+  EXPECT_GT(
+      std::abs((g - 1) * plain.u[200] * std::pow(plain.rho[200], 1 - g) / (pr / std::pow(0.25, g)) -
+               1),
+      0.05);
+
+  // A state without pressure has no gamma to follow: an input error naming the way out.
+  Particles<1> cold = before;
+  cold.p.setZero();
+  expect_input_error(
+      [&] {
+        test::make<Stabilizer, 1>("initial_smoothing", "isentropic = true")->initialize(cold, ctx);
+      },
+      "use isentropic = false");
 }
 
 TEST(StabilizerInitialSmoothing, NearestOfSeveralDiscontinuities1D) {
