@@ -16,7 +16,11 @@ exactly (Toro 2009, ch. 4; a left rarefaction and a right shock, as on Liu's tub
 - the fan: every particle left of the jump whose density lies in the middle 60 % of the fan's range
   is an isentropic simple-wave level with speed S = u - c (exact: x = S t); the fit
   x = x0 + S (t - t0) gives the fan's virtual centre (x0, t0), with its residual, and the
-  one-parameter fits (a shift in x only, t0 = 0; a delay only, x0 = 0) with theirs.
+  one-parameter fits (a shift in x only, t0 = 0; a delay only, x0 = 0) with theirs;
+- the same error in the particles' own terms: each particle's position against the exact path of
+  the fluid it started at (the scene's layout from the deck: two regions, counts, centred), the
+  largest and smallest x - x_path of the left gas inside the window in left spacings, and of its
+  last particle before the jump (a rest state left of the head has none).
 Exit codes: 0 done, 2 bad arguments or input.
 """
 
@@ -77,6 +81,27 @@ class Riemann:
             return self.rr
         return self.rr * (q + (g - 1) / (g + 1)) / ((g - 1) / (g + 1) * q + 1)
 
+    def path(self, x0, t):
+        """x at time t of the fluid that started at x0 (a gas at rest on either side)."""
+        g, cl = self.g, self.cl
+        if self.ul != 0 or self.ur != 0:
+            raise ValueError("paths: both states at rest only")
+        if x0 >= self.x0:  # right gas: at rest until the shock passes, then at u*
+            q = self.ps / self.pr
+            speed = self.cr * math.sqrt((g + 1) / (2 * g) * q + (g - 1) / (2 * g))
+            return x0 + max(0.0, self.us * (t - (x0 - self.x0) / speed))
+        th = (self.x0 - x0) / cl  # the head arrives; in the fan u = a (c_L + (x - x_d)/t),
+        if t <= th:               # whose paths are x - x_d = C t^a + k c_L t, k = a/(1 - a)
+            return x0
+        a = 2 / (g + 1)
+        k = a / (1 - a)
+        c = (x0 - self.x0 - k * cl * th) / th ** a
+        tail = self.us - cl * (self.ps / self.pl) ** ((g - 1) / (2 * g))  # u* - c*
+        t_tail = ((tail - k * cl) / c) ** (1 / (a - 1))
+        if t <= t_tail:
+            return self.x0 + c * t ** a + k * cl * t
+        return self.x0 + tail * t_tail + self.us * (t - t_tail)
+
     def fan_speed(self, rho):
         """S = u - c of the fan level with density rho (the left simple wave's invariant)."""
         g = self.g
@@ -87,6 +112,25 @@ class Riemann:
 def fail(message):
     print("tube_startup.py: " + message, file=sys.stderr)
     sys.exit(2)
+
+
+def layout(deck):
+    """The shock_tube scene's initial positions in id order (two regions), or None."""
+    edges = [float(v) for v in deck["scene.edges"].split()]
+    counts = [float(v) for v in deck.get("scene.particles", "").split()]
+    rho = [float(v) for v in deck["scene.rho"].split()]
+    if len(edges) != 3 or not counts:
+        return None
+    if len(counts) == 1:  # equal masses: the right count from the left's mass
+        counts.append(rho[1] * (edges[2] - edges[1]) * counts[0] / (rho[0] * (edges[1] - edges[0])))
+    centred = deck.get("scene.centred", "false").lower() in ("true", "on", "yes", "1")
+    xs = []
+    for r in range(2):
+        n = round(counts[r])
+        dx = (edges[r + 1] - edges[r]) / n
+        offset = 0.5 if centred else 0.0 if r == 0 else 1.0
+        xs += [edges[r] + (q + offset) * dx for q in range(n)]
+    return xs, (edges[1] - edges[0]) / round(counts[0])
 
 
 def analyse(run_dir):
@@ -122,6 +166,17 @@ def analyse(run_dir):
     n = len(inside)
     out = {"t": t, "l1": sum(err.values()) / n,
            "regions": [sum(err[i] for i in inside if a <= xs[i] < b) / n for a, b in REGIONS]}
+    start = layout(deck) if "id" in rows[0] else None
+    if start and ex.ul == 0 and ex.ur == 0 and len(start[0]) == len(rows):
+        x_start, dx_left = start
+        offsets = {}
+        for i in inside:
+            k = int(rows[i]["id"])
+            if x_start[k] < ex.x0:
+                offsets[x_start[k]] = (xs[i] - ex.path(x_start[k], t)) / dx_left
+        if offsets:
+            out["lagrangian"] = {"max": max(offsets.values()), "min": min(offsets.values()),
+                                 "last": offsets[max(offsets)]}
     span = ex.rl - ex.r3
     speeds, offsets = [], []
     for i in inside:
@@ -147,6 +202,10 @@ def analyse(run_dir):
 def report(run_dir, r):
     print(f"{run_dir}: t = {r['t']:g}, mean |rho - rho_exact| {r['l1']:.3e}; regions " +
           " ".join(f"{v:.1e}" for v in r["regions"]))
+    lag = r.get("lagrangian")
+    if lag:
+        print(f"   left gas against its exact paths: x - x_path from {lag['min']:+.3f} to "
+              f"{lag['max']:+.3f} left spacings, {lag['last']:+.3f} at its last particle")
     f = r.get("fan")
     if not f:
         print("   fan: fewer than 3 particles in its middle")

@@ -1,5 +1,6 @@
 # share/scripts/tube_startup.py on synthetic run folders: a fan placed from a chosen virtual
-# centre (x0, t0) is fitted back to it, and the exact solution itself has no error.
+# centre (x0, t0) is fitted back to it, the exact solution itself has no error, and the exact
+# particle paths conserve mass (their spacing is rho_0 / rho of the exact solution).
 import csv
 import json
 import math
@@ -15,9 +16,9 @@ DECK = {"scene.edges": "-0.6 0 0.6", "scene.rho": "1 0.25", "scene.p": "1 0.1795
 T = 0.2
 
 
-def write_run(folder, xs, rhos):
+def write_run(folder, xs, rhos, deck=DECK):
     with open(os.path.join(folder, "summary.json"), "w") as f:
-        json.dump({"t_final": T, "deck_values": DECK,
+        json.dump({"t_final": T, "deck_values": deck,
                    "exact_riemann": {"window": [-0.35, 0.35]}}, f)
     with open(os.path.join(folder, "final.csv"), "w", newline="") as f:
         w = csv.writer(f)
@@ -58,6 +59,30 @@ def main():
         for rho in levels:
             s = ex.fan_speed(rho)
             check(math.isclose(ex.rho(s * T, T), rho, rel_tol=1e-12), f"fan_speed({rho})")
+    # Exact paths: a particle's neighbours' spacing is rho_0 / rho (mass), the fan's particles
+    # move on (u_L = 0 ahead of the head), the right gas at u* behind the shock.
+    for x0 in (-0.3, -0.2, -0.12, -0.05, -0.01, 0.05, 0.2, 0.4):
+        step = 1e-6
+        x, rho0 = ex.path(x0, T), 1.0 if x0 < 0 else 0.25
+        stretch = (ex.path(x0 + step, T) - ex.path(x0 - step, T)) / (2 * step)
+        check(math.isclose(stretch, rho0 / ex.rho(x, T), rel_tol=1e-6), f"path spacing at {x0}")
+    speed = lambda x0: (ex.path(x0, T + 1e-6) - ex.path(x0, T - 1e-6)) / 2e-6
+    check(ex.path(-0.3, T) == -0.3 and math.isclose(speed(-0.01), ex.us, rel_tol=1e-9) and
+          math.isclose(speed(0.2), ex.us, rel_tol=1e-9), "path ahead of the fan / on the plateaus")
+    # A run on the exact paths has no Lagrangian offset; one particle moved by 0.2 spacings has.
+    deck = dict(DECK, **{"scene.particles": "320 80", "scene.centred": "true"})
+    x_start, dx = ts.layout(deck)
+    check(len(x_start) == 400 and math.isclose(x_start[319], -0.5 * dx) and dx == 0.6 / 320 and
+          math.isclose(x_start[320], 0.5 * 0.6 / 80), "layout")
+    moved = [ex.path(x, T) for x in x_start]
+    with tempfile.TemporaryDirectory() as d:
+        write_run(d, moved, [ex.rho(x, T) for x in moved], deck)
+        lag = ts.analyse(d)["lagrangian"]
+        check(max(abs(lag["max"]), abs(lag["min"])) < 1e-12, f"exact paths {lag}")
+        moved[300] += 0.2 * dx
+        write_run(d, moved, [ex.rho(x, T) for x in moved], deck)
+        lag = ts.analyse(d)["lagrangian"]
+        check(abs(lag["max"] - 0.2) < 1e-9 and abs(lag["min"]) < 1e-12, f"one moved {lag}")
     print("tube_startup.py: ok")
 
 
