@@ -98,58 +98,48 @@ TEST(DissipationDecks, RiemannSolverOnTheConservativeTubeMatchesItsValidation) {
   EXPECT_LT(std::abs(drift), 1e-6);
 }
 
-TEST(DissipationDecks, RiemannDeckMatchesItsValidationAt400And3200) {
-  // share/decks/shock_tube_1d_riemann.ini (docs/validation/accuracy_tube.md, "The start-up at
-  // the jump"): 4.41e-3 at 400 particles and 5.55e-4 at 3200 measured. Bounds 4.6e-3 and
-  // 5.8e-4, 4 % above: below the same scheme at the other decks' h = 1.3 spacings (5.30e-3,
-  // 6.71e-4) and below the recommended shock_tube_1d.ini (5.39e-3, 8.88e-4), so a change that
-  // widens the start-up again fails. The energy drift is the integrator's (6e-8 to 2e-7):
-  // bound 1e-6 as for the other conservative decks.
+/// The Riemann deck with `sets` at 400 and 3200 particles: its mean density error against the
+/// exact solution within `bound_400` and `bound_3200`, and an energy drift that is the
+/// integrator's (6e-8 to 2e-7 measured; bound 1e-6 as for the other conservative decks).
+void expect_riemann_deck(const std::string& label, const std::string& sets, double bound_400,
+                         double bound_3200) {
   for (const auto& [particles, bound] :
-       {std::pair<std::string, double>{"320 80", 4.6e-3}, {"2560 640", 5.8e-4}}) {
+       {std::pair<std::string, double>{"320 80", bound_400}, {"2560 640", bound_3200}}) {
     const std::string dir = test::scratch_dir("tube_riemann_deck");
     ASSERT_EQ(run("shock_tube_1d_riemann.ini", dir,
-                  "--set 'scene.particles=" + particles +
-                      "' --set output.times= --set output.frames=false"),
-              0);
-    const auto s = summary(dir);
-    EXPECT_EQ(s.get<std::string>("status"), "completed");
-    const double e = s.get<double>("exact_riemann.mean_abs_error.rho");
-    const double drift = s.get<double>("conservation.energy.relative_drift");
-    std::printf("riemann deck, %s particles: mean |rho - rho_exact| %.4g, energy drift %.3g\n",
-                particles.c_str(), e, drift);
-    EXPECT_LE(e, bound);
-    EXPECT_LT(std::abs(drift), 1e-6);
-  }
-}
-
-TEST(DissipationDecks, IsentropicStartOnTheRiemannDeckAt400And3200) {
-  // The Riemann deck with its initial smoothing on each side's own spacing and along each side's
-  // isentrope (METHOD.md 8.8, Eq. I1-I2; docs/validation/accuracy_tube.md, "The start-up at the
-  // jump"): 4.114e-3 at 400 particles and 5.259e-4 at 3200 measured against the exact solution,
-  // the contact's part halved. Bounds 4.3e-3 and 5.45e-4, 4.5 % and 3.6 % above: below the
-  // deck's own 4.41e-3 and 5.55e-4, so the test fails if the start no longer gains. The energy
-  // drift stays the integrator's (1e-7): bound 1e-6 as for the deck.
-  for (const auto& [particles, bound] :
-       {std::pair<std::string, double>{"320 80", 4.3e-3}, {"2560 640", 5.45e-4}}) {
-    const std::string dir = test::scratch_dir("tube_riemann_isentropic");
-    ASSERT_EQ(run("shock_tube_1d_riemann.ini", dir,
-                  "--set 'scene.particles=" + particles +
-                      "' --set stabilizer.initial_smoothing.spacing=own"
-                      " --set stabilizer.initial_smoothing.isentropic=true"
+                  "--set 'scene.particles=" + particles + "' " + sets +
                       " --set output.times= --set output.frames=false"),
               0);
     const auto s = summary(dir);
     EXPECT_EQ(s.get<std::string>("status"), "completed");
     const double e = s.get<double>("exact_riemann.mean_abs_error.rho");
     const double drift = s.get<double>("conservation.energy.relative_drift");
-    std::printf(
-        "riemann deck, isentropic start, %s particles: mean |rho - rho_exact| %.4g, "
-        "energy drift %.3g\n",
-        particles.c_str(), e, drift);
-    EXPECT_LE(e, bound);
-    EXPECT_LT(std::abs(drift), 1e-6);
+    std::printf("%s, %s particles: mean |rho - rho_exact| %.4g, energy drift %.3g\n", label.c_str(),
+                particles.c_str(), e, drift);
+    EXPECT_LE(e, bound) << label << ", " << particles;
+    EXPECT_LT(std::abs(drift), 1e-6) << label << ", " << particles;
   }
+}
+
+TEST(DissipationDecks, RiemannDeckMatchesItsValidationAt400And3200) {
+  // share/decks/shock_tube_1d_riemann.ini (docs/validation/accuracy_tube.md, "The start-up at
+  // the jump"): 4.41e-3 at 400 particles and 5.55e-4 at 3200 measured. Bounds 4.6e-3 and
+  // 5.8e-4, 4 % above: below the same scheme at the other decks' h = 1.3 spacings (5.30e-3,
+  // 6.71e-4) and below the recommended shock_tube_1d.ini (5.39e-3, 8.88e-4), so a change that
+  // widens the start-up again fails.
+  expect_riemann_deck("riemann deck", "", 4.6e-3, 5.8e-4);
+}
+
+TEST(DissipationDecks, IsentropicStartOnTheRiemannDeckAt400And3200) {
+  // The Riemann deck with its initial smoothing on each side's own spacing and along each side's
+  // isentrope (METHOD.md 8.8, Eq. I1-I2; accuracy_tube.md, "The start-up, particle by
+  // particle"): 4.114e-3 at 400 particles and 5.259e-4 at 3200 measured, the contact's part
+  // halved. Bounds 4.3e-3 and 5.45e-4, 4.5 % and 3.6 % above: below the deck's own 4.41e-3 and
+  // 5.55e-4, so the test fails if the start no longer gains.
+  expect_riemann_deck("riemann deck, isentropic start",
+                      "--set stabilizer.initial_smoothing.spacing=own"
+                      " --set stabilizer.initial_smoothing.isentropic=true",
+                      4.3e-3, 5.45e-4);
 }
 
 TEST(DissipationDecks, BreakdownInAStabilizersSearchIsAnInstability) {
