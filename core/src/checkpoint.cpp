@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr char kMagic[8] = {'C', 'S', 'P', 'M', 'C', 'K', 'P', 'T'};
-constexpr std::uint32_t kFormat = 1;
+constexpr std::uint32_t kFormat = 2;  // 2: the neighbour_lists flag, each frame's pieces
 constexpr std::size_t kHead = sizeof kMagic + 4 + 8, kTail = 8;
 // The [output] keys that say when to write checkpoints, not what the run computes.
 constexpr const char* kCheckpointKeys[] = {"checkpoint_interval", "checkpoint_wall_minutes"};

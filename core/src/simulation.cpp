@@ -275,11 +275,19 @@ class Simulation {
       const auto t0 = Clock::now();
       if (vtk) {
 #ifdef CSPM_MPI
-        if (domain_) domain_->owned(ps_, gathered_);  // this rank's piece
-        vtk->write_frame(shown(domain_ ? gathered_ : ps_), t);
-#else
-        vtk->write_frame(shown(ps_), t);
+        if (domain_) {  // this rank's piece; a piece that cannot be written fails every rank
+          domain_->owned(ps_, gathered_);
+          std::string failed;
+          try {
+            vtk->write_frame(shown(gathered_), t);
+          } catch (const OutputError& e) {
+            failed = e.what();
+          }
+          failed = first_of_ranks(failed);
+          if (!failed.empty()) throw OutputError(failed);
+        } else
 #endif
+          vtk->write_frame(shown(ps_), t);
         const auto box = frame_box(t);  // a collective on several ranks
         if (!setup_.walls.empty() && root_) vtk->write_walls(setup_.walls, wall_treatments_, box);
       }
@@ -465,7 +473,8 @@ class Simulation {
         if (next_out < s_.output_times.size() &&
             // The wall clock's say is rank 0's: every rank writes its part at the same step.
             (t >= next_checkpoint ||
-             any_rank(root_ && seconds_since(last_checkpoint) >= wall_every))) {
+             (std::isfinite(wall_every) &&
+              any_rank(root_ && seconds_since(last_checkpoint) >= wall_every)))) {
           if (t >= next_checkpoint) {
             next_checkpoint += *s_.checkpoint_interval;
             if (next_checkpoint <= t) next_checkpoint = t + *s_.checkpoint_interval;
@@ -900,7 +909,9 @@ class Simulation {
   /// Particle i's index in the state the run started from (on several ranks, its id).
   Index initial_index(Index i) const {
 #ifdef CSPM_MPI
-    if (domain_) return Index(ps_.id[i]);
+    if (domain_)  // its id among the ids the run started with (a symmetry cut leaves gaps)
+      return Index(std::lower_bound(initial_ids_.begin(), initial_ids_.end(), ps_.id[i]) -
+                   initial_ids_.begin());
 #endif
     return i;
   }
@@ -971,6 +982,7 @@ class Simulation {
 #ifdef CSPM_MPI
   /// The particles cut between the ranks, at the start: each keeps its part and the halo.
   void distribute() {
+    initial_ids_.assign(ps_.id.data(), ps_.id.data() + ps_.n_owned);  // every particle, in order
     // The halo's depth: the longest pair, the rates' or a stabilizer's own set's (scale x h).
     double scale = 1;
     for (const auto& o : own_sets_) scale = std::max(scale, o.request.scale);
@@ -992,16 +1004,33 @@ class Simulation {
     timer_.add("halo", t0);
   }
   /// The instability found on the lowest rank that found one, on every rank.
+  /// The lowest rank that has one (size() if none).
+  static int first_rank(bool has) {
+    return -mpi::max(has ? -mpi::rank() : -mpi::size());
+  }
+  /// The instability found on the lowest rank that found one, on every rank, its particle as
+  /// one process numbers it.
   std::optional<Instability<Dim>> first_of_ranks(std::optional<Instability<Dim>> bad) const {
-    const int first = -mpi::max(bad ? -mpi::rank() : -mpi::size());
+    const int first = first_rank(bool(bad));
     if (first == mpi::size()) return std::nullopt;
     Instability<Dim> r = bad && mpi::rank() == first ? *bad : Instability<Dim>{};
     r.reason = mpi::broadcast(r.reason, first);
+    double where[Dim + 1] = {r.particle >= 0 ? double(initial_index(r.particle)) : -1.0};
+    for (int d = 0; d < Dim; ++d) where[1 + d] = r.position[d];
+    mpi::broadcast(where, Dim + 1, first);
+    r.particle = Index(where[0]);
+    for (int d = 0; d < Dim; ++d) r.position[d] = where[1 + d];
     return r;
+  }
+  /// The lowest rank's message, on every rank ("" if no rank has one).
+  static std::string first_of_ranks(const std::string& message) {
+    const int first = first_rank(!message.empty());
+    return first == mpi::size() ? "" : mpi::broadcast(message, first);
   }
   std::unique_ptr<mpi::Domain<Dim>> domain_;  // on several ranks: this rank's part
   bool fresh_ = false;                        // the halo holds its owners' values
   std::optional<std::string> broken_;         // this step's numerical breakdown, on this rank
+  std::vector<std::int64_t> initial_ids_;     // every particle's id at the start, ascending
   Particles<Dim> gathered_;              // every rank's particles (rank 0), or this rank's piece
   Scalars gathered_h0_, gathered_rho0_;  // with a checkpoint's gathered_, theirs
 #endif

@@ -71,6 +71,8 @@ case_ reconstructed_switch "$tube" \
 # run unstable (exit 3) at the step one process does, with its last good state.
 expect=3 case_ breakdown_thrown "$decks/shock_tube_1d_riemann.ini" $s scene.ends=free \
   $s simulation.cfl=0.2 $s output.frames=false
+# An instability the monitor finds (no stabilizer): its particle and position as one process's.
+expect=3 case_ monitor_instability "$decks/shock_tube_1d_no_stabilizer.ini"
 # Treatments, motions, the wall postprocessors (reflection_probe, wall_pressure, wall_work,
 # probes): the fixed wall to past the reflection, the shock-started wall, a piston each law.
 case_ elastic_impact "$wall" $s boundaries.list=elastic_impact
@@ -91,6 +93,36 @@ case_ plate_impact "$decks/explosion_2d_finite_wall.ini" $s boundaries.list=elas
   $s simulation.t_end=0.2 $s output.times=0.1 $s "postprocessors.list=shock_radius void_probe"
 case_ symmetry_mirrored "$decks/explosion_2d_finite_wall_half.ini" $s output.mirror_symmetry=true \
   $s simulation.t_end=0.1 $s output.times=0.05
+
+# A symmetry plane and a wall started by the shock: its trigger compares a particle's pressure
+# with its initial one, found by id among the kept particles'.
+case_ symmetry_shock_started "$decks/explosion_2d_infinite_wall_half.ini" \
+  $s wall.wall.motion=constant $s "wall.wall.velocity=0.1 0" $s wall.wall.start=shock \
+  $s simulation.t_end=0.1 $s output.times=0.1
+
+# A frame piece that cannot be written (a folder in the way of rank 1's): every rank ends with
+# exit 5 naming it, in the loop (MPI_Abort) and at the closing frame (summary.json: failed).
+blocked() {  # NAME DECK [--set ...]
+  local name=$1 deck=$2 rc=0
+  local dir=$scratch/$name
+  shift 2
+  mkdir -p "$dir/particles_00001_0001.vtu"
+  timeout 120 "${mpi[@]}" "$cspm" run "$deck" "$@" -o "$dir" --no-progress >"$dir.log" 2>&1 || rc=$?
+  if ((rc != 5)) || ! grep -q "particles_00001_0001.vtu" "$dir.log"; then
+    echo "FAIL: $name: exit $rc, expected 5 naming the piece: $(tail -5 "$dir.log")"
+    fail=1
+    return 1
+  fi
+  echo "ok: $name (exit 5)"
+}
+blocked piece_blocked "$tube"
+# (the run goes unstable before its first output time: frame 1 is the closing one)
+blocked closing_piece_blocked "$decks/shock_tube_1d_no_stabilizer.ini" $s output.interval= \
+  $s output.times=0.1 &&
+  if ! grep -q '"status": "failed"' "$scratch/closing_piece_blocked/summary.json"; then
+    echo "FAIL: closing_piece_blocked: summary.json does not say failed"
+    fail=1
+  fi
 
 # The out-of-tree example (share/examples/custom_motion), built against this build installed.
 prefix=$scratch/prefix example=$scratch/example

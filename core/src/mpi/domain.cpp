@@ -114,8 +114,8 @@ struct CurvePoint {
 
 /// The points at global positions t[r] of every rank's sorted points together, on every rank,
 /// without gathering them: the key, then the id among that key's points, by bisection on the
-/// counts below a candidate (one allreduce of every target's count per round, 64 + 63 rounds
-/// at most).
+/// counts below a candidate (one allreduce of every target's count per round; as many rounds as
+/// the largest key and the largest id have bits).
 std::vector<CurvePoint> points_at(const std::vector<CurvePoint>& sorted,
                                   const std::vector<long long>& t) {
   const std::size_t m = t.size();
@@ -146,8 +146,15 @@ std::vector<CurvePoint> points_at(const std::vector<CurvePoint>& sorted,
     return long(std::lower_bound(sorted.begin(), sorted.end(), CurvePoint{k, INT64_MIN}) -
                 sorted.begin());
   };
-  const std::vector<std::uint64_t> keys = bisect(
-      std::vector<std::uint64_t>(m, 0), std::vector<std::uint64_t>(m, UINT64_MAX), below_key, t);
+  // The bounds: the largest key and id of any rank (a few tens of rounds, not 127).
+  std::uint64_t top[2] = {0, 0};
+  for (const CurvePoint& p : sorted) {
+    top[0] = std::max(top[0], p.key);
+    top[1] = std::max(top[1], std::uint64_t(p.id));
+  }
+  MPI_Allreduce(MPI_IN_PLACE, top, 2, MPI_UINT64_T, MPI_MAX, MPI_COMM_WORLD);
+  const std::vector<std::uint64_t> keys =
+      bisect(std::vector<std::uint64_t>(m, 0), std::vector<std::uint64_t>(m, top[0]), below_key, t);
   // Among the points of that key, the (t - below) th in id order.
   std::vector<long long> before(m);
   for (std::size_t r = 0; r < m; ++r) before[r] = below_key(r, keys[r]);
@@ -160,7 +167,7 @@ std::vector<CurvePoint> points_at(const std::vector<CurvePoint>& sorted,
         std::lower_bound(sorted.begin(), sorted.end(), CurvePoint{keys[r], INT64_MIN}));
   };
   const std::vector<std::uint64_t> ids = bisect(
-      std::vector<std::uint64_t>(m, 0), std::vector<std::uint64_t>(m, INT64_MAX), below_id, within);
+      std::vector<std::uint64_t>(m, 0), std::vector<std::uint64_t>(m, top[1]), below_id, within);
   std::vector<CurvePoint> at(m);
   for (std::size_t r = 0; r < m; ++r) at[r] = {keys[r], std::int64_t(ids[r])};
   return at;

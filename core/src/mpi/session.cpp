@@ -126,6 +126,10 @@ std::string broadcast(const std::string& text, int root) {
   return s;
 }
 
+void broadcast(double* v, int n, int root) {
+  if (size() > 1) MPI_Bcast(v, n, MPI_DOUBLE, root, MPI_COMM_WORLD);
+}
+
 void barrier() {
   if (size() > 1) MPI_Barrier(MPI_COMM_WORLD);
 }

@@ -43,6 +43,8 @@ int max(int v);
 std::vector<double> ordered_rows(const std::vector<double>& rows, int width);
 /// root's text, on every rank.
 std::string broadcast(const std::string& text, int root = 0);
+/// root's n numbers, into v on every rank.
+void broadcast(double* v, int n, int root);
 void barrier();
 
 }  // namespace cspm::mpi
