@@ -906,7 +906,7 @@ class Simulation {
 #endif
     return int(std::clamp<Index>(n / 5000, 1, cores));
   }
-  /// Particle i's index in the state the run started from (on several ranks, its id).
+  /// Particle i's index in the state the run started from.
   Index initial_index(Index i) const {
 #ifdef CSPM_MPI
     if (domain_)  // its id among the ids the run started with (a symmetry cut leaves gaps)
