@@ -9,3 +9,6 @@ set_target_properties(cspm PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_
 install(TARGETS cspm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # cspm study finds share/scripts/plot_study.py in the install tree, else in the source tree.
 target_compile_definitions(cspm PRIVATE CSPM_SOURCE_SHARE="${PROJECT_SOURCE_DIR}/share")
+if(CSPM_MPI)
+  target_compile_definitions(cspm PRIVATE CSPM_MPI)  # --version says so
+endif()

@@ -340,8 +340,13 @@ int main(int argc, char** argv) {
   cspm::cli::Values v;
   if (const auto done = cspm::cli::parse(argc, argv, v)) return *done;
   if (v.version) {
+#ifdef CSPM_MPI
+    const char* mpi = ", MPI";  // distributed runs: mpirun -np N cspm run DECK
+#else
+    const char* mpi = "";
+#endif
     std::cout << "cspm " << CSPM_VERSION << " (plugin ABI " << CSPM_PLUGIN_ABI_VERSION << ", "
-              << CSPM_BUILD_FLAVOUR << ")\n";
+              << CSPM_BUILD_FLAVOUR << mpi << ")\n";
     return cspm::kExitCompleted;
   }
   spdlog::set_level(spdlog::level::from_str(v.log_level));  // parse() checked the name

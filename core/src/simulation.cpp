@@ -360,8 +360,9 @@ class Simulation {
 #ifdef CSPM_MPI
     if (mpi::launched() && mpi::size() > 1) distribute();
 #endif
-    spdlog::info("running {} particles in {}D to t = {} ({} threads)", ps_.n_owned, Dim, s_.t_end,
-                 omp_get_max_threads());
+    spdlog::info("running {} particles in {}D to t = {} ({} threads{})",
+                 std::int64_t(sum_of_ranks(double(owned_count()))), Dim, s_.t_end,
+                 omp_get_max_threads(), distributed() ? " per rank" : "");
     try {
       if (!restarted) {
         write_frame(0.0);
@@ -923,6 +924,13 @@ class Simulation {
     return true;
   }
 
+  /// The particles this process owns (on several ranks, not its halo's copies).
+  Index owned_count() const {
+#ifdef CSPM_MPI
+    if (domain_) return domain_->owned_count();
+#endif
+    return ps_.n_owned;
+  }
   /// Whether local particle i is this process's own (not a halo copy of another rank's).
   bool owned(Index i) const {
 #ifdef CSPM_MPI
@@ -989,7 +997,9 @@ class Simulation {
     domain_ = std::make_unique<mpi::Domain<Dim>>(scale * model_.kernel->support(),
                                                  std::max(s_.neighbour_skin, 0.1));
     cut_again();
-    spdlog::info("{} ranks: rank 0 holds {} particles (owned and halo)", mpi::size(), ps_.n_owned);
+    spdlog::info(
+        "{} ranks: rank 0 owns {} particles and holds copies of {} of the others' (its halo)",
+        mpi::size(), domain_->owned_count(), ps_.n_owned - domain_->owned_count());
   }
   void cut_again() {
     domain_->cut(ps_, h0_, rho0_, domain_->cuts() == 0);
@@ -1137,6 +1147,22 @@ CheckpointedDeck checkpoint_deck(const std::string& dir) {
 }
 
 RunResult run_deck(const Deck& deck, const RunOptions& options) {
+#ifdef CSPM_MPI
+  // Several ranks: rank 0 alone keeps the folder, the log and the crash report, and says what the
+  // deck's warnings are; the others log errors only (each rank its own).
+  const bool ranks = mpi::launched() && mpi::size() > 1;
+  if (ranks && mpi::rank() > 0) {
+    spdlog::set_level(std::max(spdlog::get_level(), spdlog::level::err));
+    if (!std::freopen("/dev/null", "w", stdout)) spdlog::error("rank {}: stdout kept", mpi::rank());
+  }
+#else
+  // mpirun starting several copies of a build without MPI: each would run the whole deck alone.
+  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+    if (const char* n = std::getenv(var); n && std::atoi(n) > 1)
+      throw InputError("started by mpirun as one of " + std::string(n) +
+                       " processes, but this cspm is built without MPI: run the build of "
+                       "-DCSPM_MPI=ON (docs/user/running-on-mpi.md), or run it without mpirun");
+#endif
   load_plugins(deck);
   const Settings s = read_settings(deck);
   if (options.threads > 0) omp_set_num_threads(options.threads);  // the scene's set-up too
@@ -1158,13 +1184,6 @@ RunResult run_deck(const Deck& deck, const RunOptions& options) {
     throw InputError("a restarted run writes into the folder it continues (" + options.restart +
                      "), not into " + (options.write_output ? options.output_dir : "nothing"));
 #ifdef CSPM_MPI
-  // Several ranks: rank 0 alone keeps the folder, the log and the crash report; the others log
-  // warnings and errors only.
-  const bool ranks = mpi::launched() && mpi::size() > 1;
-  if (ranks && mpi::rank() > 0) {
-    spdlog::set_level(std::max(spdlog::get_level(), spdlog::level::warn));
-    if (!std::freopen("/dev/null", "w", stdout)) spdlog::warn("rank {}: stdout kept", mpi::rank());
-  }
   // Rank 0 tells the others that the folder is ready, or that it could not make it.
   mpi::RootGate folder_ready(ranks);
 #endif
@@ -1177,9 +1196,15 @@ RunResult run_deck(const Deck& deck, const RunOptions& options) {
     folder.emplace(dir, restart);
     log.emplace((fs::path(dir) / "run.log").string(), restart);
     crash.emplace(dir, deck.path());  // a crash still leaves a summary.json saying so
+#ifdef CSPM_MPI
+    const std::string mpi_text =
+        ranks ? ", MPI on " + std::to_string(mpi::size()) + " ranks" : ", MPI";
+#else
+    const std::string mpi_text;
+#endif
     log->note("cspm " CSPM_VERSION " (plugin ABI " + std::to_string(CSPM_PLUGIN_ABI_VERSION) +
-              ", " CSPM_BUILD_FLAVOUR ") on " + (info.host.empty() ? "?" : info.host) + ", " +
-              info.date);
+              ", " CSPM_BUILD_FLAVOUR + mpi_text + ") on " + (info.host.empty() ? "?" : info.host) +
+              ", " + info.date);
     if (!info.command.empty()) log->note("command: " + command_text(info.command));
     log->note("deck: " + deck.path());
     if (!folder->cleared().empty()) spdlog::info("{}: removed {}", dir, folder->cleared());

@@ -33,6 +33,21 @@ TEST(Cli, HelpAndVersion) {
   EXPECT_EQ(cspm("", &out), 2);  // no command: usage, bad input
 }
 
+TEST(Cli, BuildWithoutMpiRefusesToBeOneOfSeveralRanks) {
+  // mpirun sets OMPI_COMM_WORLD_SIZE in every process it starts: a build without MPI would run
+  // the whole deck in each, into one folder. It stops before anything is written.
+  std::string out;
+  ASSERT_EQ(cspm("--version", &out), 0);
+  if (has(out, "MPI")) GTEST_SKIP() << "an MPI build: mpirun starts it (tests/mpi)";
+  const std::string dir = test::scratch_dir("cli_plain_under_mpirun");
+  EXPECT_EQ(test::run_command("OMPI_COMM_WORLD_SIZE=2 " + std::string(CSPM_PROGRAM) + " run " +
+                                  kDeck + " -o " + dir + " --no-progress",
+                              &out),
+            2);
+  EXPECT_TRUE(has(out, "one of 2 processes, but this cspm is built without MPI")) << out;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/summary.json"));
+}
+
 TEST(Cli, PluginsListsFamiliesAndDescribesOne) {
   std::string out;
   EXPECT_EQ(cspm("plugins", &out), 0);

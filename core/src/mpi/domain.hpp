@@ -37,6 +37,7 @@ class Domain {
   /// The rank's owned particles alone, in id order.
   void owned(const Particles<Dim>& ps, Particles<Dim>& out) const;
   bool is_owned(Index i) const { return owned_[std::size_t(i)] != 0; }
+  Index owned_count() const { return n_owned_; }
 
   /// Figures for summary.json: the halo's size over the owned particles' (the mean of the
   /// ranks'), the bytes every rank sends per refresh (summed), refreshes and cuts.

@@ -57,7 +57,7 @@ int local_size() {
 }
 
 void abort(const std::string& why, int code) {
-  spdlog::error("rank {} of {}: {}; ending every rank of the run", rank(), size(), why);
+  spdlog::error("{}; rank {} of {} ends every rank of the run", why, rank(), size());
   spdlog::default_logger()->flush();
   if (started()) MPI_Abort(MPI_COMM_WORLD, code);
   std::exit(code);
