@@ -27,6 +27,18 @@ pt::ptree summary(const std::string& dir) {
   return t;
 }
 
+/// The tube's figures in dir/summary.json, of a run that must have completed.
+struct TubeFigures {
+  double error;  // mean |rho - rho_exact| over the window
+  double drift;  // relative energy drift
+};
+TubeFigures completed_tube(const std::string& dir) {
+  const auto s = summary(dir);
+  EXPECT_EQ(s.get<std::string>("status"), "completed") << dir;
+  return {s.get<double>("exact_riemann.mean_abs_error.rho"),
+          s.get<double>("conservation.energy.relative_drift")};
+}
+
 TEST(DissipationDecks, ConductivityDeckMatchesItsValidation) {
   // docs/validation/accuracy_tube.md: 5.47e-3 at 400 particles with the deck's dt (the
   // recommended deck: 5.39e-3). Bound 5.7e-3: 4 % above, so a change that spreads the contact
@@ -34,12 +46,10 @@ TEST(DissipationDecks, ConductivityDeckMatchesItsValidation) {
   // alone (|drift| 1.7e-5 there), the conductivity conserving it pairwise: bound 1e-4.
   const std::string dir = test::scratch_dir("tube_conductivity");
   ASSERT_EQ(run("shock_tube_1d_conductivity.ini", dir), 0);
-  const auto s = summary(dir);
-  EXPECT_EQ(s.get<std::string>("status"), "completed");
-  const double e = s.get<double>("exact_riemann.mean_abs_error.rho");
+  const auto [e, drift] = completed_tube(dir);
   std::printf("cspm + av + conductivity: mean |rho - rho_exact| over |x| <= 0.35 = %.4g\n", e);
   EXPECT_LE(e, 5.7e-3);
-  EXPECT_LT(std::abs(s.get<double>("conservation.energy.relative_drift")), 1e-4);
+  EXPECT_LT(std::abs(drift), 1e-4);
 }
 
 TEST(DissipationDecks, FixedWallConductivityDeckKeepsTheReflectedPressure) {
@@ -67,14 +77,11 @@ TEST(DissipationDecks, ConservativeDeckConservesEnergy) {
   // same deck. Accuracy: 5.68e-3 measured (docs/validation/accuracy_tube.md), bound 4 % above.
   const std::string dir = test::scratch_dir("tube_conservative");
   ASSERT_EQ(run("shock_tube_1d_conservative.ini", dir), 0);
-  const auto s = summary(dir);
-  EXPECT_EQ(s.get<std::string>("status"), "completed");
-  const double drift = s.get<double>("conservation.energy.relative_drift");
-  const double e = s.get<double>("exact_riemann.mean_abs_error.rho");
+  const auto [e, drift] = completed_tube(dir);
   std::printf("conservative_cspm + av: energy drift %.3g, mean |rho - rho_exact| %.4g\n", drift, e);
   EXPECT_LT(std::abs(drift), 1e-6);
   EXPECT_LE(e, 5.9e-3);
-  EXPECT_EQ(s.get<double>("statistics.conservative_cspm_fallbacks_total"), 0.0);
+  EXPECT_EQ(summary(dir).get<double>("statistics.conservative_cspm_fallbacks_total"), 0.0);
 }
 
 TEST(DissipationDecks, RiemannSolverOnTheConservativeTubeMatchesItsValidation) {
@@ -87,10 +94,7 @@ TEST(DissipationDecks, RiemannSolverOnTheConservativeTubeMatchesItsValidation) {
   ASSERT_EQ(run("shock_tube_1d_conservative.ini", dir,
                 "--set 'stabilizers.list=initial_smoothing riemann_solver' --set output.times="),
             0);
-  const auto s = summary(dir);
-  EXPECT_EQ(s.get<std::string>("status"), "completed");
-  const double drift = s.get<double>("conservation.energy.relative_drift");
-  const double e = s.get<double>("exact_riemann.mean_abs_error.rho");
+  const auto [e, drift] = completed_tube(dir);
   std::printf(
       "conservative_cspm + riemann_solver: energy drift %.3g, mean |rho - rho_exact| %.4g\n", drift,
       e);
@@ -110,10 +114,7 @@ void expect_riemann_deck(const std::string& label, const std::string& sets, doub
                   "--set 'scene.particles=" + particles + "' " + sets +
                       " --set output.times= --set output.frames=false"),
               0);
-    const auto s = summary(dir);
-    EXPECT_EQ(s.get<std::string>("status"), "completed");
-    const double e = s.get<double>("exact_riemann.mean_abs_error.rho");
-    const double drift = s.get<double>("conservation.energy.relative_drift");
+    const auto [e, drift] = completed_tube(dir);
     std::printf("%s, %s particles: mean |rho - rho_exact| %.4g, energy drift %.3g\n", label.c_str(),
                 particles.c_str(), e, drift);
     EXPECT_LE(e, bound) << label << ", " << particles;
@@ -144,7 +145,7 @@ TEST(DissipationDecks, IsentropicStartOnTheRiemannDeckAt400And3200) {
 
 TEST(DissipationDecks, BreakdownInAStabilizersSearchIsAnInstability) {
   // The Riemann deck with free ends (a free surface to the pairwise pressure: accuracy_tube.md's
-  // stability map) breaks down in its first step, where density_summation searches its own
+  // stability map) breaks down in step 249, where density_summation searches its own
   // neighbours. That is the run going unstable (exit 3, the last good state written), not an
   // internal error, and no postprocessor's complaint about the broken state replaces it.
   const std::string dir = test::scratch_dir("tube_riemann_free_ends");
