@@ -421,6 +421,7 @@ class Simulation {
           t0 = Clock::now();
           for (std::size_t k = 0; k < model_.boundaries.size(); ++k)
             on_every_rank([&] { after_step(k); });
+          if (!model_.boundaries.empty()) close(ps_);  // a treatment may have changed u
           timer_.add("boundaries", t0);
         } catch (const NumericalBreakdown& e) {  // in one process
           ps_ = std::move(last_good);

@@ -65,7 +65,7 @@ class ModifiedEquations : public BoundaryTreatment<Dim> {
       const double vn = (ps.v.col(c.particle) - c.wall_velocity).dot(c.normal);
       return !(vn < 0 && c.distance < -vn * ctx.dt);
     });
-    impose_zero_normal_velocity(ps, contacts_, stats_);
+    impose_zero_normal_velocity(ps, contacts_, stats_, false);
   }
 
   void state(StateArchive& a) override {

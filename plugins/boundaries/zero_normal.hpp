@@ -1,5 +1,6 @@
-// Zero normal relative velocity at a wall (METHOD.md section 3b): v <- v - ((v - v_B) . n) n for
-// boundary particles; a particle found behind the wall is put back onto its face.
+// Zero normal relative velocity at a wall (METHOD.md section 3b, Eq. B1): v <- v - ((v - v_B) . n)
+// n for boundary particles, optionally u <- u + ((v - v_B) . n)^2 / 2; a particle found behind the
+// wall is put back onto its face.
 #pragma once
 
 #include <cspm/wall_contact.hpp>
@@ -22,12 +23,16 @@ struct ZeroNormalStats {
   }
 };
 
-/// The condition for one contact c.
+/// The condition for one contact c. With heat, the kinetic energy the stop takes away in the
+/// wall's frame becomes the particle's internal energy (Eq. B1): an inelastic stop that keeps
+/// the gas's energy, as a shock would, instead of losing it.
 template <int Dim>
 void impose_zero_normal_velocity(Particles<Dim>& ps, const WallContact<Dim>& c,
-                                 ZeroNormalStats& stats) {
+                                 ZeroNormalStats& stats, bool heat) {
   auto v = ps.v.col(c.particle);
-  v -= (v - c.wall_velocity).dot(c.normal) * c.normal;
+  const double vn = (v - c.wall_velocity).dot(c.normal);
+  v -= vn * c.normal;
+  if (heat) ps.u[c.particle] += 0.5 * vn * vn;
   ps.flags[c.particle] |= kFlagBoundary;
   stats.corrected += 1;
   if (c.distance < 0) {  // crossed within the step: back onto the wall's face
@@ -38,8 +43,8 @@ void impose_zero_normal_velocity(Particles<Dim>& ps, const WallContact<Dim>& c,
 
 template <int Dim>
 void impose_zero_normal_velocity(Particles<Dim>& ps, const std::vector<WallContact<Dim>>& contacts,
-                                 ZeroNormalStats& stats) {
-  for (const auto& c : contacts) impose_zero_normal_velocity(ps, c, stats);
+                                 ZeroNormalStats& stats, bool heat) {
+  for (const auto& c : contacts) impose_zero_normal_velocity(ps, c, stats, heat);
 }
 
 }  // namespace cspm

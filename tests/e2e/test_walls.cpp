@@ -106,6 +106,28 @@ INSTANTIATE_TEST_SUITE_P(
                                                                                  : "_av_vs");
     });
 
+// zero_normal_velocity stops the wall layer inelastically; with heat = true (Eq. B1) the kinetic
+// energy it takes away stays in the gas. On the conservative approximation, whose own drift is
+// the integrator's (1e-8 .. 1e-6 on the tube), the wall's loss is what remains: measured -3.0e-4
+// lost, +3.4e-6 with heat at 400 particles. The bounds sit a factor 3-6 from those figures.
+TEST(FixedWall, ZeroNormalVelocityWithHeatKeepsTheEnergy) {
+  for (const bool heat : {false, true}) {
+    const auto s = run("shock_tube_1d_fixed_wall.ini", heat ? "wall_zn_heat" : "wall_zn_lost",
+                       "--set boundaries.list=zero_normal_velocity --set output.frames=false "
+                       "--set approximation.type=conservative_cspm --set simulation.h_factor=1.1 "
+                       "--set simulation.mirror_ghosts=on --set simulation.dt= "
+                       "--set simulation.cfl=0.2 --set boundary.zero_normal_velocity.heat=" +
+                           std::string(heat ? "true" : "false"));
+    ASSERT_EQ(s.get<std::string>("status"), "completed");
+    EXPECT_GT(s.get<double>("statistics.zero_normal_velocity_normal_velocity_corrections"), 1000);
+    const double drift = s.get<double>("conservation.energy.relative_drift");
+    if (heat)
+      EXPECT_LT(std::abs(drift), 2e-5);
+    else
+      EXPECT_LT(drift, -1e-4);
+  }
+}
+
 TEST(MovingWall, RecedingAt0p2WithinThreePercent) {
   const auto s = run("shock_tube_1d_moving_wall_0p2.ini", "wall_0p2", "");
   ASSERT_EQ(s.get<std::string>("status"), "completed");

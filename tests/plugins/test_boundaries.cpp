@@ -116,6 +116,20 @@ TEST(BoundaryZeroNormalVelocity, NormalVelocityBecomesTheWallsTangentialStays) {
   EXPECT_EQ(r.events.at("zero_normal_velocity_particles_put_back_on_wall"), 1);
 }
 
+TEST(BoundaryZeroNormalVelocity, HeatKeepsTheStoppedKineticEnergyInTheWallsFrame) {
+  for (const bool heat : {false, true}) {
+    Treated r("zero_normal_velocity", heat ? "heat = true" : "", wall_2d(0.3));
+    auto ps = particles({{0.35, 0}, {0.9, 0}}, {{-1, 0.5}, {-1, 0}});
+    ps.u.setConstant(2.0);
+    r.apply(ps);
+    // Relative normal speed -1.3 stopped: (1.3)^2 / 2 = 0.845 per unit mass becomes heat (Eq.
+    // B1), or is lost. In the wall's frame the particle's energy is then what it was:
+    // (1.3^2 + 0.5^2) / 2 + 2 before, 0.5^2 / 2 + 2.845 after.
+    EXPECT_NEAR(ps.u[0], heat ? 2.845 : 2.0, 1e-15);
+    EXPECT_EQ(ps.u[1], 2.0);  // not a boundary particle
+  }
+}
+
 TEST(BoundaryElasticImpact, MovingWallReflectionIsPhysical) {
   Treated r("elastic_impact", "", wall_2d(0.3));
   // Particle approaching the receding wall (relative normal speed -1.3): bounces to
