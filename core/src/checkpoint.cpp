@@ -95,9 +95,36 @@ void write_checkpoint(const std::string& dir, const StateArchive& state) {
   write_text_atomically((fs::path(dir) / kCheckpointFile).string(), out);
 }
 
+namespace {
+
+/// A run that ended completed, unstable or at max_steps would end the same way again from its
+/// checkpoint (its results do not depend on the threads or ranks, and only the checkpoint keys
+/// may change): continuing it is refused, naming what its summary says.
+void refuse_ended_run(const std::string& dir) {
+  const fs::path summary = fs::path(dir) / "summary.json";
+  std::ifstream in(summary);
+  if (!in) return;
+  const auto j = internal::OrderedJson::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object() || !j.contains("status") || !j["status"].is_string()) return;
+  const std::string status = j["status"];
+  if (status != "completed" && status != "unstable" && status != "max_steps") return;
+  const std::string when = j.contains("t_final") ? " at t = " + j["t_final"].dump() : "";
+  const std::string deck =
+      j.contains("deck") && j["deck"].is_string() ? j["deck"].get<std::string>() : "DECK";
+  throw InputError(
+      dir + ": the run ended " + status + when + " (" + summary.string() +
+      "): there is nothing to continue, and resumed it would end the same way; `cspm run " + deck +
+      " -o " + dir + "` runs it again");
+}
+
+}  // namespace
+
 StateArchive read_checkpoint(const std::string& dir, CheckpointHeader& h) {
-  const std::string file = (fs::path(dir) / kCheckpointFile).string();
   std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw InputError(dir + ": no such folder (expected the output folder of a run)");
+  refuse_ended_run(dir);
+  const std::string file = (fs::path(dir) / kCheckpointFile).string();
   if (!fs::is_regular_file(file, ec))
     throw InputError(file + ": no checkpoint (expected a folder of a run that wrote one: " +
                      "[output] checkpoint_interval or checkpoint_wall_minutes, or an interrupt)");

@@ -71,6 +71,9 @@ kill_and_resume() {
       rc=0
       wait $pid || rc=$?
       ((rc == 0)) && break
+      # Killed after its summary said completed (its last file): the run is done, and resume
+      # would refuse it.
+      ((rc == 137)) && grep -q '"status": "completed"' "$dir/summary.json" 2>/dev/null && break
       ((rc == 137)) || fail "$name: run ended with exit code $rc: $(tail -3 "$scratch/$name.log")"
       k=$((k + 1))
       cmd=("$cspm" resume "$dir" --no-progress --threads "$threads")  # the --set are stored
@@ -121,7 +124,7 @@ grep -q "checkpoint written, .cspm resume $dir. continues the run" "$scratch/ter
 compare_runs "$scratch/term.ref" "$dir"
 echo "SIGTERM: exit 4, interrupted, resumed, identical (at ${SECONDS} s)"
 
-echo "==> a changed deck, a truncated checkpoint, no checkpoint: clear errors (exit 2)"
+echo "==> a changed deck, a truncated checkpoint, no checkpoint, an ended run, no folder: clear errors (exit 2)"
 expect_error() {  # expect_error PATTERN COMMAND...
   local pattern=$1 rc=0
   shift
@@ -132,7 +135,11 @@ expect_error() {  # expect_error PATTERN COMMAND...
 cp -r "$scratch/tube" "$scratch/bad"
 "$cspm" run "$root/share/decks/shock_tube_1d.ini" -o "$scratch/ck" --no-progress "${tube[@]}" \
   --set simulation.t_end=0.03 >/dev/null 2>&1 || fail "a short run with a checkpoint failed"
+# A completed run keeps its last checkpoint, but continuing it would repeat its end.
+expect_error "ck: the run ended completed at t = 0.03 (.*summary.json): there is nothing to continue" \
+  "$cspm" resume "$scratch/ck" --no-progress
 cp "$scratch/ck/checkpoint.cspm" "$scratch/bad/"
+sed -i 's/"status": "completed"/"status": "interrupted"/' "$scratch/bad/summary.json"
 expect_error "\[scene\] particles = \[400.0\] in the checkpoint, \[300.0\] now" \
   "$cspm" resume "$scratch/bad" --no-progress --set scene.particles=300
 [[ -f $scratch/bad/summary.json ]] || fail "a restart that failed its checks removed files"
@@ -142,4 +149,5 @@ expect_error "checkpoint.cspm: the checkpoint is $((size / 2)) bytes, its header
   "$cspm" resume "$scratch/bad" --no-progress
 rm "$scratch/bad/checkpoint.cspm"
 expect_error "checkpoint.cspm: no checkpoint" "$cspm" resume "$scratch/bad" --no-progress
+expect_error "none: no such folder" "$cspm" resume "$scratch/none" --no-progress
 echo "PASS"
