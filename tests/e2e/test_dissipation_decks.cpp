@@ -1,7 +1,7 @@
 // End to end with issue 29's plugins (METHOD.md section 8) on the 1D tube: the shipped conductivity
 // and conservative decks' accuracy and energy balance (the latter with the Riemann-solver pair
-// pressure too, and its own deck at 400 and 3200 particles), a breakdown inside a stabilizer
-// as an instability, thread independence of the dissipation.
+// pressure too, and its own deck at 400 and 3200 particles), the recommended deck, a breakdown
+// inside a stabilizer as an instability, thread independence of the dissipation.
 #include <gtest/gtest.h>
 
 #include <boost/property_tree/json_parser.hpp>
@@ -82,6 +82,22 @@ TEST(DissipationDecks, ConservativeDeckConservesEnergy) {
   EXPECT_LT(std::abs(drift), 1e-6);
   EXPECT_LE(e, 5.9e-3);
   EXPECT_EQ(summary(dir).get<double>("statistics.conservative_cspm_fallbacks_total"), 0.0);
+}
+
+TEST(DissipationDecks, RecommendedDeckBeatsThePapersAtItsStep) {
+  // share/decks/shock_tube_1d_recommended.ini (docs/validation/accuracy_tube.md, "The measured
+  // front"): at 400 particles 4.571e-3 measured in 72 steps at cfl 2 (the paper's deck: 5.39e-3
+  // in 400 steps). Bound 4.75e-3, 4 % above, below the same configuration at h = 1.3
+  // (5.67e-3); the energy drift is SSP-RK3's at a large step (-4.0e-5 measured): bound 1e-4,
+  // the issue's, which CSPM's drift does not meet at larger resolutions. The step count bounds
+  // the step choice: cfl 0.3 takes 473 steps.
+  const std::string dir = test::scratch_dir("tube_recommended");
+  ASSERT_EQ(run("shock_tube_1d_recommended.ini", dir, "--set output.times="), 0);
+  const auto [e, drift] = completed_tube(dir);
+  std::printf("the recommended deck: mean |rho - rho_exact| %.4g, energy drift %.3g\n", e, drift);
+  EXPECT_LE(e, 4.75e-3);
+  EXPECT_LT(std::abs(drift), 1e-4);
+  EXPECT_LE(summary(dir).get<double>("steps"), 80);
 }
 
 TEST(DissipationDecks, RiemannSolverOnTheConservativeTubeMatchesItsValidation) {
