@@ -1,6 +1,6 @@
-// Density from the particles' positions (METHOD.md section 8.6, Eq. D1-D2): after every `every`
-// steps rho_i <- k_i S_i, S_i = m_i W(0, h_i) + sum_j m_j W(r_ij, h_ij), k_i = rho_i / S_i at
-// first.
+// Density from the particles' positions (METHOD.md section 8.6, Eq. D1-D3): after every `every`
+// steps from step `start` on, rho_i <- k_i S_i, S_i = m_i W(0, h_i) + sum_j m_j W(r_ij, h_ij),
+// k_i = rho_i / S_i at the first summation.
 #include <cspm/execution.hpp>
 #include <cspm/plugin.hpp>
 #include <cspm/stabilizer.hpp>
@@ -22,16 +22,19 @@ constexpr const char* kField = "density_summation_k";  // k_i of Eq. D2
 /// spacings) and the deficit at a free surface; so a uniform gas at rest keeps its density. The
 /// core then closes the state (p, c and h from the EOS); u is kept, so the internal energy sum
 /// m u is unchanged. Needs mirror ghosts at walls ([simulation] mirror_ghosts) where particles
-/// move along them.
+/// move along them. `start` delays the first summation, and so the calibration, past the first
+/// steps (Eq. D3): why, see start_help.
 template <int Dim>
 class DensitySummation : public Stabilizer<Dim> {
  public:
   static ParamList params() {
     ParamList p;
     p.integer("every", 1, "Steps between two summations (1: after every step)").min(1);
+    p.integer("start", 1, start_help).min(1);
     return p;
   }
-  explicit DensitySummation(const Params& p) : every_(p.integer("every")) {}
+  explicit DensitySummation(const Params& p)
+      : every_(p.integer("every")), start_(p.integer("start")) {}
 
   void initialize(Particles<Dim>& ps, const StepContext<Dim>&) override {
     ps.require_field(kField).setConstant(1.0);
@@ -43,7 +46,7 @@ class DensitySummation : public Stabilizer<Dim> {
 
   void after_step(Particles<Dim>& ps, const Neighbours<Dim>& nb,
                   const StepContext<Dim>& ctx) override {
-    if (++steps_ % every_ != 0) return;
+    if (++steps_ < start_ || steps_ % every_ != 0) return;
     Scalars& k = ps.require_field(kField);  // made in initialize, normally
     if (!ctx.kernel)
       throw std::invalid_argument("density_summation: the step context has no kernel");
@@ -86,7 +89,15 @@ class DensitySummation : public Stabilizer<Dim> {
   }
 
  private:
-  long every_;
+  // Why a later start: k_i made on the initial jump (a 4:1 spacing on Liu's tube) is the kernel
+  // sum's error on that layout, and the particles next to it keep it after the jump has opened
+  // into a fan, a contact and a shock; with u kept, the mismatch is entropy at the contact.
+  static constexpr const char* start_help =
+      "First step that may sum (the first multiple of every at or after it), which calibrates "
+      "k_i (Eq. D3; 1: after the first step); before it the density is the continuity "
+      "equation's. Later, k_i is made on the layout the start-up left rather than on the "
+      "initial jump (Liu's tube: 26 at cfl 0.3)";
+  long every_, start_;
   long steps_ = 0, calls_ = 0;
   double max_change_ = 0;  // largest |rho_new / rho - 1| over the run
   Scalars zeros_, w0_, dw0_, rho_new_;

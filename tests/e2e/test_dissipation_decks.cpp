@@ -143,6 +143,16 @@ TEST(DissipationDecks, IsentropicStartOnTheRiemannDeckAt400And3200) {
                       4.3e-3, 5.45e-4);
 }
 
+TEST(DissipationDecks, LateSummationStartOnTheRiemannDeckAt400And3200) {
+  // The Riemann deck with the first density summation, and so its calibration, at step 26
+  // (METHOD.md 8.6, Eq. D3; accuracy_tube.md, "A later calibration of the summation"): 4.026e-3
+  // at 400 particles and 5.068e-4 at 3200 measured, the contact's part halved, u kept (the drift
+  // the integrator's). Bounds 4.2e-3 and 5.3e-4, 4.3 % and 4.6 % above: below the deck's own
+  // 4.41e-3 and 5.55e-4, so the test fails if the later calibration no longer gains.
+  expect_riemann_deck("riemann deck, summation from step 26",
+                      "--set stabilizer.density_summation.start=26", 4.2e-3, 5.3e-4);
+}
+
 TEST(DissipationDecks, BreakdownInAStabilizersSearchIsAnInstability) {
   // The Riemann deck with free ends (a free surface to the pairwise pressure: accuracy_tube.md's
   // stability map) breaks down in step 249, where density_summation searches its own

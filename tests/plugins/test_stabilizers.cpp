@@ -710,5 +710,53 @@ TEST(StabilizerDensitySummation, EveryNthStep) {
   EXPECT_EQ(ps.x, before.x);
 }
 
+// start = 3 (Eq. D3): the first two calls change nothing while the particles move (the
+// continuity equation's density, here a field the summation would not give, stays bitwise); the
+// third calibrates k_i on the layout it finds, not on the initial one: a uniform compression by
+// s after it gives rho_start / s^Dim, against the direct sums (round-off, 1e-13), where the
+// default start calibrated on the initial layout gives another density. u is kept at every
+// call, so the internal energy sum m u is the same bits.
+TEST(StabilizerDensitySummation, CalibratesAtTheStartStep) {
+  auto ps = test::random_gas<1>(60, 5);
+  const Tools<1> t;
+  auto late = test::make<Stabilizer, 1>("density_summation", "start = 3");
+  auto first = test::make<Stabilizer, 1>("density_summation");
+  late->initialize(ps, t.ctx);
+  auto other = ps;
+  first->initialize(other, t.ctx);
+  test::after_step(*first, other, *t.search, t.ctx);  // calibrated on the initial layout
+  const auto squeeze = [](const Vec<1>& x) {
+    return Vec<1>(x + 0.04 * Vec<1>(std::sin(5 * x[0])));
+  };
+  for (int k = 0; k < 2; ++k) {
+    displace(ps, squeeze);
+    const Particles<1> before = ps;
+    test::after_step(*late, ps, *t.search, t.ctx);
+    EXPECT_EQ(ps.rho, before.rho) << k;
+    EXPECT_EQ(ps.u, before.u) << k;
+  }
+  const std::vector<double> s_start = kernel_sums(ps, *t.kernel);
+  const Particles<1> at_start = ps;
+  test::after_step(*late, ps, *t.search, t.ctx);  // calibrates: k_i = rho_i / S_i, rho kept
+  for (Index i = 0; i < ps.size(); ++i)
+    EXPECT_NEAR(ps.fields.at("density_summation_k")[i], at_start.rho[i] / s_start[std::size_t(i)],
+                1e-13 * at_start.rho[i] / s_start[std::size_t(i)])
+        << i;
+  const double s = 0.8;
+  displace(ps, [s](const Vec<1>& x) { return Vec<1>(s * x); });
+  ps.h *= s;
+  displace(other, [&](const Vec<1>& x) { return Vec<1>(s * squeeze(squeeze(x))); });
+  other.h *= s;
+  test::after_step(*late, ps, *t.search, t.ctx);
+  test::after_step(*first, other, *t.search, t.ctx);
+  double apart = 0;
+  for (Index i = 0; i < ps.size(); ++i) {
+    EXPECT_NEAR(ps.rho[i], at_start.rho[i] / s, 1e-13 * at_start.rho[i] / s) << i;
+    EXPECT_EQ(ps.u[i], at_start.u[i]) << i;
+    apart = std::max(apart, std::abs(other.rho[i] / ps.rho[i] - 1));
+  }
+  EXPECT_GT(apart, 1e-3);  // the default's k_i, made on the initial layout, gives another field
+}
+
 }  // namespace
 }  // namespace cspm
