@@ -10,6 +10,33 @@
 #include <sstream>
 
 namespace cspm {
+namespace {
+
+/// Whether a particle whose straight path from y0 (speed s0, time t0) to y1 (speed s1, t1) cuts
+/// a finite wall could have gone round its rim instead: one end of the path lies past the rim
+/// (its projection off the wall) and the way through the rim point nearest the cut is no longer
+/// than the larger speed carries it in the step. A step of an explicit integrator is one chord
+/// of a curved path: a particle sliding along a plate's face past its end and turning round it
+/// within one large step has a chord that cuts the plate near the end although no stage of the
+/// step went through it (docs/validation/accuracy_tube.md, "Stability at CFL 1 and beyond in
+/// 2D"). A path through the plate's middle, or one that ends on the plate's other side within
+/// its extent, still is a crossing.
+template <int Dim>
+bool went_round_the_rim(const Wall<Dim>& w, const Vec<Dim>& y0, double s0, double t0,
+                        const Vec<Dim>& y1, double s1, double t1) {
+  if (std::isinf(w.half_extent) || (w.covers(y0, t0) && w.covers(y1, t1))) return false;
+  const double d0 = w.distance(y0, t0), d1 = w.distance(y1, t1);
+  const double f = d0 / (d0 - d1);  // the cut, as Wall::crossed finds it
+  const double t = t0 + f * (t1 - t0);
+  const Vec<Dim> centre = w.point + w.shift(t), cut = y0 + f * (y1 - y0);
+  Vec<Dim> lateral = cut - centre;
+  lateral -= w.normal.dot(lateral) * w.normal;
+  if (!(lateral.norm() > 0)) return false;  // through the centre: no rim point is nearest
+  const Vec<Dim> rim = centre + w.half_extent / lateral.norm() * lateral;
+  return (rim - y0).norm() + (y1 - rim).norm() <= std::max(s0, s1) * (t1 - t0);
+}
+
+}  // namespace
 
 template <int Dim>
 StabilityMonitor<Dim>::StabilityMonitor(const Particles<Dim>& ps, double speed_factor) {
@@ -20,7 +47,7 @@ StabilityMonitor<Dim>::StabilityMonitor(const Particles<Dim>& ps, double speed_f
 
 template <int Dim>
 std::optional<Instability<Dim>> StabilityMonitor<Dim>::check(const Particles<Dim>& ps,
-                                                             const Points<Dim>& before,
+                                                             const Particles<Dim>& before,
                                                              const std::vector<Wall<Dim>>& walls,
                                                              double t0, double t1) const {
   const Index n = ps.n_owned;
@@ -29,6 +56,11 @@ std::optional<Instability<Dim>> StabilityMonitor<Dim>::check(const Particles<Dim
   const double *xs = ps.x.data(), *vs = ps.v.data(), *rho = ps.rho.data(), *u = ps.u.data();
   const double* p = ps.p.data();
   const double limit = speed_limit_;
+  const auto through = [&](const Wall<Dim>& w, Index i) {
+    return w.crossed(before.x.col(i), t0, ps.x.col(i), t1) &&
+           !(w.two_sided && went_round_the_rim<Dim>(w, before.x.col(i), before.v.col(i).norm(), t0,
+                                                    ps.x.col(i), ps.v.col(i).norm(), t1));
+  };
   const auto first_bad = [&](Index b, Index e) {
     constexpr Index kBlock = 256;
     bool ok[kBlock], maybe[kBlock];
@@ -52,7 +84,7 @@ std::optional<Instability<Dim>> StabilityMonitor<Dim>::check(const Particles<Dim
         const Vec<Dim> s0 = w.shift(t0), s1 = w.shift(t1);
         const double tol = std::max(w.screen_tolerance(s0, 0), w.screen_tolerance(s1, 0));
         w.distances_at(xs + Dim * i0, len, s1, d1);
-        if (w.two_sided) w.distances_at(before.data() + Dim * i0, len, s0, d0);
+        if (w.two_sided) w.distances_at(before.x.data() + Dim * i0, len, s0, d0);
         for (Index k = 0; k < len; ++k)
           maybe[k] = w.two_sided
                          ? !((d0[k] > tol) & (d1[k] > tol)) & !((d0[k] < -tol) & (d1[k] < -tol))
@@ -62,7 +94,7 @@ std::optional<Instability<Dim>> StabilityMonitor<Dim>::check(const Particles<Dim
           std::uint64_t any;
           std::memcpy(&any, maybe + k0, sizeof any);
           for (Index k = k0; any != 0 && k < std::min(len, k0 + 8); ++k)
-            if (maybe[k] && ok[k]) ok[k] = !w.crossed(before.col(i0 + k), t0, ps.x.col(i0 + k), t1);
+            if (maybe[k] && ok[k]) ok[k] = !through(w, i0 + k);
         }
       }
       for (Index k = 0; k < len; ++k)
@@ -89,7 +121,7 @@ std::optional<Instability<Dim>> StabilityMonitor<Dim>::check(const Particles<Dim
         << " (max_speed_factor x largest initial signal speed)";
   else
     for (const auto& w : walls)
-      if (w.crossed(before.col(bad), t0, ps.x.col(bad), t1)) {
+      if (through(w, bad)) {
         why << "particle went through wall '" << w.name << "'";
         break;
       }

@@ -23,8 +23,8 @@ class StabilityMonitor {
   /// speed_factor times the largest initial signal speed max(c + |v|) is the speed limit.
   StabilityMonitor(const Particles<Dim>& initial, double speed_factor);
   /// The first violation among owned particles (lowest index), if any, after a step that moved
-  /// them from `before` (at t0) to ps.x (at t1).
-  std::optional<Instability<Dim>> check(const Particles<Dim>& ps, const Points<Dim>& before,
+  /// them from `before` (their state at t0: positions and velocities) to ps (at t1).
+  std::optional<Instability<Dim>> check(const Particles<Dim>& ps, const Particles<Dim>& before,
                                         const std::vector<Wall<Dim>>& walls, double t0,
                                         double t1) const;
   double speed_limit() const { return speed_limit_; }

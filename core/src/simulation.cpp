@@ -267,7 +267,7 @@ class Simulation {
                                          s_.window,   res.output_dir, *model_.kernel};
     if (root_)  // on several ranks, rank 0's postprocessors see the gathered state
       for (auto& pp : model_.postprocessors) pp->initialize(pp_ctx);
-    if (auto bad = monitor.check(ps_, ps_.x, setup_.walls, 0.0, 0.0))
+    if (auto bad = monitor.check(ps_, ps_, setup_.walls, 0.0, 0.0))
       throw InputError(deck_.path() + ": the initial state is invalid: " + bad->reason +
                        " at particle " + std::to_string(bad->particle));
     const bool restarted = !opts_.restart.empty();
@@ -435,7 +435,7 @@ class Simulation {
         t = hits ? target : t + dt;
         ++step;
         t0 = Clock::now();
-        instability = monitor.check(ps_, last_good.x, setup_.walls, t - dt, t);
+        instability = monitor.check(ps_, last_good, setup_.walls, t - dt, t);
 #ifdef CSPM_MPI
         if (domain_) {
           if (broken_) instability = Instability<Dim>{*broken_};  // it came first

@@ -235,8 +235,8 @@ TEST(WallScreens, ProbeSeriesHasARowPerStepAndAColumnPerProbedWall) {
 }
 
 // Every particle inside: no report. Then the lowest-indexed particle behind a wall or through
-// the plate is reported, whichever wall it is, and nothing for a path past the plate's end or
-// a particle exactly on a one-sided wall.
+// the plate is reported, whichever wall it is, and nothing for a path past the plate's end, a
+// particle exactly on a one-sided wall, or one that went round the plate's end within the step.
 TEST(WallScreens, MonitorReportsTheFirstParticleThroughAWall) {
   const auto ws = walls();
   Particles<2> ps = cloud(2000, 7);
@@ -245,7 +245,7 @@ TEST(WallScreens, MonitorReportsTheFirstParticleThroughAWall) {
     ps.x(1, i) = -0.2 + 0.0004 * double(i);     // y in [-0.2, 0.6): below the top wall at t1
   }
   const cspm::StabilityMonitor<2> monitor(ps, 10);
-  const cspm::Points<2> before = ps.x;
+  const Particles<2> before = ps;
   const double t0 = 0.45, t1 = 0.5;  // the top wall at y = 0.8
   EXPECT_FALSE(monitor.check(ps, before, ws, t0, t1));
   const auto report = [&](Particles<2>& moved) { return monitor.check(moved, before, ws, t0, t1); };
@@ -269,17 +269,41 @@ TEST(WallScreens, MonitorReportsTheFirstParticleThroughAWall) {
   }
   {
     Particles<2> a = ps;
-    cspm::Points<2> from = before;
-    from.col(700) = Vec<2>(0.29, 0.1);  // through the plate, within its extent
+    Particles<2> from = before;
+    from.x.col(700) = Vec<2>(0.29, 0.1);  // through the plate, within its extent
     a.x.col(700) = Vec<2>(0.31, 0.1);
-    from.col(300) = Vec<2>(0.29, 0.6);  // past its end
+    from.x.col(300) = Vec<2>(0.29, 0.6);  // past its end
     a.x.col(300) = Vec<2>(0.31, 0.6);
     auto r = monitor.check(a, from, ws, t0, t1);
     ASSERT_TRUE(r);
     EXPECT_EQ(r->particle, 700);
     EXPECT_NE(r->reason.find("'plate'"), std::string::npos) << r->reason;
-    a.x.col(700) = from.col(700);
+    a.x.col(700) = from.x.col(700);
     EXPECT_FALSE(monitor.check(a, from, ws, t0, t1));
+    // Sliding down the plate's face 2.3e-3 from it and 0.025 from its end (y = 0.4), then
+    // round the end to 0.014 past it and 3.8e-3 behind the plate in one step of 0.05: the
+    // chord cuts the plate 0.01 inside the end (the 2D finite wall's particle 1090 at CFL 1.6,
+    // accuracy_tube.md). The way round the end is 0.0396 long: at 0.86 the particle covers
+    // 0.043 within the step, so it went round; at 0.5 (0.025) it cannot have, and went through.
+    from.x.col(800) = Vec<2>(0.2977, 0.375);
+    from.v.col(800) = Vec<2>(0, 0.5);
+    a.x.col(800) = Vec<2>(0.3038, 0.414);
+    a.v.col(800) = Vec<2>(0.5, 0.7);
+    EXPECT_TRUE(ws[2].crossed(from.x.col(800), t0, a.x.col(800), t1));
+    EXPECT_FALSE(monitor.check(a, from, ws, t0, t1));
+    a.v.col(800) = Vec<2>(0.3, 0.4);
+    r = monitor.check(a, from, ws, t0, t1);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->particle, 800);
+    EXPECT_NE(r->reason.find("'plate'"), std::string::npos) << r->reason;
+    // The same speed through the plate's middle to a point behind it within its extent: the
+    // way round an end would be 0.6 long, and the step covers 0.043: a crossing.
+    a.x.col(800) = from.x.col(800);
+    a.x.col(700) = Vec<2>(0.31, 0.1);
+    from.v.col(700) = a.v.col(700) = Vec<2>(0.5, 0.7);
+    r = monitor.check(a, from, ws, t0, t1);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->particle, 700);
   }
 }
 

@@ -153,6 +153,40 @@ TEST(Explosion, FiniteWallEndsOpenNoVoidWiderThanTwoLocalSpacings) {
   EXPECT_EQ(ends, 2);
 }
 
+// Issue 29: the recommended 2D configuration (share/decks/explosion_2d_free_accurate.ini:
+// density_summation after the viscosity, cfl 0.5) against the radial reference at spacing
+// 0.031, t = 0.5 s: measured p error 5.48 % along x and the rays 0.67, 0.67, 0.66 spacings short
+// (docs/validation/explosion_2d_free.md). The paper's stabilizers at the same step give 6.34 %,
+// so 5.8 % tells the two apart (a third of the 0.86-point gap above the measured value: room for
+// a change that moves one of the 39 compared particles a little). The rays: 0.75 spacings flags
+// a regression (the issue's half spacing is not met, by any CSPM configuration). The
+// configuration's claim of a step: it completes both wall decks at cfl 1 (spacing 0.062; every one
+// of its runs up to cfl 1.6 does, accuracy_tube.md).
+TEST(Explosion, AccurateDeckBeatsThePapersAndHoldsCfl1AtTheWalls) {
+  const std::string dir = test::scratch_dir("explosion_accurate");
+  ASSERT_EQ(run("explosion_2d_free_accurate.ini", dir, "--set output.frames=false --threads 1"), 0);
+  const auto s = summary(dir);
+  const double spacing = s.get<double>("radial_probe.spacing");
+  const auto& last = s.get_child("radial_probe.times").back().second;
+  ASSERT_NEAR(last.get<double>("t"), 0.5, 1e-9);
+  const double e = last.get<double>("pressure_mean_relative_error_x");
+  EXPECT_LT(e, 0.058);
+  const double ref = last.get<double>("shock_radius_reference");
+  for (const char* ray : {"shock_radius_x", "shock_radius_y", "shock_radius_diagonal"})
+    EXPECT_NEAR(last.get<double>(ray), ref, 0.75 * spacing) << ray;
+  std::printf("p error %.4f, radius error %.2f spacings, %ld steps\n", e,
+              last.get<double>("worst_radius_error_in_spacings"), s.get<long>("steps"));
+  const std::string set =
+      "--set output.frames=false --threads 1 --set scene.spacing=0.062 --set simulation.dt= "
+      "--set simulation.cfl=1 --set 'stabilizers.list=initial_smoothing artificial_viscosity "
+      "density_summation'";
+  for (const char* deck : {"explosion_2d_finite_wall.ini", "explosion_2d_infinite_wall.ini"}) {
+    const std::string wall = test::scratch_dir(std::string("explosion_accurate_") + deck);
+    EXPECT_EQ(run(deck, wall, set), 0) << deck;
+    EXPECT_EQ(summary(wall).get<std::string>("status"), "completed") << deck;
+  }
+}
+
 // The race check of docs/performance.md: the 2D engine (ghosts, plate filter, Verlet list, CSPM,
 // velocity smoothing) with 1 and 2 threads gives byte-identical final states.
 TEST(Explosion, OneAndTwoThreadsGiveIdenticalResults2D) {
