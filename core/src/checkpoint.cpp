@@ -97,6 +97,27 @@ void write_checkpoint(const std::string& dir, const StateArchive& state) {
 
 namespace {
 
+/// The command that runs the run of `summary` again into dir: the one it was run with, if its
+/// last part was a `cspm run`, else the deck's.
+std::string rerun_command(const internal::OrderedJson& summary, const std::string& dir) {
+  const auto quoted = [](const std::string& word) {
+    return word.find_first_of(" '\"$*?") == std::string::npos ? word : "'" + word + "'";
+  };
+  const auto run = summary.find("run");
+  if (run != summary.end() && run->is_object() && run->contains("command")) {
+    const auto& command = (*run)["command"];
+    if (command.is_array() && command.size() > 1 && command[1] == "run") {
+      std::string text = "`cspm";
+      for (std::size_t k = 1; k < command.size(); ++k)
+        if (command[k].is_string()) text += " " + quoted(command[k].get<std::string>());
+      return text + "`";
+    }
+  }
+  const auto deck = summary.find("deck");
+  return "`cspm run " + (deck != summary.end() && deck->is_string() ? quoted(*deck) : "DECK") +
+         " -o " + quoted(dir) + "` with the run's --set values";
+}
+
 /// A run that ended completed, unstable or at max_steps would end the same way again from its
 /// checkpoint (its results do not depend on the threads or ranks, and only the checkpoint keys
 /// may change): continuing it is refused, naming what its summary says.
@@ -109,12 +130,9 @@ void refuse_ended_run(const std::string& dir) {
   const std::string status = j["status"];
   if (status != "completed" && status != "unstable" && status != "max_steps") return;
   const std::string when = j.contains("t_final") ? " at t = " + j["t_final"].dump() : "";
-  const std::string deck =
-      j.contains("deck") && j["deck"].is_string() ? j["deck"].get<std::string>() : "DECK";
-  throw InputError(
-      dir + ": the run ended " + status + when + " (" + summary.string() +
-      "): there is nothing to continue, and resumed it would end the same way; `cspm run " + deck +
-      " -o " + dir + "` runs it again");
+  throw InputError(dir + ": the run ended " + status + when + " (" + summary.string() +
+                   "): there is nothing to continue, and a resumed run would end the same way; " +
+                   rerun_command(j, dir) + " runs it again");
 }
 
 }  // namespace

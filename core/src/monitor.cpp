@@ -14,7 +14,9 @@ namespace {
 
 /// Whether a particle whose straight path from y0 (speed s0, time t0) to y1 (speed s1, t1) cuts
 /// a finite wall could have gone round its rim instead: one end of the path lies past the rim
-/// (its projection off the wall) and the way through the rim point nearest the cut is no longer
+/// (its projection off the wall), the cut lies within the particle's smoothing length h of the
+/// rim (deeper, the chord is not that of a path bent round the end: the scheme resolves no
+/// bend sharper than its kernel), and the way through the rim point nearest the cut is no longer
 /// than the larger speed carries it in the step. A step of an explicit integrator is one chord
 /// of a curved path: a particle sliding along a plate's face past its end and turning round it
 /// within one large step has a chord that cuts the plate near the end although no stage of the
@@ -23,7 +25,7 @@ namespace {
 /// its extent, still is a crossing.
 template <int Dim>
 bool went_round_the_rim(const Wall<Dim>& w, const Vec<Dim>& y0, double s0, double t0,
-                        const Vec<Dim>& y1, double s1, double t1) {
+                        const Vec<Dim>& y1, double s1, double t1, double h) {
   if (std::isinf(w.half_extent) || (w.covers(y0, t0) && w.covers(y1, t1))) return false;
   const double d0 = w.distance(y0, t0), d1 = w.distance(y1, t1);
   const double f = d0 / (d0 - d1);  // the cut, as Wall::crossed finds it
@@ -32,6 +34,7 @@ bool went_round_the_rim(const Wall<Dim>& w, const Vec<Dim>& y0, double s0, doubl
   Vec<Dim> lateral = cut - centre;
   lateral -= w.normal.dot(lateral) * w.normal;
   if (!(lateral.norm() > 0)) return false;  // through the centre: no rim point is nearest
+  if (w.half_extent - lateral.norm() > h) return false;
   const Vec<Dim> rim = centre + w.half_extent / lateral.norm() * lateral;
   return (rim - y0).norm() + (y1 - rim).norm() <= std::max(s0, s1) * (t1 - t0);
 }
@@ -58,8 +61,9 @@ std::optional<Instability<Dim>> StabilityMonitor<Dim>::check(const Particles<Dim
   const double limit = speed_limit_;
   const auto through = [&](const Wall<Dim>& w, Index i) {
     return w.crossed(before.x.col(i), t0, ps.x.col(i), t1) &&
-           !(w.two_sided && went_round_the_rim<Dim>(w, before.x.col(i), before.v.col(i).norm(), t0,
-                                                    ps.x.col(i), ps.v.col(i).norm(), t1));
+           !(w.two_sided &&
+             went_round_the_rim<Dim>(w, before.x.col(i), before.v.col(i).norm(), t0, ps.x.col(i),
+                                     ps.v.col(i).norm(), t1, before.h[i]));
   };
   const auto first_bad = [&](Index b, Index e) {
     constexpr Index kBlock = 256;

@@ -296,11 +296,20 @@ TEST(WallScreens, MonitorReportsTheFirstParticleThroughAWall) {
     ASSERT_TRUE(r);
     EXPECT_EQ(r->particle, 800);
     EXPECT_NE(r->reason.find("'plate'"), std::string::npos) << r->reason;
-    // The same speed through the plate's middle to a point behind it within its extent: the
-    // way round an end would be 0.6 long, and the step covers 0.043: a crossing.
+    // A shallow path from within the plate's extent to past its end, the way round barely
+    // longer than the chord, at any speed: it cuts the plate 0.075 inside its end, deeper than
+    // h = 0.026, so it went through.
+    from.x.col(800) = Vec<2>(0.29, 0.2);
+    a.x.col(800) = Vec<2>(0.31, 0.45);
+    a.v.col(800) = from.v.col(800) = Vec<2>(5, 5);
+    r = monitor.check(a, from, ws, t0, t1);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->particle, 800);
+    // Through the plate's middle to a point behind it within its extent (both ends within it:
+    // no way round is considered), at the same speed: a crossing.
     a.x.col(800) = from.x.col(800);
     a.x.col(700) = Vec<2>(0.31, 0.1);
-    from.v.col(700) = a.v.col(700) = Vec<2>(0.5, 0.7);
+    from.v.col(700) = a.v.col(700) = Vec<2>(5, 5);
     r = monitor.check(a, from, ws, t0, t1);
     ASSERT_TRUE(r);
     EXPECT_EQ(r->particle, 700);

@@ -158,13 +158,15 @@ TEST(Explosion, FiniteWallEndsOpenNoVoidWiderThanTwoLocalSpacings) {
 // 0.031, t = 0.5 s: measured p error 5.48 % along x and the rays 0.67, 0.67, 0.66 spacings short
 // (docs/validation/explosion_2d_free.md). The paper's stabilizers at the same step give 6.34 %,
 // so 5.8 % tells the two apart (a third of the 0.86-point gap above the measured value: room for
-// a change that moves one of the 39 compared particles a little). The rays: 0.75 spacings flags
-// a regression (the half spacing is not met, by any CSPM configuration). The
-// configuration's claim of a step: it completes both wall decks at cfl 1 (spacing 0.062; every one
-// of its runs up to cfl 1.6 does, accuracy_tube.md).
+// a change that moves one of the 39 compared particles a little). The rays: 0.66-0.67 spacings
+// short measured, the paper's stabilizers 0.72 on the diagonal: 0.70 tells them apart (the
+// issue's half spacing is not met, by any CSPM configuration). The configuration's claim of a
+// step: it completes both wall decks at cfl 1 (spacing 0.062; every one of its runs up to cfl 1.6
+// does, accuracy_tube.md).
 TEST(Explosion, RecommendedDeckBeatsThePapersAndHoldsCfl1AtTheWalls) {
   const std::string dir = test::scratch_dir("explosion_recommended");
-  ASSERT_EQ(run("explosion_2d_free_recommended.ini", dir, "--set output.frames=false --threads 1"), 0);
+  ASSERT_EQ(run("explosion_2d_free_recommended.ini", dir, "--set output.frames=false --threads 1"),
+            0);
   const auto s = summary(dir);
   const double spacing = s.get<double>("radial_probe.spacing");
   const auto& last = s.get_child("radial_probe.times").back().second;
@@ -173,7 +175,7 @@ TEST(Explosion, RecommendedDeckBeatsThePapersAndHoldsCfl1AtTheWalls) {
   EXPECT_LT(e, 0.058);
   const double ref = last.get<double>("shock_radius_reference");
   for (const char* ray : {"shock_radius_x", "shock_radius_y", "shock_radius_diagonal"})
-    EXPECT_NEAR(last.get<double>(ray), ref, 0.75 * spacing) << ray;
+    EXPECT_NEAR(last.get<double>(ray), ref, 0.70 * spacing) << ray;
   std::printf("p error %.4f, radius error %.2f spacings, %ld steps\n", e,
               last.get<double>("worst_radius_error_in_spacings"), s.get<long>("steps"));
   const std::string set =
