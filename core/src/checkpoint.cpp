@@ -12,6 +12,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
+
+#include "run_log.hpp"
 
 namespace cspm {
 
@@ -100,22 +103,21 @@ namespace {
 /// The command that runs the run of `summary` again into dir: the one it was run with, if its
 /// last part was a `cspm run`, else the deck's.
 std::string rerun_command(const internal::OrderedJson& summary, const std::string& dir) {
-  const auto quoted = [](const std::string& word) {
-    return word.find_first_of(" '\"$*?") == std::string::npos ? word : "'" + word + "'";
-  };
+  std::vector<std::string> words{"cspm"};
   const auto run = summary.find("run");
   if (run != summary.end() && run->is_object() && run->contains("command")) {
     const auto& command = (*run)["command"];
-    if (command.is_array() && command.size() > 1 && command[1] == "run") {
-      std::string text = "`cspm";
+    if (command.is_array() && command.size() > 1 && command[1] == "run")
       for (std::size_t k = 1; k < command.size(); ++k)
-        if (command[k].is_string()) text += " " + quoted(command[k].get<std::string>());
-      return text + "`";
-    }
+        if (command[k].is_string()) words.push_back(command[k]);
   }
+  if (words.size() > 1) return "`" + command_text(words) + "`";
   const auto deck = summary.find("deck");
-  return "`cspm run " + (deck != summary.end() && deck->is_string() ? quoted(*deck) : "DECK") +
-         " -o " + quoted(dir) + "` with the run's --set values";
+  words.insert(
+      words.end(),
+      {"run", deck != summary.end() && deck->is_string() ? deck->get<std::string>() : "DECK", "-o",
+       dir});
+  return "`" + command_text(words) + "` with the run's --set values";
 }
 
 /// A run that ended completed, unstable or at max_steps would end the same way again from its
