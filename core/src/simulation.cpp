@@ -421,7 +421,10 @@ class Simulation {
           t0 = Clock::now();
           for (std::size_t k = 0; k < model_.boundaries.size(); ++k)
             on_every_rank([&] { after_step(k); });
-          if (!model_.boundaries.empty()) close(ps_);  // a treatment may have changed u
+          // A treatment may have changed u of a particle it acted on (and flagged).
+          for_each_particle(ps_.n_owned, [&](Index i) {
+            if (ps_.flags[i] & kFlagBoundary) close(ps_, i, i + 1);
+          });
           timer_.add("boundaries", t0);
         } catch (const NumericalBreakdown& e) {  // in one process
           ps_ = std::move(last_good);

@@ -23,7 +23,8 @@ class BoundaryTreatment {
   virtual void modify_gradients(const Particles<Dim>& /*ps*/, const Neighbours<Dim>& /*nb*/,
                                 Rates<Dim>& /*out*/, const StepContext<Dim>& /*ctx*/) {}
   /// Called after each completed step, on the whole state. It and after_contact may change x, v
-  /// and u (and rho); the core then closes the state: p and c from the EOS, h from rho.
+  /// and u (and rho) of the particles they flag kFlagBoundary; the core then closes those: p and
+  /// c from the EOS, h from rho.
   virtual void after_step(Particles<Dim>& /*ps*/, const StepContext<Dim>& /*ctx*/) {}
 
   /// The per-contact hook. A reach > 0 (in local spacings, wall_contact.hpp) asks the core to
